@@ -1,0 +1,20 @@
+# app — wiring only: the workstation `reachlab` and the headless `reachlab-cli`.
+set(CMAKE_AUTOMOC ON)
+set(CMAKE_AUTORCC ON)
+
+# Each CLI command lives in its own cli/*.cpp and registers itself (see cli/command.h),
+# so adding a command never edits a shared list.
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(reachlab-cli cli_main.cpp ${cli_sources})
+target_include_directories(reachlab-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(reachlab-cli PRIVATE reachlab::sessions CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(reachlab-cli PRIVATE REACHLAB_VERSION="${PROJECT_VERSION}")
+reachlab_target_defaults(reachlab-cli)
+
+file(GLOB gui_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.h)
+add_executable(reachlab main.cpp ${gui_sources})
+target_include_directories(reachlab PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(reachlab PRIVATE reachlab::widgets CLI11::CLI11)
+target_compile_definitions(reachlab PRIVATE REACHLAB_VERSION="${PROJECT_VERSION}")
+reachlab_target_defaults(reachlab)
+vtk_module_autoinit(TARGETS reachlab MODULES ${VTK_LIBRARIES})

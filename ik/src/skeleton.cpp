@@ -1,0 +1,196 @@
+#include "reachlab/ik/skeleton.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace reachlab::ik {
+namespace {
+
+bool isFinite(const Eigen::Vector3d& v) {
+  return v.allFinite();
+}
+
+std::string describeLength(const char* what, double length) {
+  std::ostringstream out;
+  out << what << " of " << std::round(length * 1000.0) / 10.0 << " cm";
+  return out.str();
+}
+
+}  // namespace
+
+SkeletonResult buildSkeleton(const CalibrationJoints& joints, const SkeletonOptions& options) {
+  SkeletonResult result;
+  const std::array<std::pair<const char*, const Eigen::Vector3d*>, 6> clicked = {{
+      {"left shoulder", &joints.shoulder_left_W},
+      {"right shoulder", &joints.shoulder_right_W},
+      {"left elbow", &joints.elbow_left_W},
+      {"right elbow", &joints.elbow_right_W},
+      {"left wrist", &joints.wrist_left_W},
+      {"right wrist", &joints.wrist_right_W},
+  }};
+  for (const auto& [name, position] : clicked) {
+    if (!isFinite(*position)) {
+      result.error = std::string("the ") + name + " position is not a finite number";
+      return result;
+    }
+  }
+  if ((joints.back_W && !isFinite(*joints.back_W)) || (joints.head_W && !isFinite(*joints.head_W))) {
+    result.error = "the back or head position is not a finite number";
+    return result;
+  }
+  if (joints.subject_height && !(std::isfinite(*joints.subject_height) && *joints.subject_height > 1.0 &&
+                                 *joints.subject_height < 2.5)) {
+    result.error = "the subject height must be between 1.0 m and 2.5 m";
+    return result;
+  }
+
+  Skeleton skeleton;
+  const Eigen::Vector3d& sl = joints.shoulder_left_W;
+  const Eigen::Vector3d& sr = joints.shoulder_right_W;
+  skeleton.shoulder_width = (sl - sr).norm();
+  if (skeleton.shoulder_width < 0.15 || skeleton.shoulder_width > 0.70) {
+    result.error = describeLength("a shoulder width", skeleton.shoulder_width) +
+                   " is implausible (expected 15 to 70 cm)";
+    return result;
+  }
+  if (sl.y() <= sr.y()) {
+    result.error =
+        "the left shoulder is not on the subject's left (+y) of the right one: were left and right swapped?";
+    return result;
+  }
+
+  const std::array<const Eigen::Vector3d*, 2> shoulder = {&sl, &sr};
+  const std::array<const Eigen::Vector3d*, 2> elbow = {&joints.elbow_left_W, &joints.elbow_right_W};
+  const std::array<const Eigen::Vector3d*, 2> wrist = {&joints.wrist_left_W, &joints.wrist_right_W};
+  const std::array<const char*, 2> side_name = {"left", "right"};
+  for (int s = 0; s < 2; ++s) {
+    skeleton.upper_arm_length[s] = (*elbow[s] - *shoulder[s]).norm();
+    skeleton.forearm_length[s] = (*wrist[s] - *elbow[s]).norm();
+    for (const auto& [what, length] : {std::pair{"upper arm", skeleton.upper_arm_length[s]},
+                                       std::pair{"forearm", skeleton.forearm_length[s]}}) {
+      if (length < options.min_segment_length || length > options.max_segment_length) {
+        std::ostringstream out;
+        out << "a " << side_name[s] << " " << describeLength(what, length) << " is implausible (expected "
+            << options.min_segment_length * 100 << " to " << options.max_segment_length * 100
+            << " cm): check the clicks on that arm";
+        result.error = out.str();
+        return result;
+      }
+    }
+  }
+  for (const auto& [what, lengths] :
+       {std::pair{"upper arm", skeleton.upper_arm_length}, std::pair{"forearm", skeleton.forearm_length}}) {
+    const double ratio = std::max(lengths[0], lengths[1]) / std::min(lengths[0], lengths[1]);
+    if (ratio > options.max_left_right_ratio) {
+      std::ostringstream out;
+      out << "the left and right " << what << "s differ too much (" << describeLength("left", lengths[0])
+          << ", " << describeLength("right", lengths[1]) << "; allowed ratio " << options.max_left_right_ratio
+          << ")";
+      result.error = out.str();
+      return result;
+    }
+  }
+  if (options.average_left_right) {
+    const double upper = 0.5 * (skeleton.upper_arm_length[0] + skeleton.upper_arm_length[1]);
+    const double fore = 0.5 * (skeleton.forearm_length[0] + skeleton.forearm_length[1]);
+    skeleton.upper_arm_length = {upper, upper};
+    skeleton.forearm_length = {fore, fore};
+  }
+
+  const Eigen::Vector3d mid = 0.5 * (sl + sr);
+  if (joints.subject_height) {
+    skeleton.subject_height = *joints.subject_height;
+  } else if (joints.head_W) {
+    skeleton.subject_height = joints.head_W->z() / options.head_centre_height_ratio;
+  } else {
+    skeleton.subject_height = mid.z() / options.mid_shoulder_height_ratio;
+  }
+  if (!(skeleton.subject_height > 1.0 && skeleton.subject_height < 2.5)) {
+    std::ostringstream out;
+    out << "the estimated subject height of " << skeleton.subject_height
+        << " m is implausible: is the floor at z = 0 in the rig transform? Enter the height instead";
+    result.error = out.str();
+    return result;
+  }
+  const double height = skeleton.subject_height;
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d back =
+      joints.back_W ? *joints.back_W
+                    : Eigen::Vector3d(mid - (options.mid_shoulder_height_ratio - options.back_height_ratio) *
+                                                height * up);
+  if (back.z() >= mid.z() - 0.1) {
+    result.error = "the back joint must lie at least 10 cm below the mid-shoulder point";
+    return result;
+  }
+  const Eigen::Vector3d foot(back.x(), back.y(), 0.0);
+  const Eigen::Vector3d thorax = back + options.thorax_fraction * (mid - back);
+  const Eigen::Vector3d head =
+      joints.head_W
+          ? *joints.head_W
+          : Eigen::Vector3d(mid + (options.head_centre_height_ratio - options.mid_shoulder_height_ratio) *
+                                      height * up);
+
+  auto& rest = skeleton.rest_W;
+  rest[index(Joint::Foot)] = foot;
+  rest[index(Joint::Back)] = back;
+  rest[index(Joint::Thorax)] = thorax;
+  rest[index(Joint::Neck)] = mid;
+  rest[index(Joint::Head)] = head;
+  for (int s = 0; s < 2; ++s) {
+    const Side side = static_cast<Side>(s);
+    // Keep the clicked directions but the (possibly averaged) lengths, so that the rest
+    // posture agrees with the segment lengths the solvers use.
+    const Eigen::Vector3d upper_dir = (*elbow[s] - *shoulder[s]).normalized();
+    const Eigen::Vector3d fore_dir = (*wrist[s] - *elbow[s]).normalized();
+    rest[index(shoulderOf(side))] = *shoulder[s];
+    rest[index(elbowOf(side))] = *shoulder[s] + skeleton.upper_arm_length[s] * upper_dir;
+    rest[index(wristOf(side))] = rest[index(elbowOf(side))] + skeleton.forearm_length[s] * fore_dir;
+  }
+  skeleton.foot_to_back = (back - foot).norm();
+  skeleton.back_to_thorax = (thorax - back).norm();
+  skeleton.thorax_to_neck = (mid - thorax).norm();
+  skeleton.neck_to_head = (head - mid).norm();
+  result.skeleton = skeleton;
+  return result;
+}
+
+Skeleton defaultSkeleton(double subject_height) {
+  const double h = subject_height;
+  const SkeletonOptions proportions;
+  CalibrationJoints joints;
+  const double shoulder_z = proportions.mid_shoulder_height_ratio * h;
+  const double half_width = 0.259 * h / 2.0 - 0.03;  // biacromial breadth minus joint inset
+  const double upper = 0.186 * h;
+  const double fore = 0.146 * h;
+  // Arms hang along the body, slightly abducted so the hands clear the thighs.
+  const double abduction = 0.08;
+  for (int s = 0; s < 2; ++s) {
+    const double sign = s == 0 ? 1.0 : -1.0;
+    const Eigen::Vector3d shoulder(0.0, sign * half_width, shoulder_z);
+    const Eigen::Vector3d dir(0.0, sign * std::sin(abduction), -std::cos(abduction));
+    const Eigen::Vector3d elbow = shoulder + upper * dir;
+    const Eigen::Vector3d wrist = elbow + fore * dir;
+    (s == 0 ? joints.shoulder_left_W : joints.shoulder_right_W) = shoulder;
+    (s == 0 ? joints.elbow_left_W : joints.elbow_right_W) = elbow;
+    (s == 0 ? joints.wrist_left_W : joints.wrist_right_W) = wrist;
+  }
+  joints.subject_height = h;
+  SkeletonResult result = buildSkeleton(joints, proportions);
+  return *result.skeleton;
+}
+
+CalibrationJoints calibrationJointsOf(const Skeleton& skeleton) {
+  CalibrationJoints joints;
+  joints.shoulder_left_W = skeleton.rest(Joint::ShoulderLeft);
+  joints.shoulder_right_W = skeleton.rest(Joint::ShoulderRight);
+  joints.elbow_left_W = skeleton.rest(Joint::ElbowLeft);
+  joints.elbow_right_W = skeleton.rest(Joint::ElbowRight);
+  joints.wrist_left_W = skeleton.rest(Joint::WristLeft);
+  joints.wrist_right_W = skeleton.rest(Joint::WristRight);
+  joints.back_W = skeleton.rest(Joint::Back);
+  joints.head_W = skeleton.rest(Joint::Head);
+  joints.subject_height = skeleton.subject_height;
+  return joints;
+}
+
+}  // namespace reachlab::ik

@@ -1,0 +1,37 @@
+// Everything the pipeline computed for one frame, as a plain value: the GUI gets the latest
+// one, the session writer every one. No pointers into pipeline state; images are shared
+// cv::Mat buffers that nobody writes after publication.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "reachlab/ik/goals.h"
+#include "reachlab/ik/posture.h"
+#include "reachlab/pipeline/stereo_frame.h"
+
+namespace reachlab::pipeline {
+
+// Wall-clock cost of each stage of this frame, microseconds (0 when the stage did not run).
+struct StageTimings {
+  double source_us = 0.0;
+  double vision_us = 0.0;
+  double analytic_us = 0.0;
+  double numeric_us = 0.0;
+  double collision_us = 0.0;
+  double reach_us = 0.0;
+  double total_us = 0.0;
+};
+
+struct FrameResult {
+  std::int64_t index = 0;
+  double t_s = 0.0;
+  cv::Mat left, right;      // the stereo pair this result was computed from (shared, read-only)
+  ik::EffectorGoals goals;  // 3D goals handed to the solvers
+  ik::Posture analytic;     // analytic IK posture (valid == false when not run)
+  ik::Posture numeric;      // numeric prioritized IK posture (valid == false when not run)
+  std::optional<GroundTruth> truth;
+  StageTimings timings;
+};
+
+}  // namespace reachlab::pipeline

@@ -1,0 +1,60 @@
+# One GoogleTest binary per library (label = library name), GUI tests under label `gui`,
+# the layering check, and Google Benchmark binaries (built, never run by ctest).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# reachlab_add_test_suite(<name> LIBS <targets...> [MAIN <file>] [LABELS <labels...>])
+# collects tests/<name>/*_test.cpp into reachlab_<name>_tests.
+function(reachlab_add_test_suite name)
+  cmake_parse_arguments(ARG "" "MAIN" "LIBS;LABELS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target reachlab_${name}_tests)
+  add_executable(${target} ${sources} ${ARG_MAIN})
+  target_link_libraries(${target} PRIVATE ${ARG_LIBS} reachlab_test_support GTest::gtest GTest::gmock)
+  if(NOT ARG_MAIN)
+    target_link_libraries(${target} PRIVATE GTest::gtest_main)
+  endif()
+  reachlab_target_defaults(${target})
+  target_compile_definitions(${target} PRIVATE
+    REACHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    REACHLAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    REACHLAB_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS ${name})
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(reachlab_test_support STATIC ${support_sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_paths.h)
+target_include_directories(reachlab_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(reachlab_test_support PUBLIC reachlab::pipeline)
+target_compile_definitions(reachlab_test_support PUBLIC
+  REACHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  REACHLAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+reachlab_target_defaults(reachlab_test_support)
+
+reachlab_add_test_suite(ik LIBS reachlab::ik)
+reachlab_add_test_suite(pipeline LIBS reachlab::pipeline)
+reachlab_add_test_suite(sessions LIBS reachlab::sessions)
+reachlab_add_test_suite(widgets LIBS reachlab::widgets Qt5::Test MAIN ${CMAKE_CURRENT_SOURCE_DIR}/widgets/gui_main.cpp
+                        LABELS "widgets;gui")
+if(NOT REACHLAB_TESTS_GUI AND TARGET reachlab_widgets_tests)
+  # Still registered, but disabled, so nothing silently vanishes from the list.
+  target_compile_definitions(reachlab_widgets_tests PRIVATE REACHLAB_GUI_TESTS_DISABLED=1)
+endif()
+
+# The app tests run the real executables as a user would.
+add_subdirectory(app)
+
+add_test(NAME architecture.layering
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.cmake)
+set_tests_properties(architecture.layering PROPERTIES LABELS architecture)
+
+if(REACHLAB_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,11 @@
+# Tests of the two executables, run the way a user runs them.
+add_test(NAME app.cli_version COMMAND reachlab-cli --version)
+set_tests_properties(app.cli_version PROPERTIES LABELS app PASS_REGULAR_EXPRESSION "reachlab-cli [0-9]+\\.[0-9]+")
+add_test(NAME app.cli_help_lists_commands COMMAND reachlab-cli --help)
+set_tests_properties(app.cli_help_lists_commands PROPERTIES LABELS app PASS_REGULAR_EXPRESSION "skeleton")
+add_test(NAME app.cli_bad_usage_exit_2 COMMAND reachlab-cli no-such-command)
+set_tests_properties(app.cli_bad_usage_exit_2 PROPERTIES LABELS app WILL_FAIL TRUE)
+add_test(NAME app.cli_skeleton_json COMMAND reachlab-cli skeleton --height 1.8 --json)
+set_tests_properties(app.cli_skeleton_json PROPERTIES LABELS app PASS_REGULAR_EXPRESSION "\"subject_height_m\":1.8")
+add_test(NAME app.gui_screenshot COMMAND reachlab --screenshot ${CMAKE_CURRENT_BINARY_DIR}/foundation.png)
+set_tests_properties(app.gui_screenshot PROPERTIES LABELS "app;gui" PASS_REGULAR_EXPRESSION "wrote ")
