@@ -1,0 +1,160 @@
+// The 15-dof body of the numeric prioritized IK (paper §6.1): immutable model built from a
+// Skeleton (axes, offsets, limits, masses) and a mutable kinematics workspace filled by FK.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string_view>
+
+#include "reachlab/ik/joints.h"
+#include "reachlab/ik/posture.h"
+#include "reachlab/ik/skeleton.h"
+
+namespace reachlab::ik {
+
+inline constexpr int kBodyDofs = 15;
+using BodyVector = Eigen::Matrix<double, kBodyDofs, 1>;     // one value per dof, radians
+using PointJacobian = Eigen::Matrix<double, 3, kBodyDofs>;  // d p_W / d q, metres per radian
+
+// Dof order. Every angle is 0 in the calibration posture except the elbows, whose value is the
+// anatomical flexion (0 = fully extended), so limits read as anatomy. Positive directions:
+// flexion bends forward (+x), lateral leans to the subject's left (+y), twist turns left,
+// shoulder abduction raises the arm sideways, shoulder rotation is internal rotation.
+enum class BodyDof : int {
+  FootFlexion = 0,  // virtual foot: whole body leans forward about the floor point
+  FootLateral,
+  BackFlexion,
+  BackLateral,
+  ThoraxFlexion,
+  ThoraxLateral,
+  ThoraxTwist,
+  ShoulderLeftFlexion,
+  ShoulderLeftAbduction,
+  ShoulderLeftRotation,  // about the rest upper-arm axis
+  ShoulderRightFlexion,
+  ShoulderRightAbduction,
+  ShoulderRightRotation,
+  ElbowLeftFlexion,
+  ElbowRightFlexion,
+};
+
+constexpr int dofIndex(BodyDof dof) {
+  return static_cast<int>(dof);
+}
+constexpr BodyDof shoulderFlexionOf(Side side) {
+  return side == Side::Left ? BodyDof::ShoulderLeftFlexion : BodyDof::ShoulderRightFlexion;
+}
+constexpr BodyDof elbowFlexionOf(Side side) {
+  return side == Side::Left ? BodyDof::ElbowLeftFlexion : BodyDof::ElbowRightFlexion;
+}
+// Stable snake_case names for files and the UI.
+std::string_view dofName(BodyDof dof);
+
+// Joint ranges, radians, per dof in BodyDof order. lower < upper, and the calibration posture
+// must lie inside (checked when the model is built).
+struct JointLimits {
+  BodyVector lower;
+  BodyVector upper;
+  // Anatomical defaults for a standing worker (trunk ranges from ISB-style ROM tables,
+  // reduced for a virtual foot that stands for the ankles; elbow 0..143° so that the fully
+  // flexed singular posture cannot occur).
+  static JointLimits anatomical();
+};
+
+// Paper §6.1: 50 % on the foot-to-back segment at mid-thigh height, 25 % on the back at
+// mid-distance to the thorax, 25 % on the thorax half-way to the mid-shoulders. The arms
+// carry no mass in the paper's model. Fractions measured along each segment from its base.
+struct MassDistribution {
+  double lower_body = 0.50;
+  double back = 0.25;
+  double thorax = 0.25;
+  double lower_body_fraction = 0.70;  // mid-thigh ≈ 0.40 h of a back joint at ≈ 0.575 h
+  double back_fraction = 0.5;
+  double thorax_fraction = 0.5;
+};
+
+struct BodyModelOptions {
+  JointLimits limits = JointLimits::anatomical();
+  MassDistribution mass;
+};
+
+// Immutable once built; share one between threads, give each thread its own BodyKinematics.
+class BodyModel {
+ public:
+  // Throws std::invalid_argument naming the dof or field when a limit is non-finite or
+  // inverted, the calibration posture lies outside the limits, or the masses are not
+  // positive fractions summing to 1. Not a per-frame call.
+  explicit BodyModel(const Skeleton& skeleton, const BodyModelOptions& options = {});
+
+  const Skeleton& skeleton() const { return m_skeleton; }
+  const JointLimits& limits() const { return m_options.limits; }
+  const MassDistribution& mass() const { return m_options.mass; }
+  // The calibration posture in dof space (zeros, elbows at their calibration flexion).
+  const BodyVector& restAngles() const { return m_rest_q; }
+  // Horizontal (x, y) of the whole-body CoM in the calibration posture: the balance goal.
+  const Eigen::Vector2d& restComXY() const { return m_rest_com_xy; }
+  double armLength(Side side) const;
+
+  // Topology, used by FK and the Jacobians. Joint frames equal the world axes in the
+  // calibration posture; a dof rotates its joint frame about axisLocal (in the frame left
+  // by the previous dof of the same joint, or the parent joint's final frame).
+  Joint parent(Joint joint) const { return m_parent[index(joint)]; }  // Foot: its own parent
+  int firstDof(Joint joint) const { return m_first_dof[index(joint)]; }
+  int dofCount(Joint joint) const { return m_dof_count[index(joint)]; }
+  Joint jointOfDof(int dof) const { return m_joint_of_dof[dof]; }
+  const Eigen::Vector3d& axisLocal(int dof) const { return m_axis[dof]; }
+  // Calibration offset from the parent joint to this joint, in the parent's frame.
+  const Eigen::Vector3d& offset(Joint joint) const { return m_offset[index(joint)]; }
+  // Bit d set when dof d moves the joint (it lies on the path from the foot).
+  unsigned dofsMoving(Joint joint) const { return m_moving[index(joint)]; }
+
+  static constexpr int kMassPoints = 3;
+  Joint massCarrier(int point) const { return m_mass_carrier[point]; }
+  const Eigen::Vector3d& massOffset(int point) const { return m_mass_offset[point]; }
+  double massFraction(int point) const { return m_mass_fraction[point]; }
+
+ private:
+  Skeleton m_skeleton;
+  BodyModelOptions m_options;
+  BodyVector m_rest_q;
+  Eigen::Vector2d m_rest_com_xy;
+  std::array<Joint, kJointCount> m_parent{};
+  std::array<int, kJointCount> m_first_dof{};
+  std::array<int, kJointCount> m_dof_count{};
+  std::array<Joint, kBodyDofs> m_joint_of_dof{};
+  std::array<Eigen::Vector3d, kBodyDofs> m_axis{};
+  std::array<Eigen::Vector3d, kJointCount> m_offset{};
+  std::array<unsigned, kJointCount> m_moving{};
+  std::array<Joint, kMassPoints> m_mass_carrier{};
+  std::array<Eigen::Vector3d, kMassPoints> m_mass_offset{};
+  std::array<double, kMassPoints> m_mass_fraction{};
+};
+
+// Mutable FK results for one posture (the workspace). Fixed size: never allocates.
+struct BodyKinematics {
+  BodyVector q = BodyVector::Zero();
+  std::array<Eigen::Vector3d, kJointCount> p_W{};   // joint centres, world, metres
+  std::array<Eigen::Matrix3d, kJointCount> R_W{};   // joint frames after their dofs
+  std::array<Eigen::Vector3d, kBodyDofs> axis_W{};  // each dof's rotation axis, world, unit
+  std::array<Eigen::Vector3d, BodyModel::kMassPoints> mass_W{};
+  Eigen::Vector3d com_W = Eigen::Vector3d::Zero();  // whole-body centre of mass, metres
+
+  const Eigen::Vector3d& position(Joint joint) const { return p_W[index(joint)]; }
+};
+
+// Forward kinematics of all 11 joints, the dof axes and the CoM at q (radians, BodyDof
+// order). Neck = mid-shoulders and head are rigid on the thorax. No allocation, no throw.
+void forwardKinematics(const BodyModel& model, const BodyVector& q, BodyKinematics& kin);
+
+// Analytic Jacobian of a joint centre's world position w.r.t. q (3x15, m/rad), from a
+// kinematics workspace already filled at that q. Columns of dofs not moving it are 0.
+void pointJacobian(const BodyModel& model, const BodyKinematics& kin, Joint joint, PointJacobian& J);
+
+// Analytic Jacobian of the whole-body CoM (3x15, m/rad): mass-weighted point Jacobians.
+void comJacobian(const BodyModel& model, const BodyKinematics& kin, PointJacobian& J);
+
+// Copies positions, orientations and CoM into a Posture (solver = Numeric, valid = true);
+// leaves posture.stats alone.
+void fillPosture(const BodyKinematics& kin, Posture& posture);
+
+}  // namespace reachlab::ik

@@ -1,0 +1,230 @@
+#include "reachlab/ik/body_model.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace reachlab::ik {
+namespace {
+
+constexpr std::array<std::string_view, kBodyDofs> kDofNames = {"foot_flexion",
+                                                               "foot_lateral",
+                                                               "back_flexion",
+                                                               "back_lateral",
+                                                               "thorax_flexion",
+                                                               "thorax_lateral",
+                                                               "thorax_twist",
+                                                               "shoulder_left_flexion",
+                                                               "shoulder_left_abduction",
+                                                               "shoulder_left_rotation",
+                                                               "shoulder_right_flexion",
+                                                               "shoulder_right_abduction",
+                                                               "shoulder_right_rotation",
+                                                               "elbow_left_flexion",
+                                                               "elbow_right_flexion"};
+
+// Rotation about a unit axis (Rodrigues), cheaper than going through AngleAxis.
+Eigen::Matrix3d rotationAbout(const Eigen::Vector3d& u, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle), t = 1.0 - c;
+  Eigen::Matrix3d R;
+  R << t * u.x() * u.x() + c, t * u.x() * u.y() - s * u.z(), t * u.x() * u.z() + s * u.y(),
+      t * u.x() * u.y() + s * u.z(), t * u.y() * u.y() + c, t * u.y() * u.z() - s * u.x(),
+      t * u.x() * u.z() - s * u.y(), t * u.y() * u.z() + s * u.x(), t * u.z() * u.z() + c;
+  return R;
+}
+
+}  // namespace
+
+std::string_view dofName(BodyDof dof) {
+  return kDofNames[static_cast<std::size_t>(dofIndex(dof))];
+}
+
+JointLimits JointLimits::anatomical() {
+  JointLimits limits;
+  // Order: foot (flex, lat), back (flex, lat), thorax (flex, lat, twist), shoulder L (flex,
+  // abd, rot), shoulder R (flex, abd, rot), elbow L, elbow R.
+  limits.lower << -0.25, -0.20, -0.40, -0.40, -0.35, -0.40, -0.70, -0.90, -0.50, -1.20, -0.90, -0.50, -1.20,
+      0.0, 0.0;
+  limits.upper << 0.35, 0.20, 1.60, 0.40, 0.60, 0.40, 0.70, 3.00, 2.80, 1.40, 3.00, 2.80, 1.40, 2.50, 2.50;
+  return limits;
+}
+
+BodyModel::BodyModel(const Skeleton& skeleton, const BodyModelOptions& options)
+    : m_skeleton(skeleton), m_options(options) {
+  for (const auto& p : skeleton.rest_W)
+    if (!p.allFinite())
+      throw std::invalid_argument("BodyModel: the skeleton has a non-finite rest joint position");
+
+  const Eigen::Vector3d ex = Eigen::Vector3d::UnitX(), ey = Eigen::Vector3d::UnitY(),
+                        ez = Eigen::Vector3d::UnitZ();
+  m_parent = {Joint::Foot,          Joint::Foot,      Joint::Back,      Joint::Thorax,
+              Joint::Thorax,        Joint::Thorax,    Joint::Thorax,    Joint::ShoulderLeft,
+              Joint::ShoulderRight, Joint::ElbowLeft, Joint::ElbowRight};
+  m_first_dof.fill(0);
+  m_dof_count.fill(0);
+  auto setDofs = [&](Joint j, BodyDof first, int count) {
+    m_first_dof[index(j)] = dofIndex(first);
+    m_dof_count[index(j)] = count;
+    for (int d = 0; d < count; ++d) m_joint_of_dof[dofIndex(first) + d] = j;
+  };
+  setDofs(Joint::Foot, BodyDof::FootFlexion, 2);
+  setDofs(Joint::Back, BodyDof::BackFlexion, 2);
+  setDofs(Joint::Thorax, BodyDof::ThoraxFlexion, 3);
+  setDofs(Joint::ShoulderLeft, BodyDof::ShoulderLeftFlexion, 3);
+  setDofs(Joint::ShoulderRight, BodyDof::ShoulderRightFlexion, 3);
+  setDofs(Joint::ElbowLeft, BodyDof::ElbowLeftFlexion, 1);
+  setDofs(Joint::ElbowRight, BodyDof::ElbowRightFlexion, 1);
+  for (Joint j : {Joint::Neck, Joint::Head, Joint::WristLeft, Joint::WristRight})
+    m_first_dof[index(j)] = 0, m_dof_count[index(j)] = 0;
+
+  // Trunk axes: flexion about +y tilts +z toward +x; lateral about -x tilts +z toward +y.
+  m_axis[dofIndex(BodyDof::FootFlexion)] = ey;
+  m_axis[dofIndex(BodyDof::FootLateral)] = -ex;
+  m_axis[dofIndex(BodyDof::BackFlexion)] = ey;
+  m_axis[dofIndex(BodyDof::BackLateral)] = -ex;
+  m_axis[dofIndex(BodyDof::ThoraxFlexion)] = ey;
+  m_axis[dofIndex(BodyDof::ThoraxLateral)] = -ex;
+  m_axis[dofIndex(BodyDof::ThoraxTwist)] = ez;
+
+  m_rest_q.setZero();
+  for (int s = 0; s < 2; ++s) {
+    const Side side = static_cast<Side>(s);
+    const double sign = side == Side::Left ? 1.0 : -1.0;
+    const Eigen::Vector3d u0 = (skeleton.rest(elbowOf(side)) - skeleton.rest(shoulderOf(side))).normalized();
+    const Eigen::Vector3d f0 = (skeleton.rest(wristOf(side)) - skeleton.rest(elbowOf(side))).normalized();
+    const int first = dofIndex(shoulderFlexionOf(side));
+    m_axis[first] = -ey;            // arm forward
+    m_axis[first + 1] = sign * ex;  // arm sideways, away from the body
+    m_axis[first + 2] = sign * u0;  // internal rotation about the upper-arm axis
+    // Elbow axis: normal of the calibration arm plane when the elbow was visibly flexed;
+    // for a straight arm, the axis that swings the forearm forward.
+    const Eigen::Vector3d normal = u0.cross(f0);
+    const double flexion = std::atan2(normal.norm(), u0.dot(f0));
+    const int elbow = dofIndex(elbowFlexionOf(side));
+    if (flexion > 1e-3) {
+      m_axis[elbow] = normal.normalized();
+      m_rest_q[elbow] = flexion;
+    } else {
+      m_axis[elbow] = u0.cross(ex).normalized();
+    }
+  }
+
+  for (std::size_t j = 0; j < kJointCount; ++j)
+    m_offset[j] = j == index(Joint::Foot)
+                      ? skeleton.rest_W[j]
+                      : Eigen::Vector3d(skeleton.rest_W[j] - skeleton.rest_W[index(m_parent[j])]);
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    unsigned mask = 0;
+    // A dof moves a joint when it belongs to a strict ancestor (own dofs rotate about it).
+    for (Joint a = m_parent[j];; a = m_parent[index(a)]) {
+      if (j != index(Joint::Foot))
+        for (int d = 0; d < m_dof_count[index(a)]; ++d) mask |= 1u << (m_first_dof[index(a)] + d);
+      if (a == Joint::Foot) break;
+    }
+    m_moving[j] = mask;
+  }
+
+  const JointLimits& lim = options.limits;
+  for (int d = 0; d < kBodyDofs; ++d) {
+    const std::string name(kDofNames[static_cast<std::size_t>(d)]);
+    if (!std::isfinite(lim.lower[d]) || !std::isfinite(lim.upper[d]) || !(lim.lower[d] < lim.upper[d]))
+      throw std::invalid_argument("BodyModel: joint limits of " + name +
+                                  " must be finite with lower < upper");
+    if (m_rest_q[d] < lim.lower[d] || m_rest_q[d] > lim.upper[d]) {
+      std::ostringstream out;
+      out << "BodyModel: the calibration value " << m_rest_q[d] << " rad of " << name
+          << " lies outside its limits [" << lim.lower[d] << ", " << lim.upper[d] << "]";
+      throw std::invalid_argument(out.str());
+    }
+  }
+
+  const MassDistribution& m = options.mass;
+  const double sum = m.lower_body + m.back + m.thorax;
+  for (double f : {m.lower_body, m.back, m.thorax, m.lower_body_fraction, m.back_fraction, m.thorax_fraction})
+    if (!(std::isfinite(f) && f >= 0.0 && f <= 1.0))
+      throw std::invalid_argument("BodyModel: mass fractions and positions must lie in [0, 1]");
+  if (std::abs(sum - 1.0) > 1e-9)
+    throw std::invalid_argument("BodyModel: the three mass fractions must sum to 1");
+  const auto& r = skeleton.rest_W;
+  m_mass_carrier = {Joint::Foot, Joint::Back, Joint::Thorax};
+  m_mass_fraction = {m.lower_body, m.back, m.thorax};
+  m_mass_offset[0] = m.lower_body_fraction * (r[index(Joint::Back)] - r[index(Joint::Foot)]);
+  m_mass_offset[1] = m.back_fraction * (r[index(Joint::Thorax)] - r[index(Joint::Back)]);
+  m_mass_offset[2] = m.thorax_fraction * (r[index(Joint::Neck)] - r[index(Joint::Thorax)]);
+
+  BodyKinematics kin;
+  forwardKinematics(*this, m_rest_q, kin);
+  m_rest_com_xy = kin.com_W.head<2>();
+}
+
+double BodyModel::armLength(Side side) const {
+  const int s = static_cast<int>(side);
+  return m_skeleton.upper_arm_length[s] + m_skeleton.forearm_length[s];
+}
+
+void forwardKinematics(const BodyModel& model, const BodyVector& q, BodyKinematics& kin) {
+  kin.q = q;
+  const BodyVector& rest = model.restAngles();
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const Joint joint = static_cast<Joint>(j);
+    Eigen::Matrix3d R;
+    if (joint == Joint::Foot) {
+      kin.p_W[j] = model.offset(joint);
+      R.setIdentity();
+    } else {
+      const std::size_t parent = index(model.parent(joint));
+      kin.p_W[j] = kin.p_W[parent] + kin.R_W[parent] * model.offset(joint);
+      R = kin.R_W[parent];
+    }
+    const int first = model.firstDof(joint);
+    for (int d = first; d < first + model.dofCount(joint); ++d) {
+      kin.axis_W[d] = R * model.axisLocal(d);
+      R = R * rotationAbout(model.axisLocal(d), q[d] - rest[d]);
+    }
+    kin.R_W[j] = R;
+  }
+  kin.com_W.setZero();
+  for (int i = 0; i < BodyModel::kMassPoints; ++i) {
+    const std::size_t carrier = index(model.massCarrier(i));
+    kin.mass_W[i] = kin.p_W[carrier] + kin.R_W[carrier] * model.massOffset(i);
+    kin.com_W += model.massFraction(i) * kin.mass_W[i];
+  }
+}
+
+void pointJacobian(const BodyModel& model, const BodyKinematics& kin, Joint joint, PointJacobian& J) {
+  const unsigned moving = model.dofsMoving(joint);
+  const Eigen::Vector3d& p = kin.position(joint);
+  for (int d = 0; d < kBodyDofs; ++d) {
+    if (moving & (1u << d))
+      J.col(d) = kin.axis_W[d].cross(p - kin.position(model.jointOfDof(d)));
+    else
+      J.col(d).setZero();
+  }
+}
+
+void comJacobian(const BodyModel& model, const BodyKinematics& kin, PointJacobian& J) {
+  J.setZero();
+  for (int i = 0; i < BodyModel::kMassPoints; ++i) {
+    const Joint carrier = model.massCarrier(i);
+    // The mass point rides on its carrier's frame, so the carrier's own dofs move it too.
+    const unsigned moving =
+        model.dofsMoving(carrier) | (((1u << model.dofCount(carrier)) - 1u) << model.firstDof(carrier));
+    for (int d = 0; d < kBodyDofs; ++d)
+      if (moving & (1u << d))
+        J.col(d) +=
+            model.massFraction(i) * kin.axis_W[d].cross(kin.mass_W[i] - kin.position(model.jointOfDof(d)));
+  }
+}
+
+void fillPosture(const BodyKinematics& kin, Posture& posture) {
+  posture.solver = SolverKind::Numeric;
+  posture.valid = true;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    posture.p_W[j] = kin.p_W[j];
+    posture.R_W[j] = Eigen::Quaterniond(kin.R_W[j]);
+  }
+  posture.com_W = kin.com_W;
+}
+
+}  // namespace reachlab::ik

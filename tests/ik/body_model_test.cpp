@@ -1,0 +1,138 @@
+// The 15-dof body model: FK reproduces the calibration posture, keeps segment lengths, and
+// the analytic Jacobians equal central finite differences over many random postures.
+#include "reachlab/ik/body_model.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace reachlab::ik {
+namespace {
+
+BodyVector randomAngles(const BodyModel& model, std::mt19937& rng) {
+  BodyVector q;
+  for (int d = 0; d < kBodyDofs; ++d) {
+    std::uniform_real_distribution<double> u(model.limits().lower[d], model.limits().upper[d]);
+    q[d] = u(rng);
+  }
+  return q;
+}
+
+TEST(BodyModel, RestAnglesReproduceTheCalibrationJoints) {
+  for (double height : {1.55, 1.75, 1.95}) {
+    const Skeleton skeleton = defaultSkeleton(height);
+    const BodyModel model(skeleton);
+    BodyKinematics kin;
+    forwardKinematics(model, model.restAngles(), kin);
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      EXPECT_LT((kin.p_W[j] - skeleton.rest_W[j]).norm(), 1e-12) << jointName(Joint(j));
+      EXPECT_LT((kin.R_W[j] - Eigen::Matrix3d::Identity()).norm(), 1e-12) << jointName(Joint(j));
+    }
+    // The CoM of the calibration posture is on the vertical through the foot for this
+    // symmetric, upright skeleton.
+    EXPECT_LT((model.restComXY() - skeleton.rest(Joint::Foot).head<2>()).norm(), 1e-12);
+    EXPECT_GT(kin.com_W.z(), 0.3 * height);
+    EXPECT_LT(kin.com_W.z(), 0.6 * height);
+  }
+}
+
+TEST(BodyModel, FlexedCalibrationElbowIsItsRestFlexion) {
+  CalibrationJoints joints = calibrationJointsOf(defaultSkeleton());
+  // Forearm bent 0.4 rad forward in the calibration clicks.
+  const Eigen::Vector3d upper = joints.elbow_left_W - joints.shoulder_left_W;
+  const double fore = (joints.wrist_left_W - joints.elbow_left_W).norm();
+  joints.wrist_left_W = joints.elbow_left_W + fore * (std::cos(0.4) * upper.normalized() +
+                                                      std::sin(0.4) * Eigen::Vector3d::UnitX());
+  SkeletonOptions opts;
+  opts.average_left_right = false;
+  const SkeletonResult built = buildSkeleton(joints, opts);
+  ASSERT_TRUE(built.skeleton) << built.error;
+  const BodyModel model(*built.skeleton);
+  EXPECT_NEAR(model.restAngles()[dofIndex(BodyDof::ElbowLeftFlexion)], 0.4, 1e-9);
+  BodyVector q = model.restAngles();
+  q[dofIndex(BodyDof::ElbowLeftFlexion)] = 0.0;  // fully extended: wrist on the upper-arm line
+  BodyKinematics kin;
+  forwardKinematics(model, q, kin);
+  const Eigen::Vector3d sw = kin.position(Joint::WristLeft) - kin.position(Joint::ShoulderLeft);
+  EXPECT_NEAR(sw.norm(), model.armLength(Side::Left), 1e-12);
+}
+
+TEST(BodyModel, SegmentLengthsAreKeptInRandomPostures) {
+  const Skeleton skeleton = defaultSkeleton(1.8);
+  const BodyModel model(skeleton);
+  std::mt19937 rng(11);
+  BodyKinematics kin;
+  for (int trial = 0; trial < 500; ++trial) {
+    forwardKinematics(model, randomAngles(model, rng), kin);
+    for (int s = 0; s < 2; ++s) {
+      const Side side = Side(s);
+      EXPECT_NEAR((kin.position(elbowOf(side)) - kin.position(shoulderOf(side))).norm(),
+                  skeleton.upper_arm_length[s], 1e-12);
+      EXPECT_NEAR((kin.position(wristOf(side)) - kin.position(elbowOf(side))).norm(),
+                  skeleton.forearm_length[s], 1e-12);
+    }
+    EXPECT_NEAR((kin.position(Joint::ShoulderLeft) - kin.position(Joint::ShoulderRight)).norm(),
+                skeleton.shoulder_width, 1e-12);
+    EXPECT_LT((kin.position(Joint::Neck) -
+               0.5 * (kin.position(Joint::ShoulderLeft) + kin.position(Joint::ShoulderRight)))
+                  .norm(),
+              1e-12);
+    EXPECT_NEAR((kin.position(Joint::Head) - kin.position(Joint::Neck)).norm(), skeleton.neck_to_head, 1e-12);
+    EXPECT_LT((kin.R_W[index(Joint::Head)] - kin.R_W[index(Joint::Thorax)]).norm(), 1e-15);
+    EXPECT_NEAR(kin.position(Joint::Foot).z(), 0.0, 1e-15);
+  }
+}
+
+// Central differences with h = 1e-6 have truncation ~h² and rounding ~1e-16/h ≈ 1e-10 m:
+// compare each column to 1e-6 relative to the Jacobian's scale (≈ 1 m/rad).
+TEST(BodyModel, JacobiansOfWristsShouldersAndComMatchCentralDifferences) {
+  const BodyModel model(defaultSkeleton(1.75));
+  std::mt19937 rng(2024);
+  BodyKinematics kin, plus, minus;
+  PointJacobian J;
+  const double h = 1e-6;
+  double worst = 0.0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    const BodyVector q = randomAngles(model, rng);
+    forwardKinematics(model, q, kin);
+    for (int target = 0; target < 5; ++target) {
+      const Joint joints[] = {Joint::WristLeft, Joint::WristRight, Joint::ShoulderLeft, Joint::ShoulderRight};
+      if (target < 4)
+        pointJacobian(model, kin, joints[target], J);
+      else
+        comJacobian(model, kin, J);
+      const double scale = std::max(1.0, J.norm());
+      for (int d = 0; d < kBodyDofs; ++d) {
+        BodyVector qp = q, qm = q;
+        qp[d] += h;
+        qm[d] -= h;
+        forwardKinematics(model, qp, plus);
+        forwardKinematics(model, qm, minus);
+        const Eigen::Vector3d numeric =
+            target < 4
+                ? Eigen::Vector3d((plus.position(joints[target]) - minus.position(joints[target])) / (2 * h))
+                : Eigen::Vector3d((plus.com_W - minus.com_W) / (2 * h));
+        const double err = (numeric - J.col(d)).norm() / scale;
+        worst = std::max(worst, err);
+        ASSERT_LT(err, 1e-6) << "trial " << trial << " target " << target << " dof " << dofName(BodyDof(d));
+      }
+    }
+  }
+  std::printf("[jacobians] worst relative column error over 1000 postures x 5 targets: %.2e\n", worst);
+}
+
+TEST(BodyModel, OnlyAncestorDofsMoveAJoint) {
+  const BodyModel model(defaultSkeleton());
+  BodyKinematics kin;
+  forwardKinematics(model, model.restAngles(), kin);
+  PointJacobian J;
+  pointJacobian(model, kin, Joint::ShoulderLeft, J);
+  EXPECT_TRUE(J.rightCols(8).isZero(0.0));  // arm dofs do not move the shoulder centre
+  pointJacobian(model, kin, Joint::WristLeft, J);
+  EXPECT_TRUE(J.middleCols(dofIndex(BodyDof::ShoulderRightFlexion), 3).isZero(0.0));
+  EXPECT_TRUE(J.col(dofIndex(BodyDof::ElbowRightFlexion)).isZero(0.0));
+  EXPECT_FALSE(J.col(dofIndex(BodyDof::ElbowLeftFlexion)).isZero(0.0));
+}
+
+}  // namespace
+}  // namespace reachlab::ik
