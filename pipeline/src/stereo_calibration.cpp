@@ -14,7 +14,9 @@ Eigen::Matrix3d toEigen(const cv::Matx33d& m) {
   return out;
 }
 
-// Applies the OpenCV radial/tangential model (k1 k2 p1 p2 k3) to normalised coordinates.
+// Applies OpenCV's distortion model to normalised coordinates: radial/tangential (k1 k2 p1
+// p2 k3), the rational model (k4 k5 k6) and thin prism (s1..s4) when D holds 8 or 12 values,
+// as files from OpenCV's stereo_calib sample (CALIB_RATIONAL_MODEL) do.
 cv::Point2d distortAndProject(const cv::Matx33d& M, const cv::Mat& D, const Eigen::Vector3d& p_C) {
   if (!(p_C.z() > 1e-9)) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -22,13 +24,15 @@ cv::Point2d distortAndProject(const cv::Matx33d& M, const cv::Mat& D, const Eige
   }
   const double x = p_C.x() / p_C.z();
   const double y = p_C.y() / p_C.z();
-  double k[5] = {0, 0, 0, 0, 0};
+  double k[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
   const int count = D.empty() ? 0 : static_cast<int>(D.total());
-  for (int i = 0; i < std::min(count, 5); ++i) k[i] = D.at<double>(i);
+  for (int i = 0; i < std::min(count, 12); ++i) k[i] = D.at<double>(i);
   const double r2 = x * x + y * y;
-  const double radial = 1.0 + k[0] * r2 + k[1] * r2 * r2 + k[4] * r2 * r2 * r2;
-  const double xd = x * radial + 2.0 * k[2] * x * y + k[3] * (r2 + 2.0 * x * x);
-  const double yd = y * radial + k[2] * (r2 + 2.0 * y * y) + 2.0 * k[3] * x * y;
+  const double r4 = r2 * r2;
+  const double r6 = r4 * r2;
+  const double radial = (1.0 + k[0] * r2 + k[1] * r4 + k[4] * r6) / (1.0 + k[5] * r2 + k[6] * r4 + k[7] * r6);
+  const double xd = x * radial + 2.0 * k[2] * x * y + k[3] * (r2 + 2.0 * x * x) + k[8] * r2 + k[9] * r4;
+  const double yd = y * radial + k[2] * (r2 + 2.0 * y * y) + 2.0 * k[3] * x * y + k[10] * r2 + k[11] * r4;
   return {M(0, 0) * xd + M(0, 1) * yd + M(0, 2), M(1, 1) * yd + M(1, 2)};
 }
 
