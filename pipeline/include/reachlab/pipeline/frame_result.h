@@ -6,8 +6,10 @@
 #include <cstdint>
 #include <optional>
 
+#include "reachlab/ik/collision.h"
 #include "reachlab/ik/goals.h"
 #include "reachlab/ik/posture.h"
+#include "reachlab/ik/reach.h"
 #include "reachlab/pipeline/stereo_frame.h"
 
 namespace reachlab::pipeline {
@@ -31,6 +33,12 @@ struct FrameResult {
   ik::Posture analytic;     // analytic IK posture (valid == false when not run)
   ik::Posture numeric;      // numeric prioritized IK posture (valid == false when not run)
   std::optional<GroundTruth> truth;
+  // Collision of each posture with the scene's obstacles (evaluated == false when that posture
+  // was not checked), and of the same body geometry built from the true joints when known.
+  ik::CollisionReport collision_analytic;
+  ik::CollisionReport collision_numeric;
+  ik::CollisionReport collision_truth;
+  ik::FrameReach reach;  // per solver and wrist: reachable / unreachable / collision
   StageTimings timings;
 };
 
