@@ -13,7 +13,7 @@ void BM_Triangulate(benchmark::State& state) {
   calib.D2 = calib.D1.clone();
   calib.T = cv::Vec3d(-0.4, 0, 0);
   Eigen::Matrix3d R_WC;
-  R_WC << 0, 0, -1, -1, 0, 0, 0, -1, 0;
+  R_WC << 0, 0, -1, 1, 0, 0, 0, -1, 0;
   calib.X_WCl.linear() = R_WC;
   calib.X_WCl.translation() = Eigen::Vector3d(2.5, 0.2, 1.6);
   const Eigen::Vector3d p(0.2, 0.1, 1.2);

@@ -17,8 +17,8 @@ StereoCalibration testRig(bool distorted) {
     calib.D2 = (cv::Mat_<double>(1, 5) << -0.10, 0.04, -0.0008, 0.0004, 0.0);
   }
   calib.T = cv::Vec3d(-0.4, 0, 0);
-  Eigen::Matrix3d R_WC;  // camera x = world -y, camera y = world -z, camera z = world -x
-  R_WC << 0, 0, -1, -1, 0, 0, 0, -1, 0;
+  Eigen::Matrix3d R_WC;  // camera x = world y, camera y = world -z, camera z = world -x (det +1)
+  R_WC << 0, 0, -1, 1, 0, 0, 0, -1, 0;
   calib.X_WCl.linear() = R_WC;
   calib.X_WCl.translation() = Eigen::Vector3d(2.5, 0.2, 1.6);
   calib.updateEssentialAndFundamental();
