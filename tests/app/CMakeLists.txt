@@ -9,3 +9,35 @@ add_test(NAME app.cli_skeleton_json COMMAND reachlab-cli skeleton --height 1.8 -
 set_tests_properties(app.cli_skeleton_json PROPERTIES LABELS app PASS_REGULAR_EXPRESSION "\"subject_height_m\":1.8")
 add_test(NAME app.gui_screenshot COMMAND reachlab --screenshot ${CMAKE_CURRENT_BINARY_DIR}/foundation.png)
 set_tests_properties(app.gui_screenshot PROPERTIES LABELS "app;gui" PASS_REGULAR_EXPRESSION "wrote ")
+
+# calibrate-stereo on OpenCV's real chessboard pairs (opencv-doc; 13 pairs, 9x6 inner corners).
+# Debian may ship the images gzip-compressed: then a fixture decompresses them first.
+set(opencv_stereo_dir /usr/share/doc/opencv-doc/examples/data)
+if(NOT EXISTS ${opencv_stereo_dir}/left01.jpg AND EXISTS ${opencv_stereo_dir}/left01.jpg.gz)
+  set(gunzipped ${CMAKE_CURRENT_BINARY_DIR}/opencv_stereo)
+  add_test(NAME app.cli_calibrate_stereo_images COMMAND sh -c "mkdir -p '${gunzipped}' && for f in '${opencv_stereo_dir}'/left*.jpg.gz '${opencv_stereo_dir}'/right*.jpg.gz; do gzip -dc \"$f\" > '${gunzipped}'/$(basename \"$f\" .gz) || exit 1; done")
+  set_tests_properties(app.cli_calibrate_stereo_images PROPERTIES LABELS app FIXTURES_SETUP opencv_stereo)
+  set(opencv_stereo_dir ${gunzipped})
+endif()
+set(calibrate_cli $<TARGET_FILE:reachlab-cli> calibrate-stereo --board 9x6 --square 0.025)
+add_test(NAME app.cli_calibrate_stereo_json
+         COMMAND ${calibrate_cli} --left "${opencv_stereo_dir}/left*.jpg" --right "${opencv_stereo_dir}/right*.jpg"
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/opencv_calib.yml --json)
+set_tests_properties(app.cli_calibrate_stereo_json PROPERTIES LABELS app FIXTURES_OPTIONAL opencv_stereo
+  PASS_REGULAR_EXPRESSION "\"baseline_m\":0\\.0[5-9][0-9]*.*\"pairs_used\":13,.*\"rms\":0\\.[1-6][0-9]*")
+# Bad input exits with status 3 and names the problem.
+add_test(NAME app.cli_calibrate_stereo_no_match_exit_3
+         COMMAND sh -c "$<TARGET_FILE:reachlab-cli> calibrate-stereo --left '/nonexistent/L*.jpg' --right '${opencv_stereo_dir}/right*.jpg' --square 0.025 --out /dev/null 2>&1; test $? -eq 3")
+set_tests_properties(app.cli_calibrate_stereo_no_match_exit_3 PROPERTIES LABELS app)
+add_test(NAME app.cli_calibrate_stereo_count_mismatch_exit_3
+         COMMAND sh -c "$<TARGET_FILE:reachlab-cli> calibrate-stereo --left '${opencv_stereo_dir}/left1*.jpg' --right '${opencv_stereo_dir}/right0*.jpg' --square 0.025 --out /dev/null 2>&1 | grep -q 'matches 4 files but --right matches 9' && $<TARGET_FILE:reachlab-cli> calibrate-stereo --left '${opencv_stereo_dir}/left1*.jpg' --right '${opencv_stereo_dir}/right0*.jpg' --square 0.025 --out /dev/null; test $? -eq 3")
+set_tests_properties(app.cli_calibrate_stereo_count_mismatch_exit_3 PROPERTIES LABELS app FIXTURES_OPTIONAL opencv_stereo)
+add_test(NAME app.cli_calibrate_stereo_too_few_pairs_exit_3
+         COMMAND sh -c "$<TARGET_FILE:reachlab-cli> calibrate-stereo --left '${opencv_stereo_dir}/left01.jpg' --right '${opencv_stereo_dir}/right01.jpg' --square 0.025 --out /dev/null; test $? -eq 3")
+set_tests_properties(app.cli_calibrate_stereo_too_few_pairs_exit_3 PROPERTIES LABELS app FIXTURES_OPTIONAL opencv_stereo)
+add_test(NAME app.cli_calibrate_stereo_bad_board_exit_2
+         COMMAND sh -c "$<TARGET_FILE:reachlab-cli> calibrate-stereo --left 'a*' --right 'b*' --board 9by6 --square 0.025 --out /dev/null; test $? -eq 2")
+set_tests_properties(app.cli_calibrate_stereo_bad_board_exit_2 PROPERTIES LABELS app)
+add_test(NAME app.cli_calibrate_stereo_unreadable_image_exit_3
+         COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/unreadable_calib' && mkdir -p \"$d\" && printf 'not a jpeg' > \"$d/L01.jpg\" && cp '${opencv_stereo_dir}/right01.jpg' \"$d/R01.jpg\" && $<TARGET_FILE:reachlab-cli> calibrate-stereo --left \"$d/L*.jpg\" --right \"$d/R*.jpg\" --square 0.025 --out /dev/null 2>&1 | grep -q 'L01.jpg: unreadable' && $<TARGET_FILE:reachlab-cli> calibrate-stereo --left \"$d/L*.jpg\" --right \"$d/R*.jpg\" --square 0.025 --out /dev/null; test $? -eq 3")
+set_tests_properties(app.cli_calibrate_stereo_unreadable_image_exit_3 PROPERTIES LABELS app FIXTURES_OPTIONAL opencv_stereo)
