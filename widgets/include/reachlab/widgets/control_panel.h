@@ -1,0 +1,111 @@
+// The side panel's source and settings controls: which frame source to open, the solver
+// parameters adjustable live (PIK step count, damping, analytic trunk weight) and what the
+// views show. It only emits values; the app turns them into Runner commands.
+#pragma once
+
+#include <QWidget>
+#include <string>
+#include <vector>
+
+#include "reachlab/widgets/overlay_builder.h"
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLineEdit;
+class QPushButton;
+class QRadioButton;
+class QSlider;
+class QSpinBox;
+class QStackedWidget;
+
+namespace reachlab::widgets {
+
+enum class SourceKind : int { Synthetic = 0, Bvh, VideoPair, ImageFolders, Cameras };
+
+struct SourceRequest {
+  SourceKind kind = SourceKind::Synthetic;
+  std::string motion;          // Synthetic: built-in motion name
+  std::string path_a, path_b;  // Bvh: path_a; VideoPair / ImageFolders: left, right
+  int camera_a = 0, camera_b = 1;
+  bool real_time = true;  // pace to the source's timestamps
+  bool loop = true;       // restart at the end
+};
+
+struct SolverTuning {
+  int pik_steps = 30;         // numeric IK convergence steps per frame
+  double pik_damping = 0.05;  // damped least squares factor
+  double trunk_weight = 0.5;  // analytic IK: share of the reach taken by the trunk, [0, 1]
+  bool operator==(const SolverTuning& o) const {
+    return pik_steps == o.pik_steps && pik_damping == o.pik_damping && trunk_weight == o.trunk_weight;
+  }
+};
+
+struct ViewOptions {
+  OverlayOptions overlay;
+  bool side_by_side = false;  // comparison: two synchronised 3D views instead of one overlaid
+  bool truth_3d = false;      // ground-truth skeleton in the 3D view
+};
+
+class ControlPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit ControlPanel(QWidget* parent = nullptr);
+
+  // Which kinds the build supports, with the built-in motion names (first is the default).
+  void setSourceKinds(const std::vector<SourceKind>& kinds, const std::vector<std::string>& motions);
+  void setSourceRequest(const SourceRequest& request);  // shows it without emitting
+  SourceRequest sourceRequest() const;
+  void setTuning(const SolverTuning& tuning);  // shows it without emitting
+  SolverTuning tuning() const;
+  void setTuningEnabled(bool analytic, bool numeric);
+  void setViewOptions(const ViewOptions& options);  // shows it without emitting
+  ViewOptions viewOptions() const;
+
+  // For tests and shortcuts: the controls themselves.
+  QSpinBox* pikStepsBox() const { return m_pik_steps; }
+  QDoubleSpinBox* dampingBox() const { return m_damping; }
+  QDoubleSpinBox* trunkWeightBox() const { return m_trunk_weight; }
+  QRadioButton* sideBySideButton() const { return m_side_by_side; }
+
+ signals:
+  void sourceRequested(const reachlab::widgets::SourceRequest& request);
+  void tuningChanged(const reachlab::widgets::SolverTuning& tuning);
+  void viewOptionsChanged(const reachlab::widgets::ViewOptions& options);
+
+ private:
+  void emitTuning();
+  void emitView();
+  void browse(QLineEdit* field, bool directory, const QString& filter);
+
+  QComboBox* m_kind;
+  QStackedWidget* m_kind_pages;
+  QComboBox* m_motion;
+  QLineEdit* m_bvh_path;
+  QLineEdit* m_video_left;
+  QLineEdit* m_video_right;
+  QLineEdit* m_folder_left;
+  QLineEdit* m_folder_right;
+  QSpinBox* m_camera_a;
+  QSpinBox* m_camera_b;
+  QCheckBox* m_real_time;
+  QCheckBox* m_loop;
+  QPushButton* m_open;
+
+  QSpinBox* m_pik_steps;
+  QDoubleSpinBox* m_damping;
+  QDoubleSpinBox* m_trunk_weight;
+  QSlider* m_trunk_slider;
+
+  QRadioButton* m_overlaid;
+  QRadioButton* m_side_by_side;
+  QCheckBox* m_truth_3d;
+  QCheckBox* m_vision;
+  QCheckBox* m_goals;
+  QCheckBox* m_analytic;
+  QCheckBox* m_numeric;
+  QCheckBox* m_truth_2d;
+  bool m_quiet = false;  // set while showing values programmatically
+};
+
+}  // namespace reachlab::widgets

@@ -1,0 +1,324 @@
+#include "reachlab/widgets/control_panel.h"
+
+#include <QButtonGroup>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QRadioButton>
+#include <QSlider>
+#include <QSpinBox>
+#include <QStackedWidget>
+#include <QVBoxLayout>
+#include <cmath>
+
+namespace reachlab::widgets {
+namespace {
+
+const char* kindLabel(SourceKind kind) {
+  switch (kind) {
+    case SourceKind::Synthetic:
+      return "Synthetic performer";
+    case SourceKind::Bvh:
+      return "BVH motion file";
+    case SourceKind::VideoPair:
+      return "Video pair";
+    case SourceKind::ImageFolders:
+      return "Image folders";
+    case SourceKind::Cameras:
+      return "Cameras";
+  }
+  return "";
+}
+
+QWidget* pathRow(QLineEdit* field, QPushButton* button) {
+  auto* row = new QWidget;
+  auto* layout = new QHBoxLayout(row);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(field, 1);
+  layout->addWidget(button);
+  button->setFixedWidth(28);
+  return row;
+}
+
+}  // namespace
+
+ControlPanel::ControlPanel(QWidget* parent)
+    : QWidget(parent),
+      m_kind(new QComboBox),
+      m_kind_pages(new QStackedWidget),
+      m_motion(new QComboBox),
+      m_bvh_path(new QLineEdit),
+      m_video_left(new QLineEdit),
+      m_video_right(new QLineEdit),
+      m_folder_left(new QLineEdit),
+      m_folder_right(new QLineEdit),
+      m_camera_a(new QSpinBox),
+      m_camera_b(new QSpinBox),
+      m_real_time(new QCheckBox("Real-time pacing")),
+      m_loop(new QCheckBox("Loop")),
+      m_open(new QPushButton("Open source")),
+      m_pik_steps(new QSpinBox),
+      m_damping(new QDoubleSpinBox),
+      m_trunk_weight(new QDoubleSpinBox),
+      m_trunk_slider(new QSlider(Qt::Horizontal)),
+      m_overlaid(new QRadioButton("Overlaid")),
+      m_side_by_side(new QRadioButton("Side by side")),
+      m_truth_3d(new QCheckBox("Ground truth")),
+      m_vision(new QCheckBox("Vision (silhouette, blobs, labels)")),
+      m_goals(new QCheckBox("3D goals back-projected")),
+      m_analytic(new QCheckBox("Analytic skeleton")),
+      m_numeric(new QCheckBox("Numeric skeleton")),
+      m_truth_2d(new QCheckBox("Ground-truth joints")) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(6, 6, 6, 6);
+
+  // Source
+  auto* source_box = new QGroupBox("Source");
+  auto* source_layout = new QVBoxLayout(source_box);
+  source_layout->addWidget(m_kind);
+  {
+    auto* synthetic = new QWidget;
+    auto* f = new QFormLayout(synthetic);
+    f->setContentsMargins(0, 0, 0, 0);
+    f->addRow("Motion", m_motion);
+    m_kind_pages->addWidget(synthetic);
+    auto* bvh = new QWidget;
+    f = new QFormLayout(bvh);
+    f->setContentsMargins(0, 0, 0, 0);
+    auto* b = new QPushButton("…");
+    connect(b, &QPushButton::clicked, this, [this] { browse(m_bvh_path, false, "BVH motion (*.bvh)"); });
+    f->addRow("File", pathRow(m_bvh_path, b));
+    m_kind_pages->addWidget(bvh);
+    auto* video = new QWidget;
+    f = new QFormLayout(video);
+    f->setContentsMargins(0, 0, 0, 0);
+    auto* bl = new QPushButton("…");
+    auto* br = new QPushButton("…");
+    connect(bl, &QPushButton::clicked, this,
+            [this] { browse(m_video_left, false, "Video (*.avi *.mp4 *.mkv *.mov)"); });
+    connect(br, &QPushButton::clicked, this,
+            [this] { browse(m_video_right, false, "Video (*.avi *.mp4 *.mkv *.mov)"); });
+    f->addRow("Left", pathRow(m_video_left, bl));
+    f->addRow("Right", pathRow(m_video_right, br));
+    m_kind_pages->addWidget(video);
+    auto* folders = new QWidget;
+    f = new QFormLayout(folders);
+    f->setContentsMargins(0, 0, 0, 0);
+    auto* fl = new QPushButton("…");
+    auto* fr = new QPushButton("…");
+    connect(fl, &QPushButton::clicked, this, [this] { browse(m_folder_left, true, {}); });
+    connect(fr, &QPushButton::clicked, this, [this] { browse(m_folder_right, true, {}); });
+    f->addRow("Left", pathRow(m_folder_left, fl));
+    f->addRow("Right", pathRow(m_folder_right, fr));
+    m_kind_pages->addWidget(folders);
+    auto* cameras = new QWidget;
+    f = new QFormLayout(cameras);
+    f->setContentsMargins(0, 0, 0, 0);
+    m_camera_a->setRange(0, 16);
+    m_camera_b->setRange(0, 16);
+    m_camera_b->setValue(1);
+    f->addRow("Left device", m_camera_a);
+    f->addRow("Right device", m_camera_b);
+    m_kind_pages->addWidget(cameras);
+  }
+  source_layout->addWidget(m_kind_pages);
+  auto* pacing = new QHBoxLayout;
+  pacing->addWidget(m_real_time);
+  pacing->addWidget(m_loop);
+  source_layout->addLayout(pacing);
+  m_real_time->setChecked(true);
+  m_loop->setChecked(true);
+  m_real_time->setToolTip("Off: frames are processed as fast as the pipeline can");
+  source_layout->addWidget(m_open);
+  layout->addWidget(source_box);
+  connect(m_kind, QOverload<int>::of(&QComboBox::currentIndexChanged), this, [this](int i) {
+    if (i >= 0) m_kind_pages->setCurrentIndex(m_kind->itemData(i).toInt());
+  });
+  connect(m_open, &QPushButton::clicked, this, [this] { emit sourceRequested(sourceRequest()); });
+
+  // Solvers, adjustable live
+  auto* solver_box = new QGroupBox("Solvers (live)");
+  auto* solver_form = new QFormLayout(solver_box);
+  m_pik_steps->setRange(1, 500);
+  m_pik_steps->setToolTip("Numeric prioritized IK: convergence steps per frame");
+  m_damping->setRange(0.001, 2.0);
+  m_damping->setDecimals(3);
+  m_damping->setSingleStep(0.01);
+  m_damping->setToolTip("Numeric prioritized IK: damping factor of the damped least squares");
+  m_trunk_weight->setRange(0.0, 1.0);
+  m_trunk_weight->setDecimals(2);
+  m_trunk_weight->setSingleStep(0.05);
+  m_trunk_weight->setToolTip("Analytic IK: how much of a reach the trunk takes (0: arms only)");
+  m_trunk_slider->setRange(0, 100);
+  solver_form->addRow("PIK steps", m_pik_steps);
+  solver_form->addRow("PIK damping", m_damping);
+  auto* trunk_row = new QWidget;
+  auto* trunk_layout = new QHBoxLayout(trunk_row);
+  trunk_layout->setContentsMargins(0, 0, 0, 0);
+  trunk_layout->addWidget(m_trunk_slider, 1);
+  trunk_layout->addWidget(m_trunk_weight);
+  solver_form->addRow("Trunk weight", trunk_row);
+  layout->addWidget(solver_box);
+  connect(m_pik_steps, QOverload<int>::of(&QSpinBox::valueChanged), this, [this] { emitTuning(); });
+  connect(m_damping, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this] { emitTuning(); });
+  connect(m_trunk_weight, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this](double v) {
+    const bool was = m_trunk_slider->blockSignals(true);
+    m_trunk_slider->setValue(static_cast<int>(std::lround(v * 100)));
+    m_trunk_slider->blockSignals(was);
+    emitTuning();
+  });
+  connect(m_trunk_slider, &QSlider::valueChanged, this,
+          [this](int v) { m_trunk_weight->setValue(v / 100.0); });
+
+  // View
+  auto* view_box = new QGroupBox("View");
+  auto* view_layout = new QVBoxLayout(view_box);
+  auto* mode_row = new QHBoxLayout;
+  mode_row->addWidget(new QLabel("3D comparison"));
+  mode_row->addWidget(m_overlaid);
+  mode_row->addWidget(m_side_by_side);
+  auto* group = new QButtonGroup(this);
+  group->addButton(m_overlaid);
+  group->addButton(m_side_by_side);
+  m_overlaid->setChecked(true);
+  view_layout->addLayout(mode_row);
+  view_layout->addWidget(m_truth_3d);
+  auto* overlays = new QLabel("Image overlays");
+  overlays->setStyleSheet("color: #9fb4d0;");
+  view_layout->addWidget(overlays);
+  for (QCheckBox* box : {m_vision, m_goals, m_analytic, m_numeric, m_truth_2d}) {
+    view_layout->addWidget(box);
+    connect(box, &QCheckBox::toggled, this, [this] { emitView(); });
+  }
+  connect(m_truth_3d, &QCheckBox::toggled, this, [this] { emitView(); });
+  connect(m_side_by_side, &QRadioButton::toggled, this, [this] { emitView(); });
+  layout->addWidget(view_box);
+  layout->addStretch(1);
+
+  setTuning(SolverTuning{});
+  setViewOptions(ViewOptions{});
+}
+
+void ControlPanel::setSourceKinds(const std::vector<SourceKind>& kinds,
+                                  const std::vector<std::string>& motions) {
+  m_quiet = true;
+  m_kind->clear();
+  for (SourceKind kind : kinds) m_kind->addItem(kindLabel(kind), static_cast<int>(kind));
+  m_motion->clear();
+  for (const auto& motion : motions) m_motion->addItem(QString::fromStdString(motion));
+  m_quiet = false;
+}
+
+void ControlPanel::setSourceRequest(const SourceRequest& r) {
+  m_quiet = true;
+  const int i = m_kind->findData(static_cast<int>(r.kind));
+  if (i >= 0) m_kind->setCurrentIndex(i);
+  const int m = m_motion->findText(QString::fromStdString(r.motion));
+  if (m >= 0) m_motion->setCurrentIndex(m);
+  if (r.kind == SourceKind::Bvh) m_bvh_path->setText(QString::fromStdString(r.path_a));
+  if (r.kind == SourceKind::VideoPair) {
+    m_video_left->setText(QString::fromStdString(r.path_a));
+    m_video_right->setText(QString::fromStdString(r.path_b));
+  }
+  if (r.kind == SourceKind::ImageFolders) {
+    m_folder_left->setText(QString::fromStdString(r.path_a));
+    m_folder_right->setText(QString::fromStdString(r.path_b));
+  }
+  m_camera_a->setValue(r.camera_a);
+  m_camera_b->setValue(r.camera_b);
+  m_real_time->setChecked(r.real_time);
+  m_loop->setChecked(r.loop);
+  m_quiet = false;
+}
+
+SourceRequest ControlPanel::sourceRequest() const {
+  SourceRequest r;
+  r.kind = static_cast<SourceKind>(m_kind->currentData().toInt());
+  r.motion = m_motion->currentText().toStdString();
+  switch (r.kind) {
+    case SourceKind::Bvh:
+      r.path_a = m_bvh_path->text().toStdString();
+      break;
+    case SourceKind::VideoPair:
+      r.path_a = m_video_left->text().toStdString();
+      r.path_b = m_video_right->text().toStdString();
+      break;
+    case SourceKind::ImageFolders:
+      r.path_a = m_folder_left->text().toStdString();
+      r.path_b = m_folder_right->text().toStdString();
+      break;
+    default:
+      break;
+  }
+  r.camera_a = m_camera_a->value();
+  r.camera_b = m_camera_b->value();
+  r.real_time = m_real_time->isChecked();
+  r.loop = m_loop->isChecked();
+  return r;
+}
+
+void ControlPanel::setTuning(const SolverTuning& t) {
+  m_quiet = true;
+  m_pik_steps->setValue(t.pik_steps);
+  m_damping->setValue(t.pik_damping);
+  m_trunk_weight->setValue(t.trunk_weight);
+  m_quiet = false;
+}
+
+SolverTuning ControlPanel::tuning() const {
+  return {m_pik_steps->value(), m_damping->value(), m_trunk_weight->value()};
+}
+
+void ControlPanel::setTuningEnabled(bool analytic, bool numeric) {
+  m_pik_steps->setEnabled(numeric);
+  m_damping->setEnabled(numeric);
+  m_trunk_weight->setEnabled(analytic);
+  m_trunk_slider->setEnabled(analytic);
+}
+
+void ControlPanel::setViewOptions(const ViewOptions& o) {
+  m_quiet = true;
+  m_vision->setChecked(o.overlay.vision);
+  m_goals->setChecked(o.overlay.goals);
+  m_analytic->setChecked(o.overlay.analytic_skeleton);
+  m_numeric->setChecked(o.overlay.numeric_skeleton);
+  m_truth_2d->setChecked(o.overlay.truth);
+  m_truth_3d->setChecked(o.truth_3d);
+  (o.side_by_side ? m_side_by_side : m_overlaid)->setChecked(true);
+  m_quiet = false;
+}
+
+ViewOptions ControlPanel::viewOptions() const {
+  ViewOptions o;
+  o.overlay.vision = m_vision->isChecked();
+  o.overlay.goals = m_goals->isChecked();
+  o.overlay.analytic_skeleton = m_analytic->isChecked();
+  o.overlay.numeric_skeleton = m_numeric->isChecked();
+  o.overlay.truth = m_truth_2d->isChecked();
+  o.truth_3d = m_truth_3d->isChecked();
+  o.side_by_side = m_side_by_side->isChecked();
+  return o;
+}
+
+void ControlPanel::emitTuning() {
+  if (!m_quiet) emit tuningChanged(tuning());
+}
+
+void ControlPanel::emitView() {
+  if (!m_quiet) emit viewOptionsChanged(viewOptions());
+}
+
+void ControlPanel::browse(QLineEdit* field, bool directory, const QString& filter) {
+  const QString path = directory ? QFileDialog::getExistingDirectory(this, "Choose a folder", field->text())
+                                 : QFileDialog::getOpenFileName(this, "Choose a file", field->text(), filter);
+  if (!path.isEmpty()) field->setText(path);
+}
+
+}  // namespace reachlab::widgets

@@ -1,0 +1,55 @@
+// SceneView's private state, shared by the files that implement the view's layers.
+#pragma once
+
+#include <vtkCallbackCommand.h>
+#include <vtkNew.h>
+#include <vtkSmartPointer.h>
+
+#include <QString>
+#include <array>
+#include <vector>
+
+#include "reachlab/widgets/scene_view.h"
+#include "skeleton_actors.h"
+
+class QVTKOpenGLNativeWidget;
+
+#include <vtkActor.h>
+#include <vtkBillboardTextActor3D.h>
+#include <vtkCellArray.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkRenderer.h>
+#include <vtkTextActor.h>
+
+namespace reachlab::widgets {
+
+struct SceneView::Impl {
+  Impl();
+  void renderLinked();
+
+  QVTKOpenGLNativeWidget* vtk_widget = nullptr;
+  vtkNew<vtkGenericOpenGLRenderWindow> window;
+  vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkCallbackCommand> interaction_observer;
+  std::vector<SceneView*> linked;  // views sharing this camera
+
+  vtkSmartPointer<vtkPolyData> floor;
+  vtkSmartPointer<vtkActor> floor_actor, floor_plane;
+  vtkNew<vtkPoints> frusta_points;
+  vtkNew<vtkCellArray> frusta_lines;
+  vtkNew<vtkPolyData> frusta_data;
+  vtkSmartPointer<vtkActor> frusta_actor;
+  std::array<vtkSmartPointer<vtkBillboardTextActor3D>, 2> camera_labels;
+  int frustum_count = 0;
+
+  std::array<SkeletonActors, kSkeletonSlotCount> skeletons;
+  std::array<bool, kSkeletonSlotCount> slot_enabled{true, true, false};
+  std::array<vtkSmartPointer<vtkActor>, 4> goals;  // head, left wrist, right wrist, CoG
+
+  QString title_text;
+  vtkNew<vtkTextActor> title;
+};
+
+}  // namespace reachlab::widgets
