@@ -1,0 +1,301 @@
+// `reachlab-cli synth`: plays a built-in motion or a BVH clip on the synthetic performer and
+// writes the rendered stereo pairs (PNG), the per-frame ground truth and the rig calibration.
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <unistd.h>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "cli/command.h"
+#include "reachlab/pipeline/synthetic_source.h"
+
+namespace reachlab::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct SynthArgs {
+  std::string motion = "imaginary-box";
+  std::string out;
+  std::string resolution = "640x480";
+  double seconds = 0.0;
+  std::uint64_t seed = 1;
+  std::string skeleton_map;
+  double height = 1.75;
+  double fps = 30.0;
+  double noise = 2.0;
+  double blur = 0.0;
+  double brightness = 0.0;
+  double skin_tone = 0.35;
+  bool skin_variation = false;
+  bool no_chroma = false;
+  bool distortion = false;
+  std::string truth_format = "json";
+};
+
+json matJson(const cv::Mat& m) {
+  json rows = json::array();
+  for (int r = 0; r < m.rows; ++r) {
+    json row = json::array();
+    for (int c = 0; c < m.cols; ++c) row.push_back(m.at<double>(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json calibrationJson(const pipeline::StereoCalibration& c) {
+  json j;
+  j["image_size"] = {c.image_size.width, c.image_size.height};
+  j["M1"] = matJson(cv::Mat(c.M1));
+  j["D1"] = matJson(c.D1);
+  j["M2"] = matJson(cv::Mat(c.M2));
+  j["D2"] = matJson(c.D2);
+  j["R"] = matJson(cv::Mat(c.R));
+  j["T"] = {c.T[0], c.T[1], c.T[2]};
+  j["E"] = matJson(cv::Mat(c.E));
+  j["F"] = matJson(cv::Mat(c.F));
+  json X = json::array();
+  for (int r = 0; r < 4; ++r) {
+    json row = json::array();
+    for (int col = 0; col < 4; ++col) row.push_back(c.X_WCl.matrix()(r, col));
+    X.push_back(row);
+  }
+  j["X_WCl"] = X;
+  j["rms_px"] = c.rms_px;
+  return j;
+}
+
+json vec(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+json calibrationJointsJson(const ik::CalibrationJoints& j, const ik::Skeleton& s) {
+  json out;
+  out["shoulder_left_W"] = vec(j.shoulder_left_W);
+  out["shoulder_right_W"] = vec(j.shoulder_right_W);
+  out["elbow_left_W"] = vec(j.elbow_left_W);
+  out["elbow_right_W"] = vec(j.elbow_right_W);
+  out["wrist_left_W"] = vec(j.wrist_left_W);
+  out["wrist_right_W"] = vec(j.wrist_right_W);
+  if (j.back_W) out["back_W"] = vec(*j.back_W);
+  if (j.head_W) out["head_W"] = vec(*j.head_W);
+  if (j.subject_height) out["subject_height"] = *j.subject_height;
+  out["skeleton"] = {{"subject_height", s.subject_height},
+                     {"shoulder_width", s.shoulder_width},
+                     {"upper_arm_length", {s.upper_arm_length[0], s.upper_arm_length[1]}},
+                     {"forearm_length", {s.forearm_length[0], s.forearm_length[1]}},
+                     {"foot_to_back", s.foot_to_back},
+                     {"back_to_thorax", s.back_to_thorax},
+                     {"thorax_to_neck", s.thorax_to_neck},
+                     {"neck_to_head", s.neck_to_head}};
+  return out;
+}
+
+constexpr std::array<const char*, 3> kEffectorNames = {"head", "hand_left", "hand_right"};
+
+json frameJson(const pipeline::StereoFrame& f, const std::string& left, const std::string& right) {
+  json j;
+  j["index"] = f.index;
+  j["t_s"] = f.t_s;
+  j["left_image"] = left;
+  j["right_image"] = right;
+  const pipeline::GroundTruth& t = *f.truth;
+  for (std::size_t k = 0; k < ik::kJointCount; ++k) {
+    const std::string name(ik::jointName(static_cast<ik::Joint>(k)));
+    j["p_W"][name] = vec(t.p_W[k]);
+    j["left_px"][name] = {t.left_px[k].x, t.left_px[k].y};
+    j["right_px"][name] = {t.right_px[k].x, t.right_px[k].y};
+  }
+  j["com_W"] = vec(t.com_W);
+  for (int e = 0; e < 3; ++e)
+    j["visible"][kEffectorNames[e]] = {t.effector_visible[e][0], t.effector_visible[e][1]};
+  return j;
+}
+
+std::string csvHeader() {
+  std::ostringstream h;
+  h << "index,t_s,left_image,right_image";
+  for (std::size_t k = 0; k < ik::kJointCount; ++k) {
+    const std::string n(ik::jointName(static_cast<ik::Joint>(k)));
+    h << ',' << n << "_x," << n << "_y," << n << "_z";
+  }
+  h << ",com_x,com_y,com_z";
+  for (const char* view : {"left", "right"})
+    for (std::size_t k = 0; k < ik::kJointCount; ++k) {
+      const std::string n(ik::jointName(static_cast<ik::Joint>(k)));
+      h << ',' << view << '_' << n << "_u," << view << '_' << n << "_v";
+    }
+  for (const char* e : kEffectorNames) h << ',' << e << "_visible_left," << e << "_visible_right";
+  return h.str();
+}
+
+std::string csvRow(const pipeline::StereoFrame& f, const std::string& left, const std::string& right) {
+  std::ostringstream r;
+  r << std::setprecision(9) << f.index << ',' << f.t_s << ',' << left << ',' << right;
+  const pipeline::GroundTruth& t = *f.truth;
+  for (const auto& p : t.p_W) r << ',' << p.x() << ',' << p.y() << ',' << p.z();
+  r << ',' << t.com_W.x() << ',' << t.com_W.y() << ',' << t.com_W.z();
+  for (const auto* px : {&t.left_px, &t.right_px})
+    for (const auto& p : *px) r << ',' << p.x << ',' << p.y;
+  for (const auto& v : t.effector_visible) r << ',' << int(v[0]) << ',' << int(v[1]);
+  return r.str();
+}
+
+cv::Size parseResolution(const std::string& text) {
+  int w = 0, h = 0;
+  char x = 0;
+  std::istringstream in(text);
+  if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || w < 64 || h < 48 || w > 4096 || h > 4096 || !in.eof())
+    throw CLI::ValidationError("--resolution", "expected WxH such as 640x480 or 320x240, got '" + text + "'");
+  return {w, h};
+}
+
+void runSynth(const SynthArgs& a, const GlobalOptions& global) {
+  pipeline::SyntheticSourceOptions o;
+  o.motion = a.motion;
+  o.skeleton_map = a.skeleton_map;
+  o.subject_height = a.height;
+  o.frame_rate = a.fps;
+  o.seconds = a.seconds;
+  o.rig.image_size = parseResolution(a.resolution);
+  o.rig.distortion = a.distortion;
+  o.appearance.seed = a.seed;
+  o.appearance.noise_sigma = a.noise;
+  o.appearance.blur_sigma_px = a.blur;
+  o.appearance.brightness_variation = a.brightness;
+  o.appearance.skin_tone = a.skin_tone;
+  o.appearance.skin_tone_variation = a.skin_variation;
+  o.appearance.chroma_key = !a.no_chroma;
+
+  std::unique_ptr<pipeline::SyntheticSource> source;
+  try {
+    source = std::make_unique<pipeline::SyntheticSource>(o);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+
+  const fs::path out(a.out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out)) throw std::runtime_error("cannot create output folder " + out.string());
+
+  const bool csv = a.truth_format == "csv";
+  const fs::path truth_path = out / (csv ? "ground_truth.csv" : "ground_truth.json");
+  std::ofstream csv_out;
+  if (csv) {
+    csv_out.open(truth_path);
+    csv_out << csvHeader() << '\n';
+  }
+  json frames = json::array();
+  const bool progress = !global.json && isatty(STDERR_FILENO);
+  const std::int64_t total = source->frameCount();
+  pipeline::StereoFrame frame;
+  std::int64_t written = 0;
+  double render_s = 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  for (;;) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const pipeline::SourceStatus status = source->next(frame);
+    render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (status.state == pipeline::SourceState::EndOfStream) break;
+    if (status.state != pipeline::SourceState::Ok) throw std::runtime_error(status.message);
+    char name[64];
+    std::snprintf(name, sizeof name, "left_%06lld.png", static_cast<long long>(frame.index));
+    const std::string left = name;
+    std::snprintf(name, sizeof name, "right_%06lld.png", static_cast<long long>(frame.index));
+    const std::string right = name;
+    if (!cv::imwrite((out / left).string(), frame.left) || !cv::imwrite((out / right).string(), frame.right))
+      throw std::runtime_error("cannot write images into " + out.string());
+    if (csv)
+      csv_out << csvRow(frame, left, right) << '\n';
+    else
+      frames.push_back(frameJson(frame, left, right));
+    ++written;
+    if (progress && (written % 5 == 0 || written == total))
+      std::cerr << "\rsynth: frame " << written << " / " << total << std::flush;
+  }
+  if (progress) std::cerr << '\n';
+
+  json calib = calibrationJson(source->rig());
+  const fs::path calib_path = out / "rig_calibration.json";
+  std::ofstream(calib_path) << calib.dump(2) << '\n';
+  const json truth_calib = calibrationJointsJson(source->trueCalibration(), source->trueSkeleton());
+  std::ofstream(out / "true_calibration.json") << truth_calib.dump(2) << '\n';
+  if (!csv) {
+    json doc;
+    doc["motion"] = source->motion().name();
+    doc["frame_rate"] = o.frame_rate;
+    doc["image_size"] = {o.rig.image_size.width, o.rig.image_size.height};
+    doc["seed"] = a.seed;
+    doc["world_frame"] =
+        "z up, x forward from the subject toward the cameras, y to the subject's left, metres";
+    doc["true_calibration"] = truth_calib;
+    doc["frames"] = std::move(frames);
+    std::ofstream(truth_path) << doc.dump() << '\n';
+  }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (global.json) {
+    json s;
+    s["motion"] = source->motion().name();
+    s["frames"] = written;
+    s["out"] = out.string();
+    s["ground_truth"] = truth_path.string();
+    s["calibration"] = calib_path.string();
+    s["image_size"] = {o.rig.image_size.width, o.rig.image_size.height};
+    s["render_fps"] = render_s > 0 ? written / render_s : 0.0;
+    s["elapsed_s"] = elapsed;
+    std::cout << s.dump() << '\n';
+  } else {
+    std::cout << "wrote " << written << " stereo pairs of '" << source->motion().name() << "' to "
+              << out.string() << " (ground truth " << truth_path.filename().string() << ", rig "
+              << calib_path.filename().string() << "); rendering " << std::fixed << std::setprecision(0)
+              << (render_s > 0 ? written / render_s : 0.0) << " pairs/s\n";
+  }
+}
+
+const CommandRegistration registration(10, [](CLI::App& root, const GlobalOptions& options) {
+  auto* cmd =
+      root.add_subcommand("synth", "Render the synthetic performer: PNG stereo pairs + ground truth + rig");
+  auto a = std::make_shared<SynthArgs>();
+  cmd->add_option("--motion", a->motion,
+                  "Built-in motion (arm-flex, lateral-reach, far-lateral-reach, "
+                  "imaginary-box, forward-reach, elbow-sweep) or a .bvh file")
+      ->capture_default_str();
+  cmd->add_option("--out", a->out, "Output folder")->required();
+  cmd->add_option("--resolution", a->resolution, "Image size WxH (640x480, or 320x240 as in the paper)")
+      ->capture_default_str();
+  cmd->add_option("--seconds", a->seconds, "Length to render (default: the whole motion)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", a->seed, "Seed of every random effect (same seed, same images)")
+      ->capture_default_str();
+  cmd->add_option("--skeleton-map", a->skeleton_map, "BVH joint mapping file for non-CMU skeletons")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--height", a->height, "Subject height in metres")
+      ->check(CLI::Range(1.0, 2.5))
+      ->capture_default_str();
+  cmd->add_option("--fps", a->fps, "Frames per second")->check(CLI::Range(1.0, 240.0))->capture_default_str();
+  cmd->add_option("--noise", a->noise, "Sensor noise sigma, grey levels")
+      ->check(CLI::Range(0.0, 50.0))
+      ->capture_default_str();
+  cmd->add_option("--blur", a->blur, "Gaussian blur sigma, pixels")->check(CLI::Range(0.0, 10.0));
+  cmd->add_option("--brightness", a->brightness, "Amplitude of the per-frame brightness change (0.1 = 10 %)")
+      ->check(CLI::Range(0.0, 0.5));
+  cmd->add_option("--skin-tone", a->skin_tone, "Skin tone, 0 light .. 1 dark")->check(CLI::Range(0.0, 1.0));
+  cmd->add_flag("--skin-variation", a->skin_variation, "Draw the skin tone from the seed");
+  cmd->add_flag("--no-chroma", a->no_chroma, "A textured room instead of the chroma-key background");
+  cmd->add_flag("--distortion", a->distortion, "Lens distortion in the virtual cameras");
+  cmd->add_option("--truth-format", a->truth_format, "Ground truth file format")
+      ->check(CLI::IsMember({"json", "csv"}))
+      ->capture_default_str();
+  cmd->callback([a, &options] { runSynth(*a, options); });
+});
+
+}  // namespace
+}  // namespace reachlab::cli

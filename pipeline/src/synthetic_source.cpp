@@ -1,0 +1,91 @@
+#include "reachlab/pipeline/synthetic_source.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace reachlab::pipeline {
+namespace {
+
+const SyntheticSourceOptions& validated(const SyntheticSourceOptions& o) {
+  if (!(o.frame_rate > 0.0 && o.frame_rate <= 1000.0))
+    throw std::invalid_argument("synthetic source: frame rate must be in (0, 1000] frames per second");
+  if (!(o.seconds >= 0.0) || !std::isfinite(o.seconds))
+    throw std::invalid_argument("synthetic source: seconds must be a non-negative number");
+  return o;
+}
+
+}  // namespace
+
+GroundTruth groundTruthOf(const PerformerModel& model, const PerformerPose& pose,
+                          const StereoCalibration& rig) {
+  GroundTruth truth;
+  truth.p_W = jointCentres(model, pose);
+  truth.com_W = centreOfMass(model, pose);
+  for (std::size_t j = 0; j < ik::kJointCount; ++j) {
+    truth.left_px[j] = projectLeft(rig, truth.p_W[j]);
+    truth.right_px[j] = projectRight(rig, truth.p_W[j]);
+  }
+  return truth;
+}
+
+SyntheticSource::SyntheticSource(const SyntheticSourceOptions& options)
+    : SyntheticSource(options, makeMotion(validated(options), makePerformerModel(options.subject_height))) {}
+
+SyntheticSource::SyntheticSource(const SyntheticSourceOptions& options,
+                                 std::unique_ptr<PerformerMotion> motion)
+    : m_options(validated(options)),
+      m_model(makePerformerModel(options.subject_height)),
+      m_motion(std::move(motion)),
+      m_rig(makeStereoRig(options.rig)),
+      m_renderer(m_model, m_rig, options.appearance),
+      m_pose(restPose(m_model)) {
+  if (!m_motion) throw std::invalid_argument("synthetic source: no motion given");
+}
+
+std::int64_t SyntheticSource::frameCount() const {
+  const double seconds =
+      m_options.seconds > 0.0 ? m_options.seconds : (m_options.loop ? -1.0 : m_motion->duration());
+  if (seconds < 0.0) return -1;
+  return static_cast<std::int64_t>(std::floor(seconds * m_options.frame_rate + 1e-9)) + 1;
+}
+
+SourceStatus SyntheticSource::next(StereoFrame& frame) {
+  const std::int64_t count = frameCount();
+  if (count >= 0 && m_index >= count) {
+    return {SourceState::EndOfStream, "synthetic: end of motion '" + m_motion->name() + "'"};
+  }
+  const double t = static_cast<double>(m_index) / m_options.frame_rate;
+  const double duration = m_motion->duration();
+  double t_motion = t;
+  if (m_options.loop && duration > 0.0) t_motion = std::fmod(t, duration);
+  m_motion->evaluate(t_motion, m_pose);
+  m_renderer.render(m_pose, m_index, frame.left, frame.right, m_visibility);
+  if (!frame.truth) frame.truth.emplace();
+  *frame.truth = groundTruthOf(m_model, m_pose, m_rig);
+  for (int e = 0; e < 3; ++e)
+    for (int v = 0; v < 2; ++v) frame.truth->effector_visible[e][v] = m_visibility[v].effector_visible[e];
+  frame.index = m_index;
+  frame.t_s = t;
+  ++m_index;
+  return {};
+}
+
+SourceStatus SyntheticSource::restart() {
+  m_index = 0;
+  return {};
+}
+
+std::string SyntheticSource::describe() const {
+  std::ostringstream out;
+  out << "synthetic: " << m_motion->name() << " (" << m_rig.image_size.width << "x" << m_rig.image_size.height
+      << ", " << m_options.frame_rate << " fps" << (m_options.loop ? ", looping" : "") << ")";
+  return out.str();
+}
+
+std::unique_ptr<PerformerMotion> makeMotion(const SyntheticSourceOptions& options,
+                                            const PerformerModel& model) {
+  return makeBuiltinMotion(options.motion, model);
+}
+
+}  // namespace reachlab::pipeline
