@@ -11,6 +11,7 @@
 #include "reachlab/ik/posture.h"
 #include "reachlab/ik/reach.h"
 #include "reachlab/pipeline/stereo_frame.h"
+#include "reachlab/pipeline/vision_result.h"
 
 namespace reachlab::pipeline {
 
@@ -39,6 +40,7 @@ struct FrameResult {
   ik::CollisionReport collision_numeric;
   ik::CollisionReport collision_truth;
   ik::FrameReach reach;  // per solver and wrist: reachable / unreachable / collision
+  VisionResult vision;  // track states, confidences and 2D overlays (valid == false: not run)
   StageTimings timings;
 };
 

@@ -1,0 +1,108 @@
+// Every tunable number of the per-frame pipeline, one typed struct per stage, with the
+// defaults of ALGORITHMS.md §2; saved as JSON with every session so it can be reanalysed.
+#pragma once
+
+#include <array>
+#include <stdexcept>
+#include <string>
+
+namespace reachlab::pipeline {
+
+// How the silhouette is separated from the background.
+enum class SegmentationMethod : int { ChromaKey = 0, BackgroundModel = 1 };
+
+// Chroma key in HSV: hue and saturation do not change when the light gets brighter or
+// darker, value does, so the key ignores value above a floor.
+struct SegmentationSettings {
+  SegmentationMethod method = SegmentationMethod::ChromaKey;
+  double key_hue_deg = 120.0;           // key colour hue (learned from background frames)
+  double key_hue_tolerance_deg = 30.0;  // |hue - key| below this (and saturated) is background
+  double key_min_saturation = 0.30;     // less saturated pixels are never background (grey, white)
+  double key_min_value = 0.12;          // darker pixels: too noisy for hue, counted as subject
+  int open_radius_px = 1;               // morphological opening (speckle removal), 0: off
+  int close_radius_px = 2;              // morphological closing (holes), 0: off
+  double min_part_fraction = 0.2;       // silhouette keeps components >= this x the largest
+  // Background-model fallback (MOG2).
+  int mog2_history = 200;
+  double mog2_var_threshold = 16.0;
+  double mog2_learning_rate = -1.0;  // -1: OpenCV's automatic rate
+};
+
+// Skin model: a Gaussian in normalised rg chromaticity (r = R/(R+G+B), g = G/(R+G+B)),
+// which brightness does not move; pixels within the Mahalanobis radius are skin.
+struct SkinSettings {
+  std::array<double, 2> mean_rg = {0.46, 0.31};              // default: typical skin tones
+  std::array<double, 3> cov_rg = {0.0016, -0.0004, 0.0006};  // rr, rg, gg
+  double max_mahalanobis = 3.0;
+  int min_intensity = 40;  // R+G+B below 3x this: chromaticity too noisy, not skin
+};
+
+struct BlobSettings {
+  double min_area_fraction = 0.0004;  // of the image area (123 px at 640x480, 31 px at 320x240)
+  int max_blobs = 8;                  // largest blobs kept per image
+};
+
+// 2D labelling (after Varona et al. 2005): hypotheses predicted from previous frames.
+struct Tracking2DSettings {
+  double gate_px_fraction = 0.12;  // association gate radius, fraction of the image width
+  double merge_area_ratio = 1.35;  // a blob this much larger than the hypothesis may hold two
+  double size_weight = 1.0;        // weight of the relative area change in the cost
+};
+
+struct Tracking3DSettings {
+  double process_noise_accel = 30.0;   // white acceleration spectral density, (m/s^2)^2 * s
+  double measurement_noise_m = 0.006;  // triangulated blob centre, standard deviation
+  double gate_mahalanobis = 4.0;       // accept a measurement within this many sigma
+  double max_ray_gap_m = 0.04;         // stereo pairings with rays further apart are rejected
+  int lost_after_frames = 10;          // predicted for up to this many frames, then lost
+  double reacquire_radius_m = 0.35;    // a lost effector is re-acquired near its last position
+};
+
+// Wrist on the hand ellipse: the line from the elbow hint through the hand centre meets the
+// ellipse at the wrist (paper §4). With use_major_axis the ellipse axis (oriented by the elbow)
+// replaces that line when the blob is elongated, which is less sensitive to a stale elbow.
+struct WristSettings {
+  bool enabled = true;
+  bool use_major_axis = true;
+  double min_elongation = 1.3;  // major/minor ratio above which the axis is used
+};
+
+struct CogSettings {
+  bool enabled = true;
+};
+
+enum class SolverMode : int { None = 0, Analytic = 1, Numeric = 2, Both = 3 };
+
+struct SolverSettings {
+  SolverMode mode = SolverMode::Both;  // which PostureSolver(s) run on the goals
+};
+
+// Post-IK stages (collision, reach tagging) keep their settings in their own structs; they
+// are added here as members when they land.
+struct PipelineSettings {
+  SegmentationSettings segmentation;
+  SkinSettings skin;
+  BlobSettings blobs;
+  Tracking2DSettings tracking2d;
+  Tracking3DSettings tracking3d;
+  WristSettings wrists;
+  CogSettings cog;
+  SolverSettings solvers;
+};
+
+// Bad settings JSON: the message names the field path (e.g. "tracking3d.lost_after_frames")
+// and what was expected.
+class SettingsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Pretty-printed JSON with every field. Never throws.
+std::string settingsToJson(const PipelineSettings& settings);
+// Fields absent from the JSON keep their defaults; unknown fields, wrong types and values
+// out of range throw SettingsError naming the field.
+PipelineSettings settingsFromJson(const std::string& json);
+// Throws SettingsError naming the first field out of range.
+void validateSettings(const PipelineSettings& settings);
+
+}  // namespace reachlab::pipeline

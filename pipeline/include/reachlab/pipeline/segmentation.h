@@ -1,0 +1,93 @@
+// Per-image segmentation for vision: silhouette (chroma key or MOG2 background model), skin
+// pixels inside it, and skin blobs with centroid, area and moment ellipse. Paper §4 steps 1-3.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <opencv2/video/background_segm.hpp>
+#include <string>
+#include <vector>
+
+#include "reachlab/pipeline/pipeline_settings.h"
+#include "reachlab/pipeline/vision_result.h"
+
+namespace reachlab::pipeline {
+
+// BGR -> {background, subject, skin} decided once per colour: a 32x32x32 lookup table over
+// the top five bits of each channel, rebuilt when the settings change, so per-pixel work
+// is one table read.
+class ColourClassifier {
+ public:
+  static constexpr unsigned char kSubjectBit = 1;  // not the chroma-key colour
+  static constexpr unsigned char kSkinBit = 2;     // inside the skin model
+
+  ColourClassifier();
+  void configure(const SegmentationSettings& segmentation, const SkinSettings& skin);
+  unsigned char classOf(const cv::Vec3b& bgr) const { return m_lut[indexOf(bgr[0], bgr[1], bgr[2])]; }
+  static int indexOf(int b, int g, int r) { return ((b >> 3) << 10) | ((g >> 3) << 5) | (r >> 3); }
+  const unsigned char* table() const { return m_lut.data(); }
+
+ private:
+  std::vector<unsigned char> m_lut;
+};
+
+// Result of learning a model from pixels: an error says why nothing was learned.
+struct ModelFitResult {
+  bool ok = false;
+  std::string error;
+  int samples = 0;
+};
+
+// Skin model from operator-selected pixels: `bgr` an 8-bit BGR image, `selection` a CV_8U mask
+// of the same size (non-zero = skin sample). Fits mean and covariance of the rg chromaticity
+// into `skin` (covariance regularised so a uniform patch still gives a usable model). Needs
+// at least 20 bright-enough samples; otherwise `skin` is unchanged and the result says why.
+ModelFitResult trainSkinModel(const cv::Mat& bgr, const cv::Mat& selection, SkinSettings& skin);
+// Key colour from background frames (no subject in view, or `masks` of the background
+// region, may be empty): the circular mean hue of the saturated pixels and a tolerance of
+// 3 standard deviations (at least 12 degrees) into `segmentation`.
+ModelFitResult learnChromaKey(const std::vector<cv::Mat>& background_frames,
+                              SegmentationSettings& segmentation);
+
+// Image moments of a silhouette: m00 (pixels) and the centroid.
+struct SilhouetteMoments {
+  double m00 = 0.0, m10 = 0.0, m01 = 0.0;
+  bool found() const { return m00 > 0.0; }
+  cv::Point2d centroid() const { return {m10 / m00, m01 / m00}; }
+};
+
+// One image: silhouette mask, skin blobs, moments. Owns its buffers (reused from frame to
+// frame: no allocation after the first frame of a given size, except in OpenCV internals of
+// the MOG2 fallback).
+class ImageSegmenter {
+ public:
+  void configure(const PipelineSettings& settings);
+  // `bgr` CV_8UC3. Fills `blobs` (largest first, at most max_blobs, cleared first).
+  void process(const cv::Mat& bgr, const ColourClassifier& classifier, std::vector<SkinBlob>& blobs);
+  void reset();  // forgets the background model
+
+  const cv::Mat& silhouette() const { return m_silhouette; }  // CV_8U, 255 = subject
+  cv::Rect silhouetteBox() const { return m_box; }
+  const SilhouetteMoments& moments() const { return m_moments; }
+
+ private:
+  void classify(const cv::Mat& bgr, const ColourClassifier& classifier);
+  void keepSubjectComponents();
+  void findBlobs(std::vector<SkinBlob>& blobs);
+
+  SegmentationSettings m_seg;
+  BlobSettings m_blob;
+  bool m_use_mog2 = false;
+  cv::Ptr<cv::BackgroundSubtractorMOG2> m_mog2;
+  cv::Mat m_raw, m_skin, m_tmp, m_silhouette, m_labels, m_stats, m_centroids;
+  cv::Mat m_skin_labels, m_skin_stats, m_skin_centroids;
+  cv::Mat m_open_kernel, m_close_kernel;
+  cv::Rect m_box;
+  SilhouetteMoments m_moments;
+  struct Candidate {
+    int label;
+    int area;
+  };
+  std::vector<Candidate> m_candidates;
+};
+
+}  // namespace reachlab::pipeline

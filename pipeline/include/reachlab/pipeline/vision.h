@@ -1,0 +1,90 @@
+// The vision stage (paper §4, ALGORITHMS.md §2): a stereo pair in, the 3D goals for IK out
+// (head, wrists, silhouette CoG) with per-effector track state and all 2D overlays.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "reachlab/ik/goals.h"
+#include "reachlab/ik/skeleton.h"
+#include "reachlab/pipeline/pipeline_settings.h"
+#include "reachlab/pipeline/segmentation.h"
+#include "reachlab/pipeline/stereo_calibration.h"
+#include "reachlab/pipeline/stereo_frame.h"
+#include "reachlab/pipeline/tracking.h"
+#include "reachlab/pipeline/vision_result.h"
+
+namespace reachlab::pipeline {
+
+class Vision {
+ public:
+  // The skeleton gives the calibration posture: where the effectors are first looked for and
+  // the elbows used for the wrists until IK feeds back its own. Throws SettingsError for
+  // settings out of range.
+  Vision(const StereoCalibration& calibration, const ik::Skeleton& skeleton,
+         const PipelineSettings& settings = {});
+
+  // Throws SettingsError (and keeps the old settings) when `settings` is out of range.
+  void applySettings(const PipelineSettings& settings);
+  const PipelineSettings& settings() const { return m_settings; }
+
+  // Elbow positions (world, metres, indexed by ik::Side) of the last IK posture; the wrist
+  // line of the next frame goes through them.
+  void setElbows(const std::array<Eigen::Vector3d, 2>& elbow_W);
+
+  // One stereo pair (BGR, both of the calibration's image size). Fills `out` and `goals`
+  // (absent goals: effector lost, wrist not found, CoG off). Never throws for image content;
+  // with publish_images false the silhouettes are not copied into `out` (benchmarks, batch).
+  // No heap allocation after the first frames when `out` is reused.
+  void process(const StereoFrame& frame, VisionResult& out, ik::EffectorGoals& goals,
+               bool publish_images = true);
+
+  // Forget every track (start of a clip, source restarted); the elbows go back to the
+  // calibration elbows.
+  void reset();
+
+  // Skin model from operator-selected pixels (see trainSkinModel); on success the settings'
+  // skin model is replaced and used from the next frame.
+  ModelFitResult trainSkin(const cv::Mat& bgr, const cv::Mat& selection);
+  // Chroma key colour from background frames (see learnChromaKey).
+  ModelFitResult learnChromaKey(const std::vector<cv::Mat>& background_frames);
+
+ private:
+  struct Candidate {
+    Eigen::Vector3d p_W;
+    int left, right;  // blob indices
+  };
+  struct Track {
+    EffectorKalman kalman;
+    bool active = false;
+    bool ever_seen = false;
+    Eigen::Vector3d last_W = Eigen::Vector3d::Zero();
+    int unmeasured = 0;
+    TrackState state = TrackState::Lost;
+    std::array<double, 2> area_px{};  // expected blob area per view
+    int measured_left = -1, measured_right = -1, measured_candidate = -1;
+  };
+
+  void buildCandidates();
+  void associate(std::array<Labelling2D, 2>& labels);
+  void acquire();
+  void locateWrists(VisionResult& out);
+  Eigen::Vector3d restPosition(Effector e) const;
+  cv::Point2d project(int view, const Eigen::Vector3d& p_W) const;
+
+  StereoCalibration m_calib;
+  ik::Skeleton m_skeleton;
+  PipelineSettings m_settings;
+  ColourClassifier m_classifier;
+  std::array<ImageSegmenter, 2> m_segmenters;
+  std::array<std::vector<SkinBlob>, 2> m_blobs;
+  std::array<Track, kEffectorCount> m_tracks;
+  std::array<Eigen::Vector3d, 2> m_elbow_W;
+  std::array<Eigen::Vector3d, 2> m_wrist_offset_W;  // wrist - hand centre, last measured
+  std::array<bool, 2> m_wrist_offset_valid{};
+  std::vector<Candidate> m_candidates;
+  double m_last_t = 0.0;
+  bool m_have_time = false;
+};
+
+}  // namespace reachlab::pipeline

@@ -1,0 +1,299 @@
+#include "reachlab/pipeline/segmentation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace reachlab::pipeline {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Hue in degrees [0, 360), saturation and value in [0, 1], of an 8-bit BGR colour.
+void hsvOf(double b, double g, double r, double& h, double& s, double& v) {
+  const double mx = std::max({b, g, r}), mn = std::min({b, g, r});
+  v = mx / 255.0;
+  s = mx > 0.0 ? (mx - mn) / mx : 0.0;
+  const double d = mx - mn;
+  if (d <= 0.0) {
+    h = 0.0;
+    return;
+  }
+  if (mx == r)
+    h = 60.0 * std::fmod((g - b) / d + 6.0, 6.0);
+  else if (mx == g)
+    h = 60.0 * ((b - r) / d + 2.0);
+  else
+    h = 60.0 * ((r - g) / d + 4.0);
+}
+
+double hueDistance(double a, double b) {
+  const double d = std::fabs(a - b);
+  return std::min(d, 360.0 - d);
+}
+
+bool isSkin(const SkinSettings& skin, double b, double g, double r) {
+  const double sum = b + g + r;
+  if (sum < 3.0 * skin.min_intensity || sum <= 0.0) return false;
+  const double dr = r / sum - skin.mean_rg[0], dg = g / sum - skin.mean_rg[1];
+  const double a = skin.cov_rg[0], c = skin.cov_rg[1], d = skin.cov_rg[2];
+  const double det = a * d - c * c;
+  if (!(det > 0.0)) return false;
+  const double m2 = (d * dr * dr - 2.0 * c * dr * dg + a * dg * dg) / det;
+  return m2 <= skin.max_mahalanobis * skin.max_mahalanobis;
+}
+
+cv::Mat diskKernel(int radius) {
+  if (radius <= 0) return {};
+  return cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+}
+
+}  // namespace
+
+ColourClassifier::ColourClassifier() : m_lut(32 * 32 * 32, 0) {
+  configure(SegmentationSettings{}, SkinSettings{});
+}
+
+void ColourClassifier::configure(const SegmentationSettings& seg, const SkinSettings& skin) {
+  for (int bi = 0; bi < 32; ++bi)
+    for (int gi = 0; gi < 32; ++gi)
+      for (int ri = 0; ri < 32; ++ri) {
+        const double b = bi * 8 + 3.5, g = gi * 8 + 3.5, r = ri * 8 + 3.5;
+        double h, s, v;
+        hsvOf(b, g, r, h, s, v);
+        const bool key = v >= seg.key_min_value && s >= seg.key_min_saturation &&
+                         hueDistance(h, seg.key_hue_deg) <= seg.key_hue_tolerance_deg;
+        unsigned char c = key ? 0 : kSubjectBit;
+        if (isSkin(skin, b, g, r)) c |= kSkinBit;
+        m_lut[static_cast<std::size_t>((bi << 10) | (gi << 5) | ri)] = c;
+      }
+}
+
+ModelFitResult trainSkinModel(const cv::Mat& bgr, const cv::Mat& selection, SkinSettings& skin) {
+  ModelFitResult result;
+  if (bgr.empty() || bgr.type() != CV_8UC3) {
+    result.error = "skin training: expected an 8-bit BGR image";
+    return result;
+  }
+  if (selection.size() != bgr.size() || selection.type() != CV_8UC1) {
+    result.error = "skin training: the selection must be an 8-bit mask of the image's size";
+    return result;
+  }
+  double sr = 0, sg = 0, srr = 0, srg = 0, sgg = 0;
+  int n = 0;
+  for (int y = 0; y < bgr.rows; ++y) {
+    const cv::Vec3b* p = bgr.ptr<cv::Vec3b>(y);
+    const unsigned char* m = selection.ptr<unsigned char>(y);
+    for (int x = 0; x < bgr.cols; ++x) {
+      if (!m[x]) continue;
+      const double sum = double(p[x][0]) + p[x][1] + p[x][2];
+      if (sum < 3.0 * skin.min_intensity) continue;
+      const double r = p[x][2] / sum, g = p[x][1] / sum;
+      sr += r;
+      sg += g;
+      srr += r * r;
+      srg += r * g;
+      sgg += g * g;
+      ++n;
+    }
+  }
+  result.samples = n;
+  if (n < 20) {
+    result.error =
+        "skin training: " + std::to_string(n) + " usable skin samples (bright enough), at least 20 needed";
+    return result;
+  }
+  const double mr = sr / n, mg = sg / n;
+  // Regularised: quantisation of the lookup table and sensor noise widen the real spread.
+  constexpr double kFloor = 0.0002;
+  skin.mean_rg = {mr, mg};
+  skin.cov_rg = {srr / n - mr * mr + kFloor, srg / n - mr * mg, sgg / n - mg * mg + kFloor};
+  result.ok = true;
+  return result;
+}
+
+ModelFitResult learnChromaKey(const std::vector<cv::Mat>& frames, SegmentationSettings& seg) {
+  ModelFitResult result;
+  double sx = 0, sy = 0;
+  int n = 0;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const cv::Mat& img = frames[f];
+    if (img.empty() || img.type() != CV_8UC3) {
+      result.error = "chroma key: background frame " + std::to_string(f) + " is not an 8-bit BGR image";
+      return result;
+    }
+    for (int y = 0; y < img.rows; y += 2) {
+      const cv::Vec3b* p = img.ptr<cv::Vec3b>(y);
+      for (int x = 0; x < img.cols; x += 2) {
+        double h, s, v;
+        hsvOf(p[x][0], p[x][1], p[x][2], h, s, v);
+        if (s < seg.key_min_saturation || v < seg.key_min_value) continue;
+        sx += std::cos(h * kPi / 180.0);
+        sy += std::sin(h * kPi / 180.0);
+        ++n;
+      }
+    }
+  }
+  result.samples = n;
+  if (n < 100) {
+    result.error = "chroma key: " + std::to_string(n) + " saturated background pixels, at least 100 needed";
+    return result;
+  }
+  const double mean = std::atan2(sy, sx) * 180.0 / kPi;
+  const double hue = mean < 0.0 ? mean + 360.0 : mean;
+  // Circular spread: R = |mean resultant|, sigma = sqrt(-2 ln R).
+  const double R = std::min(1.0, std::hypot(sx, sy) / n);
+  const double sigma_deg = std::sqrt(std::max(0.0, -2.0 * std::log(std::max(R, 1e-9)))) * 180.0 / kPi;
+  seg.key_hue_deg = hue;
+  seg.key_hue_tolerance_deg = std::clamp(3.0 * sigma_deg, 12.0, 60.0);
+  result.ok = true;
+  return result;
+}
+
+void ImageSegmenter::configure(const PipelineSettings& settings) {
+  const bool was_mog2 = m_use_mog2;
+  m_seg = settings.segmentation;
+  m_blob = settings.blobs;
+  m_use_mog2 = m_seg.method == SegmentationMethod::BackgroundModel;
+  m_open_kernel = diskKernel(m_seg.open_radius_px);
+  m_close_kernel = diskKernel(m_seg.close_radius_px);
+  if (m_use_mog2 && (!was_mog2 || !m_mog2)) reset();
+  if (m_use_mog2) {
+    m_mog2->setHistory(m_seg.mog2_history);
+    m_mog2->setVarThreshold(m_seg.mog2_var_threshold);
+  }
+  m_candidates.reserve(64);
+}
+
+void ImageSegmenter::reset() {
+  if (m_use_mog2)
+    m_mog2 = cv::createBackgroundSubtractorMOG2(m_seg.mog2_history, m_seg.mog2_var_threshold, true);
+}
+
+void ImageSegmenter::classify(const cv::Mat& bgr, const ColourClassifier& classifier) {
+  m_raw.create(bgr.size(), CV_8UC1);
+  m_skin.create(bgr.size(), CV_8UC1);
+  const unsigned char* lut = classifier.table();
+  for (int y = 0; y < bgr.rows; ++y) {
+    const unsigned char* p = bgr.ptr<unsigned char>(y);
+    unsigned char* subject = m_raw.ptr<unsigned char>(y);
+    unsigned char* skin = m_skin.ptr<unsigned char>(y);
+    for (int x = 0; x < bgr.cols; ++x, p += 3) {
+      const unsigned char c = lut[((p[0] >> 3) << 10) | ((p[1] >> 3) << 5) | (p[2] >> 3)];
+      subject[x] = static_cast<unsigned char>(-(c & 1));          // 255 when the subject bit is set
+      skin[x] = static_cast<unsigned char>(-((c >> 1) & c & 1));  // skin and not key colour
+    }
+  }
+  if (m_use_mog2) {
+    m_mog2->apply(bgr, m_tmp, m_seg.mog2_learning_rate);
+    cv::threshold(m_tmp, m_raw, 200, 255, cv::THRESH_BINARY);  // drops MOG2's shadow label (127)
+  }
+  if (!m_open_kernel.empty()) {
+    cv::morphologyEx(m_raw, m_tmp, cv::MORPH_OPEN, m_open_kernel);
+    std::swap(m_raw, m_tmp);
+  }
+  if (!m_close_kernel.empty()) {
+    cv::morphologyEx(m_raw, m_tmp, cv::MORPH_CLOSE, m_close_kernel);
+    std::swap(m_raw, m_tmp);
+  }
+}
+
+// The subject is the largest component (and parts nearly as large); skin-coloured things
+// elsewhere in the room do not belong to it.
+void ImageSegmenter::keepSubjectComponents() {
+  const int count = cv::connectedComponentsWithStats(m_raw, m_labels, m_stats, m_centroids, 8, CV_32S);
+  m_moments = {};
+  m_box = {};
+  int largest = 0;
+  for (int i = 1; i < count; ++i) largest = std::max(largest, m_stats.at<int>(i, cv::CC_STAT_AREA));
+  const double min_area =
+      std::max(m_seg.min_part_fraction * largest, m_blob.min_area_fraction * m_raw.total());
+  for (int i = 1; i < count; ++i) {
+    const int* st = m_stats.ptr<int>(i);
+    const cv::Rect box(st[cv::CC_STAT_LEFT], st[cv::CC_STAT_TOP], st[cv::CC_STAT_WIDTH],
+                       st[cv::CC_STAT_HEIGHT]);
+    const int area = st[cv::CC_STAT_AREA];
+    if (area >= min_area && area > 0) {
+      const double* c = m_centroids.ptr<double>(i);
+      m_moments.m00 += area;
+      m_moments.m10 += area * c[0];
+      m_moments.m01 += area * c[1];
+      m_box = m_box.empty() ? box : (m_box | box);
+      continue;
+    }
+    // Erase a rejected component inside its own box only: rejected parts are small.
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      const int* l = m_labels.ptr<int>(y);
+      unsigned char* m = m_raw.ptr<unsigned char>(y);
+      for (int x = box.x; x < box.x + box.width; ++x)
+        if (l[x] == i) m[x] = 0;
+    }
+  }
+  m_silhouette = m_raw;  // shares the buffer; callers copy when they publish
+}
+
+void ImageSegmenter::findBlobs(std::vector<SkinBlob>& blobs) {
+  blobs.clear();
+  if (m_box.empty()) return;
+  cv::Mat skin = m_skin(m_box);
+  cv::bitwise_and(skin, m_silhouette(m_box), skin);
+  const int count =
+      cv::connectedComponentsWithStats(skin, m_skin_labels, m_skin_stats, m_skin_centroids, 8, CV_32S);
+  const double min_area = std::max(4.0, m_blob.min_area_fraction * m_raw.total());
+  m_candidates.clear();
+  for (int i = 1; i < count; ++i) {
+    const int area = m_skin_stats.at<int>(i, cv::CC_STAT_AREA);
+    if (area >= min_area) m_candidates.push_back({i, area});
+  }
+  std::sort(m_candidates.begin(), m_candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.area > b.area; });
+  const std::size_t keep =
+      std::min<std::size_t>(m_candidates.size(), static_cast<std::size_t>(m_blob.max_blobs));
+  for (std::size_t k = 0; k < keep; ++k) {
+    const int i = m_candidates[k].label;
+    const int* st = m_skin_stats.ptr<int>(i);
+    const cv::Rect box(st[cv::CC_STAT_LEFT], st[cv::CC_STAT_TOP], st[cv::CC_STAT_WIDTH],
+                       st[cv::CC_STAT_HEIGHT]);
+    const double cx = m_skin_centroids.at<double>(i, 0), cy = m_skin_centroids.at<double>(i, 1);
+    // Central second moments over the blob's own box.
+    double sxx = 0, sxy = 0, syy = 0;
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      const int* l = m_skin_labels.ptr<int>(y);
+      const double dy = y - cy;
+      for (int x = box.x; x < box.x + box.width; ++x)
+        if (l[x] == i) {
+          const double dx = x - cx;
+          sxx += dx * dx;
+          sxy += dx * dy;
+          syy += dy * dy;
+        }
+    }
+    const double n = st[cv::CC_STAT_AREA];
+    sxx /= n;
+    sxy /= n;
+    syy /= n;
+    const double tr = 0.5 * (sxx + syy);
+    const double disc = std::sqrt(std::max(0.0, 0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy));
+    const double l1 = tr + disc, l2 = std::max(0.0, tr - disc);
+    const double angle = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
+    SkinBlob blob;
+    blob.centroid = cv::Point2d(cx + m_box.x, cy + m_box.y);
+    blob.area_px = n;
+    // A uniform ellipse of semi-axes a, b has variances a^2/4 and b^2/4: full axes 4 sigma.
+    blob.ellipse = cv::RotatedRect(
+        cv::Point2f(static_cast<float>(blob.centroid.x), static_cast<float>(blob.centroid.y)),
+        cv::Size2f(static_cast<float>(4.0 * std::sqrt(l1)), static_cast<float>(4.0 * std::sqrt(l2))),
+        static_cast<float>(angle * 180.0 / kPi));
+    blob.bbox = box + m_box.tl();
+    blobs.push_back(blob);
+  }
+}
+
+void ImageSegmenter::process(const cv::Mat& bgr, const ColourClassifier& classifier,
+                             std::vector<SkinBlob>& blobs) {
+  classify(bgr, classifier);
+  keepSubjectComponents();
+  findBlobs(blobs);
+}
+
+}  // namespace reachlab::pipeline

@@ -1,0 +1,65 @@
+#include "reachlab/pipeline/pipeline_settings.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+namespace reachlab::pipeline {
+namespace {
+
+TEST(PipelineSettings, JsonRoundTripKeepsEveryField) {
+  PipelineSettings s;
+  s.segmentation.method = SegmentationMethod::BackgroundModel;
+  s.segmentation.key_hue_deg = 101.5;
+  s.skin.mean_rg = {0.5, 0.3};
+  s.blobs.max_blobs = 6;
+  s.tracking2d.merge_area_ratio = 1.7;
+  s.tracking3d.lost_after_frames = 17;
+  s.wrists.use_major_axis = false;
+  s.cog.enabled = false;
+  s.solvers.mode = SolverMode::Numeric;
+  const PipelineSettings r = settingsFromJson(settingsToJson(s));
+  EXPECT_EQ(settingsToJson(r), settingsToJson(s));
+  EXPECT_EQ(r.segmentation.method, SegmentationMethod::BackgroundModel);
+  EXPECT_EQ(r.tracking3d.lost_after_frames, 17);
+  EXPECT_EQ(r.solvers.mode, SolverMode::Numeric);
+  EXPECT_FALSE(r.wrists.use_major_axis);
+}
+
+TEST(PipelineSettings, MissingFieldsKeepDefaults) {
+  const PipelineSettings r = settingsFromJson(R"({"tracking3d": {"lost_after_frames": 4}})");
+  EXPECT_EQ(r.tracking3d.lost_after_frames, 4);
+  EXPECT_EQ(settingsToJson(settingsFromJson("{}")), settingsToJson(PipelineSettings{}));
+}
+
+void expectError(const std::string& json, const std::string& fragment) {
+  try {
+    settingsFromJson(json);
+    ADD_FAILURE() << "no error for " << json;
+  } catch (const SettingsError& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(PipelineSettings, BadFieldsAreNamed) {
+  expectError(R"({"tracking3d": {"lost_after_frames": "ten"}})", "tracking3d.lost_after_frames");
+  expectError(R"({"tracking3d": {"lost_after_frames": -1}})", "tracking3d.lost_after_frames");
+  expectError(R"({"skin": {"mean_rg": [0.4]}})", "skin.mean_rg");
+  expectError(R"({"skin": {"cov_rg": [0.001, 0.01, 0.001]}})", "skin.cov_rg");
+  expectError(R"({"segmentation": {"method": "magic"}})", "segmentation.method");
+  expectError(R"({"segmentation": {"key_hue_degs": 3}})", "segmentation.key_hue_degs");
+  expectError(R"({"wrists": {"enabled": 1}})", "wrists.enabled");
+  expectError(R"({"nonsense": {}})", "nonsense");
+  expectError(R"({"blobs": 3})", "blobs");
+  expectError("{not json", "not valid JSON");
+}
+
+TEST(PipelineSettings, ValidateRejectsOutOfRange) {
+  PipelineSettings s;
+  s.tracking3d.gate_mahalanobis = 0.0;
+  EXPECT_THROW(validateSettings(s), SettingsError);
+  EXPECT_NO_THROW(validateSettings(PipelineSettings{}));
+}
+
+}  // namespace
+}  // namespace reachlab::pipeline
