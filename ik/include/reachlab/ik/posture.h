@@ -44,10 +44,15 @@ struct SolverStats {
 
 struct Posture {
   SolverKind solver = SolverKind::Analytic;
-  bool valid = false;                                 // false until a solver has produced a posture
-  std::array<Eigen::Vector3d, kJointCount> p_W{};     // joint centres, world frame, metres
-  std::array<Eigen::Quaterniond, kJointCount> R_W{};  // joint frames' orientation in world
-  Eigen::Vector3d com_W = Eigen::Vector3d::Zero();    // whole-body centre of mass
+  bool valid = false;                              // false until a solver has produced a posture
+  std::array<Eigen::Vector3d, kJointCount> p_W{};  // joint centres, world frame, metres
+  // Orientation of the segment each joint drives, relative to the calibration posture and
+  // expressed in world: identity everywhere in the calibration posture. Trunk joints (foot,
+  // back, thorax, neck, head) carry the segment above them, a shoulder the upper arm, an
+  // elbow and a wrist the forearm. Relative-to-calibration keeps both solvers comparable
+  // without agreeing on local axis conventions.
+  std::array<Eigen::Quaterniond, kJointCount> R_W{};
+  Eigen::Vector3d com_W = Eigen::Vector3d::Zero();  // whole-body centre of mass
   SolverStats stats;
 
   const Eigen::Vector3d& position(Joint joint) const { return p_W[index(joint)]; }
