@@ -1,0 +1,143 @@
+// The numeric prioritized IK of paper §6 on the 15-dof body: Table 1's hierarchy (CoM over the
+// foot > wrists > shoulders > joint-space attraction to the rest posture) with the §6.3 observer.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "reachlab/ik/body_model.h"
+#include "reachlab/ik/posture_solver.h"
+#include "reachlab/ik/prioritized_ik.h"
+
+namespace reachlab::ik {
+
+struct PikTaskSettings {
+  double damping;         // λ, metres
+  double max_error_norm;  // validity domain: the error is cut to this length per step, metres
+};
+
+// §6.3: an arm within `extension_threshold` of full extension whose wrist goal lies within
+// `direction_threshold` of the shoulder→wrist line and closer than the arm length cannot flex
+// to first order; the observer replaces the elbow's rest attraction by a flexion increment.
+struct PikObserverSettings {
+  bool enabled = true;
+  double extension_threshold = 0.0349;  // 2°, elbow flexion below which the arm is "extended"
+  // Angle between shoulder→goal and shoulder→wrist. The paper uses 10°; our default (π: any
+  // direction) also frees elbows locked at full extension by goals off that line, which
+  // lifts cold-start convergence from 94.8 % to 97.5 % (tests/ik/pik_convergence_test.cpp).
+  double direction_threshold = 3.1416;
+  double flexion_increment = 0.15;  // rad per step in the joint-space vector
+};
+
+// An optional extra point task: Joint::Head follows the vision head goal (rows dropped when
+// absent); any other joint is attracted to its calibration position. Wrists are not allowed
+// (they are level-2 tasks already).
+struct PikExtraTask {
+  Joint joint = Joint::Head;
+  int level = 1;  // 0 = CoM level, 1 = wrists, 2 = shoulders, 3.. below them
+  PikTaskSettings task{0.03, 0.1};
+  bool counts_for_convergence = true;  // its error must reach the tolerance for "converged"
+};
+
+// Foot 1, back and thorax 0.1, arms 1 (BodyDof order).
+BodyVector defaultJointWeights();
+
+struct PikSettings {
+  int steps = 5;              // convergence steps per frame (paper compares 1, 5, 10, 20)
+  double tolerance = 0.0005;  // metres: converged when CoM (x, y), wrists and counted extras are within
+  // Early stop when the summed error changes by less than this between steps (the paper's
+  // "sum of the errors reaches a constant value"), metres. 0 disables it.
+  double stall_threshold = 1e-6;
+  // Balance corrector: when the CoM (x, y) error after a step's FK still exceeds this, a
+  // CoM-only step (limits kept) follows in the same iteration. A first-order step leaves
+  // ≈ r_h³ / (2 r_z²) of an offset r_h (1 mm for 12 cm); this removes it. 0 disables.
+  double balance_correction_threshold = 0.0002;
+  PikTaskSettings com{0.002, 0.5};
+  PikTaskSettings wrist{0.01, 0.15};
+  // Shoulders and the rest attraction move the body in the wrists' null space: free to first
+  // order, but each step's second-order wrist error grows with their square, so they are
+  // kept slow (mm and hundredths of a radian per step) and settle over frames.
+  PikTaskSettings shoulder{0.05, 0.005};
+  double rest_gain = 0.02;  // k of the joint-space vector −k (θ − θ_rest), per step
+  // Cap on the joint-space vector's norm per step, radians: null-space motion is first-order
+  // free for the tasks, but its second-order effect on them grows with its square.
+  double max_optimisation_norm = 0.02;
+  // Per-dof weights of the weighted least squares (BodyDof order): trunk dofs below 1 make
+  // the arms, not a leaning body, take up the wrist motion. Default: foot 1, back and
+  // thorax 0.1, arms 1.
+  BodyVector joint_weights = defaultJointWeights();
+  double rank_tolerance = 1e-6;
+  // Trust region, radians: a step moving any joint more than this is scaled down as a whole
+  // (direction, priorities and limits kept). Near the stretched-arm singularity a damped
+  // step can reach max_error_norm / (2 λ) radians, far outside the linearisation's validity.
+  double max_joint_step = 0.5;
+  // Backtracking: a step that raises the summed CoM + wrist error by more than this fraction
+  // is halved (up to 3 times, one FK each), so unreachable or singular goals settle instead
+  // of cycling between two postures.
+  double backtrack_increase = 0.0;
+  PikObserverSettings observer;
+  std::vector<PikExtraTask> extra_tasks;
+  BodyModelOptions body;  // joint limits and mass distribution
+};
+
+class PikSolver final : public PostureSolver {
+ public:
+  // Throws std::invalid_argument (naming the field) for bad settings or a skeleton the body
+  // model rejects. Allocates here only.
+  explicit PikSolver(const Skeleton& skeleton, const PikSettings& settings = {});
+
+  SolverKind kind() const override { return SolverKind::Numeric; }
+  void reset() override;
+  // settings().steps convergence steps from the previous posture, early stop at tolerance or
+  // stall. Status: Converged; MaxSteps (budget spent or stalled); Unreachable (a wrist goal
+  // farther from its shoulder than the arm); Singular (non-finite step, state kept);
+  // InvalidInput (a non-finite goal: nothing changes but the status). No allocation, no throw.
+  const Posture& solve(const EffectorGoals& goals) override;
+  const Posture& solve(const EffectorGoals& goals, int max_steps);
+  const Posture& posture() const override { return m_posture; }
+
+  const BodyModel& model() const { return m_model; }
+  const PikSettings& settings() const { return m_settings; }
+  const BodyVector& jointAngles() const { return m_kin.q; }
+  const BodyKinematics& kinematics() const { return m_kin; }
+  // Starts the next solve from q (radians), cut into the joint limits. Returns false and
+  // changes nothing when q is not finite.
+  bool setJointAngles(const BodyVector& q);
+  void setSteps(int steps) { m_settings.steps = steps < 1 ? 1 : steps; }
+  void setObserverEnabled(bool enabled) { m_settings.observer.enabled = enabled; }
+  // The last prioritized step's report (ranks per level, clamping passes, clamped joints).
+  const IkStepReport& lastStep() const { return m_step_report; }
+
+ private:
+  struct ExtraTaskState {
+    PikExtraTask config;
+    int id = -1;
+  };
+  // Fills every active task's error from m_kin; returns the summed counted error and sets
+  // m_worst_counted (the largest counted error norm).
+  double computeErrors(const EffectorGoals& goals);
+  void computeJacobians();
+  void computeOptimisation(const EffectorGoals& goals);
+  void correctBalance();
+  void writeStats(SolveStatus status, int iterations, double elapsed_us);
+
+  PikSettings m_settings;
+  BodyModel m_model;
+  PrioritizedIk<kBodyDofs> m_ik;
+  BodyKinematics m_kin;
+  Posture m_posture;
+  int m_com_task = -1;
+  std::array<int, 2> m_wrist_task{};
+  std::array<int, 2> m_shoulder_task{};
+  std::vector<ExtraTaskState> m_extra;
+  std::array<int, kMaxIkLevels> m_level_slot{};  // level → stats slot, −1 when unused
+  int m_level_count = 0;
+  double m_worst_counted = 0.0;
+  double m_counted_sum = 0.0;
+  std::array<bool, 2> m_observer_fired{};
+  IkStepReport m_step_report;
+  PointJacobian m_jacobian;
+  BodyVector m_delta;
+};
+
+}  // namespace reachlab::ik

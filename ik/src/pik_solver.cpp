@@ -1,0 +1,304 @@
+#include "reachlab/ik/pik_solver.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace reachlab::ik {
+namespace {
+
+constexpr int kComLevel = 0, kWristLevel = 1, kShoulderLevel = 2;
+
+void checkTask(const PikTaskSettings& task, const char* name) {
+  if (!(task.damping > 0.0 && std::isfinite(task.damping)))
+    throw std::invalid_argument(std::string("PikSettings: ") + name + ".damping must be positive and finite");
+  if (!(task.max_error_norm > 0.0))
+    throw std::invalid_argument(std::string("PikSettings: ") + name + ".max_error_norm must be positive");
+}
+
+IkTaskConfig taskConfig(int level, int rows, const PikTaskSettings& task) {
+  IkTaskConfig config;
+  config.level = level;
+  config.rows = rows;
+  config.damping = task.damping;
+  config.max_error_norm = task.max_error_norm;
+  return config;
+}
+
+bool finiteGoal(const std::optional<Eigen::Vector3d>& goal) {
+  return !goal || goal->allFinite();
+}
+
+}  // namespace
+
+BodyVector defaultJointWeights() {
+  BodyVector w = BodyVector::Ones();
+  w.segment<5>(dofIndex(BodyDof::BackFlexion)).setConstant(0.1);
+  return w;
+}
+
+PikSolver::PikSolver(const Skeleton& skeleton, const PikSettings& settings)
+    : m_settings(settings), m_model(skeleton, settings.body), m_ik(kBodyDofs) {
+  if (settings.steps < 1) throw std::invalid_argument("PikSettings: steps must be at least 1");
+  if (!(settings.tolerance >= 0.0)) throw std::invalid_argument("PikSettings: tolerance must be >= 0 metres");
+  if (!(settings.stall_threshold >= 0.0))
+    throw std::invalid_argument("PikSettings: stall_threshold must be >= 0");
+  if (!(settings.rest_gain >= 0.0 && settings.rest_gain <= 1.0))
+    throw std::invalid_argument("PikSettings: rest_gain must lie in [0, 1]");
+  if (!(settings.rank_tolerance > 0.0 && settings.rank_tolerance < 1.0))
+    throw std::invalid_argument("PikSettings: rank_tolerance must lie in (0, 1)");
+  const PikObserverSettings& obs = settings.observer;
+  if (!(obs.extension_threshold >= 0.0 && obs.direction_threshold >= 0.0 &&
+        std::isfinite(obs.flexion_increment)))
+    throw std::invalid_argument("PikSettings: observer thresholds must be >= 0 and the increment finite");
+  checkTask(settings.com, "com");
+  checkTask(settings.wrist, "wrist");
+  checkTask(settings.shoulder, "shoulder");
+
+  if (!(settings.backtrack_increase >= 0.0))
+    throw std::invalid_argument("PikSettings: backtrack_increase must be >= 0");
+  if (!(settings.max_joint_step > 0.0))
+    throw std::invalid_argument("PikSettings: max_joint_step must be positive (radians)");
+  if (!(settings.max_optimisation_norm >= 0.0))
+    throw std::invalid_argument("PikSettings: max_optimisation_norm must be >= 0 radians");
+  if (!settings.joint_weights.allFinite() || (settings.joint_weights.array() <= 0.0).any())
+    throw std::invalid_argument("PikSettings: joint_weights must all be positive and finite");
+  m_ik.setLimits(m_model.limits().lower, m_model.limits().upper);
+  m_ik.setWeights(settings.joint_weights);
+  m_ik.setRankTolerance(settings.rank_tolerance);
+  m_com_task = m_ik.addTask(taskConfig(kComLevel, 2, settings.com));
+  for (int s = 0; s < 2; ++s) m_wrist_task[s] = m_ik.addTask(taskConfig(kWristLevel, 3, settings.wrist));
+  for (int s = 0; s < 2; ++s)
+    m_shoulder_task[s] = m_ik.addTask(taskConfig(kShoulderLevel, 3, settings.shoulder));
+  for (const PikExtraTask& extra : settings.extra_tasks) {
+    if (extra.joint == Joint::WristLeft || extra.joint == Joint::WristRight || extra.joint == Joint::Foot)
+      throw std::invalid_argument("PikSettings: extra task on " + std::string(jointName(extra.joint)) +
+                                  " is not allowed (wrists are tasks already; the foot cannot move)");
+    if (extra.level < 0 || extra.level >= kMaxPriorityLevels)
+      throw std::invalid_argument("PikSettings: extra task level must lie in 0.." +
+                                  std::to_string(kMaxPriorityLevels - 1));
+    checkTask(extra.task, "extra_tasks[].task");
+    m_extra.push_back({extra, m_ik.addTask(taskConfig(extra.level, 3, extra.task))});
+  }
+  m_level_slot.fill(-1);
+  auto use = [&](int level) { m_level_slot[level] = 0; };
+  use(kComLevel), use(kWristLevel), use(kShoulderLevel);
+  for (const ExtraTaskState& extra : m_extra) use(extra.config.level);
+  for (int level = 0; level < kMaxIkLevels; ++level)
+    if (m_level_slot[level] == 0) m_level_slot[level] = m_level_count++;
+  m_delta.setZero();
+  m_jacobian.setZero();
+  reset();
+}
+
+void PikSolver::reset() {
+  forwardKinematics(m_model, m_model.restAngles(), m_kin);
+  fillPosture(m_kin, m_posture);
+  m_posture.stats = SolverStats{};
+  m_posture.stats.level_count = m_level_count;
+  m_observer_fired = {false, false};
+}
+
+bool PikSolver::setJointAngles(const BodyVector& q) {
+  if (!q.allFinite()) return false;
+  const BodyVector clamped = q.cwiseMax(m_model.limits().lower).cwiseMin(m_model.limits().upper);
+  forwardKinematics(m_model, clamped, m_kin);
+  fillPosture(m_kin, m_posture);
+  return true;
+}
+
+double PikSolver::computeErrors(const EffectorGoals& goals) {
+  double sum = 0.0;
+  m_worst_counted = 0.0;
+  m_counted_sum = 0.0;
+  auto counted = [&](double norm) {
+    sum += norm;
+    m_counted_sum += norm;
+    m_worst_counted = std::max(m_worst_counted, norm);
+  };
+  auto& com = m_ik.error(m_com_task);
+  com = m_model.restComXY() - m_kin.com_W.head<2>();
+  counted(com.norm());
+  const std::array<const std::optional<Eigen::Vector3d>*, 2> wrist_goal = {&goals.wrist_left_W,
+                                                                           &goals.wrist_right_W};
+  for (int s = 0; s < 2; ++s) {
+    const Side side = static_cast<Side>(s);
+    m_ik.setActive(m_wrist_task[s], wrist_goal[s]->has_value());
+    if (*wrist_goal[s]) {
+      auto& e = m_ik.error(m_wrist_task[s]);
+      e = **wrist_goal[s] - m_kin.position(wristOf(side));
+      counted(e.norm());
+    }
+    auto& e = m_ik.error(m_shoulder_task[s]);
+    e = m_model.skeleton().rest(shoulderOf(side)) - m_kin.position(shoulderOf(side));
+    sum += e.norm();  // in the stall test, not in convergence: shoulders yield to the wrists
+  }
+  for (const ExtraTaskState& extra : m_extra) {
+    const bool from_vision = extra.config.joint == Joint::Head;
+    const bool active = !from_vision || goals.head_W.has_value();
+    m_ik.setActive(extra.id, active);
+    if (!active) continue;
+    const Eigen::Vector3d goal = from_vision ? *goals.head_W : m_model.skeleton().rest(extra.config.joint);
+    auto& e = m_ik.error(extra.id);
+    e = goal - m_kin.position(extra.config.joint);
+    if (extra.config.counts_for_convergence)
+      counted(e.norm());
+    else
+      sum += e.norm();
+  }
+  return sum;
+}
+
+void PikSolver::computeJacobians() {
+  comJacobian(m_model, m_kin, m_jacobian);
+  m_ik.jacobian(m_com_task) = m_jacobian.topRows<2>();
+  for (int s = 0; s < 2; ++s) {
+    const Side side = static_cast<Side>(s);
+    if (m_ik.active(m_wrist_task[s])) {
+      pointJacobian(m_model, m_kin, wristOf(side), m_jacobian);
+      m_ik.jacobian(m_wrist_task[s]) = m_jacobian;
+    }
+    pointJacobian(m_model, m_kin, shoulderOf(side), m_jacobian);
+    m_ik.jacobian(m_shoulder_task[s]) = m_jacobian;
+  }
+  for (const ExtraTaskState& extra : m_extra) {
+    if (!m_ik.active(extra.id)) continue;
+    pointJacobian(m_model, m_kin, extra.config.joint, m_jacobian);
+    m_ik.jacobian(extra.id) = m_jacobian;
+  }
+}
+
+void PikSolver::computeOptimisation(const EffectorGoals& goals) {
+  auto& z = m_ik.optimisation();
+  z = -m_settings.rest_gain * (m_kin.q - m_model.restAngles());
+  const double norm = z.norm();
+  if (norm > m_settings.max_optimisation_norm) z *= m_settings.max_optimisation_norm / norm;
+  const PikObserverSettings& obs = m_settings.observer;
+  const std::array<const std::optional<Eigen::Vector3d>*, 2> wrist_goal = {&goals.wrist_left_W,
+                                                                           &goals.wrist_right_W};
+  for (int s = 0; s < 2; ++s) {
+    const Side side = static_cast<Side>(s);
+    m_observer_fired[s] = false;
+    if (!obs.enabled || !*wrist_goal[s]) continue;
+    const int elbow = dofIndex(elbowFlexionOf(side));
+    if (m_kin.q[elbow] > obs.extension_threshold) continue;
+    const Eigen::Vector3d& shoulder = m_kin.position(shoulderOf(side));
+    const Eigen::Vector3d to_goal = **wrist_goal[s] - shoulder;
+    const Eigen::Vector3d to_wrist = m_kin.position(wristOf(side)) - shoulder;
+    const double angle = std::atan2(to_goal.cross(to_wrist).norm(), to_goal.dot(to_wrist));
+    // Closer than the arm by more than the tolerance: a goal at arm's length needs no flexion.
+    if (angle < obs.direction_threshold && to_goal.norm() < m_model.armLength(side) - m_settings.tolerance) {
+      z[elbow] = obs.flexion_increment;
+      m_observer_fired[s] = true;
+    }
+  }
+}
+
+void PikSolver::correctBalance() {
+  const double threshold = m_settings.balance_correction_threshold;
+  if (!(threshold > 0.0)) return;
+  for (int pass = 0; pass < 2; ++pass) {
+    auto& e = m_ik.error(m_com_task);
+    e = m_model.restComXY() - m_kin.com_W.head<2>();
+    if (e.norm() <= threshold) return;
+    comJacobian(m_model, m_kin, m_jacobian);
+    m_ik.jacobian(m_com_task) = m_jacobian.topRows<2>();
+    m_ik.stepLevels(m_kin.q, m_delta, kComLevel);
+    const BodyVector next =
+        (m_kin.q + m_delta).cwiseMax(m_model.limits().lower).cwiseMin(m_model.limits().upper);
+    if (!next.allFinite()) return;
+    forwardKinematics(m_model, next, m_kin);
+  }
+}
+
+void PikSolver::writeStats(SolveStatus status, int iterations, double elapsed_us) {
+  SolverStats& stats = m_posture.stats;
+  stats.status = status;
+  stats.iterations = iterations;
+  stats.level_count = m_level_count;
+  stats.level_residual.fill(0.0);
+  for (int t = 0; t < m_ik.taskCount(); ++t) {
+    if (!m_ik.active(t)) continue;
+    const int slot = m_level_slot[m_ik.taskConfig(t).level];
+    const double n = m_ik.error(t).norm();
+    stats.level_residual[slot] = std::sqrt(stats.level_residual[slot] * stats.level_residual[slot] + n * n);
+  }
+  stats.clamped_joints = iterations > 0 ? m_step_report.clamped_count : 0;
+  stats.observer_fired = m_observer_fired;
+  stats.swivel_angle = {0.0, 0.0};
+  stats.solve_time_us = elapsed_us;
+}
+
+const Posture& PikSolver::solve(const EffectorGoals& goals) {
+  return solve(goals, m_settings.steps);
+}
+
+const Posture& PikSolver::solve(const EffectorGoals& goals, int max_steps) {
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  };
+  if (!finiteGoal(goals.head_W) || !finiteGoal(goals.wrist_left_W) || !finiteGoal(goals.wrist_right_W) ||
+      !finiteGoal(goals.cog_W)) {
+    m_posture.stats.status = SolveStatus::InvalidInput;
+    m_posture.stats.iterations = 0;
+    m_posture.stats.solve_time_us = elapsed();
+    return m_posture;
+  }
+  m_observer_fired = {false, false};
+  double sum = computeErrors(goals);
+  SolveStatus status = SolveStatus::MaxSteps;
+  int iterations = 0;
+  if (m_worst_counted <= m_settings.tolerance) status = SolveStatus::Converged;
+  while (status != SolveStatus::Converged && iterations < max_steps) {
+    computeJacobians();
+    computeOptimisation(goals);
+    m_step_report = m_ik.step(m_kin.q, m_delta);
+    const double largest = m_delta.cwiseAbs().maxCoeff();
+    if (largest > m_settings.max_joint_step) m_delta *= m_settings.max_joint_step / largest;
+    // Clamped joints are meant to land exactly on their limit; the cut removes rounding.
+    const BodyVector next =
+        (m_kin.q + m_delta).cwiseMax(m_model.limits().lower).cwiseMin(m_model.limits().upper);
+    if (!next.allFinite()) {  // cannot happen with positive damping; never let it through
+      status = SolveStatus::Singular;
+      sum = computeErrors(goals);
+      break;
+    }
+    const BodyVector start = m_kin.q;
+    const double previous = sum;
+    const double previous_counted = m_counted_sum;
+    forwardKinematics(m_model, next, m_kin);
+    sum = computeErrors(goals);
+    for (int halving = 0;
+         halving < 3 && m_counted_sum > previous_counted * (1.0 + m_settings.backtrack_increase) + 1e-9;
+         ++halving) {
+      m_delta *= 0.5;  // θ + Δθ/2 stays inside the (convex) joint box
+      forwardKinematics(m_model, start + m_delta, m_kin);
+      sum = computeErrors(goals);
+    }
+    correctBalance();
+    sum = computeErrors(goals);
+    ++iterations;
+    if (m_worst_counted <= m_settings.tolerance) {
+      status = SolveStatus::Converged;
+    } else if (std::abs(previous - sum) < m_settings.stall_threshold) {
+      break;  // the error sum reached a constant value
+    }
+  }
+  if (status == SolveStatus::MaxSteps) {
+    const std::array<const std::optional<Eigen::Vector3d>*, 2> wrist_goal = {&goals.wrist_left_W,
+                                                                             &goals.wrist_right_W};
+    for (int s = 0; s < 2; ++s) {
+      const Side side = static_cast<Side>(s);
+      if (*wrist_goal[s] && (**wrist_goal[s] - m_kin.position(shoulderOf(side))).norm() >
+                                m_model.armLength(side) + m_settings.tolerance)
+        status = SolveStatus::Unreachable;
+    }
+  }
+  fillPosture(m_kin, m_posture);
+  writeStats(status, iterations, elapsed());
+  return m_posture;
+}
+
+}  // namespace reachlab::ik

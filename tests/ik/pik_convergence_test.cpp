@@ -1,0 +1,119 @@
+// PIK acceptance over 2000 seeded reachable cases (issue 3): tracking and cold starts, with
+// the distributions printed so the report can quote them.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <vector>
+
+#include "pik_test_support.h"
+#include "reachlab/ik/pik_solver.h"
+
+namespace reachlab::ik {
+namespace {
+
+using testing::comError;
+using testing::randomBalancedAngles;
+using testing::withinLimits;
+using testing::wristError;
+using testing::wristGoalsOf;
+
+constexpr int kCases = 2000;
+
+struct CaseRun {
+  int iterations_to_1mm = -1;  // −1: never within the budget
+  double com_after_first = 0.0;
+  double final_error = 0.0;  // max of wrists and CoM after the budget
+};
+
+// Runs one step per solve() call so the error after every iteration can be recorded; the
+// solver's own early stop is by tolerance only (stall detection off) to measure the method.
+CaseRun runCase(PikSolver& solver, const EffectorGoals& goals, int budget) {
+  CaseRun run;
+  for (int it = 1; it <= budget; ++it) {
+    solver.solve(goals, 1);
+    EXPECT_TRUE(withinLimits(solver.model(), solver.jointAngles()));
+    const double com = comError(solver.model(), solver.kinematics());
+    const double err = std::max(wristError(solver.kinematics(), goals), com);
+    if (it == 1) run.com_after_first = com;
+    run.final_error = err;
+    if (err < 1e-3 && run.iterations_to_1mm < 0) run.iterations_to_1mm = it;
+  }
+  return run;
+}
+
+void printDistribution(const char* name, const std::vector<CaseRun>& runs, int budget) {
+  std::vector<int> histogram(budget + 2, 0);
+  std::vector<double> com, final_error;
+  for (const CaseRun& r : runs) {
+    ++histogram[r.iterations_to_1mm < 0 ? budget + 1 : r.iterations_to_1mm];
+    com.push_back(r.com_after_first);
+    final_error.push_back(r.final_error);
+  }
+  std::sort(com.begin(), com.end());
+  std::sort(final_error.begin(), final_error.end());
+  const auto pct = [&](const std::vector<double>& v, double p) {
+    return v[std::min(v.size() - 1, std::size_t(p * v.size()))];
+  };
+  std::printf("[%s] iterations to < 1 mm (wrists and CoM), %zu cases:\n", name, runs.size());
+  int cumulative = 0;
+  for (int it = 1; it <= budget; ++it) {
+    cumulative += histogram[it];
+    if (histogram[it] > 0 || it == budget)
+      std::printf("  <= %2d: %5d (%6.2f %%)\n", it, cumulative, 100.0 * cumulative / runs.size());
+  }
+  std::printf("  never: %d\n", histogram[budget + 1]);
+  std::printf("  CoM horizontal error after iteration 1: median %.2e m, p99 %.2e m, max %.2e m\n",
+              pct(com, 0.5), pct(com, 0.99), com.back());
+  std::printf("  error after %d iterations: median %.2e m, p95 %.2e m, p99.5 %.2e m, max %.2e m\n", budget,
+              pct(final_error, 0.5), pct(final_error, 0.95), pct(final_error, 0.995), final_error.back());
+}
+
+PikSettings measurementSettings() {
+  PikSettings settings;
+  settings.stall_threshold = 0.0;
+  return settings;
+}
+
+TEST(PikConvergence, TrackingStartReachesOneMillimetreWithinFiveIterations) {
+  PikSolver solver(defaultSkeleton(1.75), measurementSettings());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> perturb(-0.1, 0.1);
+  std::vector<CaseRun> runs;
+  for (int c = 0; c < kCases; ++c) {
+    const BodyVector truth = randomBalancedAngles(solver.model(), rng);
+    BodyKinematics kin;
+    forwardKinematics(solver.model(), truth, kin);
+    const EffectorGoals goals = wristGoalsOf(kin);
+    BodyVector start = truth;
+    for (int d = 0; d < kBodyDofs; ++d) start[d] += perturb(rng);
+    solver.setJointAngles(start);
+    runs.push_back(runCase(solver, goals, 5));
+  }
+  printDistribution("tracking", runs, 5);
+  const auto ok =
+      std::count_if(runs.begin(), runs.end(), [](const CaseRun& r) { return r.iterations_to_1mm > 0; });
+  EXPECT_GE(ok, 0.995 * kCases);
+  for (const CaseRun& r : runs) EXPECT_LT(r.com_after_first, 1e-3);
+}
+
+TEST(PikConvergence, ColdStartReachesOneMillimetreWithinTwentyIterations) {
+  PikSolver solver(defaultSkeleton(1.75), measurementSettings());
+  std::mt19937 rng(5);
+  std::vector<CaseRun> runs;
+  for (int c = 0; c < kCases; ++c) {
+    const BodyVector truth = randomBalancedAngles(solver.model(), rng);
+    BodyKinematics kin;
+    forwardKinematics(solver.model(), truth, kin);
+    solver.reset();
+    runs.push_back(runCase(solver, wristGoalsOf(kin), 20));
+  }
+  printDistribution("cold", runs, 20);
+  const auto ok =
+      std::count_if(runs.begin(), runs.end(), [](const CaseRun& r) { return r.iterations_to_1mm > 0; });
+  EXPECT_GE(ok, 0.95 * kCases);
+  for (const CaseRun& r : runs) EXPECT_LT(r.com_after_first, 1e-3);
+}
+
+}  // namespace
+}  // namespace reachlab::ik
