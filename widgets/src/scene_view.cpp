@@ -178,6 +178,10 @@ SceneView::SceneView(const QString& title, QWidget* parent)
     d.renderer->AddActor(d.goals[i]);
   }
 
+  d.owner = this;
+  d.buildLayers(*d.renderer);
+  d.box_widget->SetInteractor(d.window->GetInteractor());
+
   d.title_text = title;
   d.title->SetInput(title.toUtf8().constData());
   d.title->GetTextProperty()->SetFontSize(14);

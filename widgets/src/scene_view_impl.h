@@ -16,12 +16,15 @@ class QVTKOpenGLNativeWidget;
 
 #include <vtkActor.h>
 #include <vtkBillboardTextActor3D.h>
+#include <vtkBoxRepresentation.h>
+#include <vtkBoxWidget2.h>
 #include <vtkCellArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkRenderer.h>
 #include <vtkTextActor.h>
+#include <vtkUnsignedCharArray.h>
 
 namespace reachlab::widgets {
 
@@ -50,6 +53,31 @@ struct SceneView::Impl {
 
   QString title_text;
   vtkNew<vtkTextActor> title;
+
+  // Obstacles and targets.
+  std::vector<ik::Obstacle> obstacles;
+  std::vector<vtkSmartPointer<vtkActor>> obstacle_actors;
+  std::vector<bool> obstacle_colliding;
+  std::vector<vtkSmartPointer<vtkActor>> target_actors;
+  std::vector<vtkSmartPointer<vtkBillboardTextActor3D>> target_labels;
+  vtkNew<vtkBoxWidget2> box_widget;
+  vtkNew<vtkBoxRepresentation> box_representation;
+  vtkNew<vtkCallbackCommand> box_observer;
+  int edited_obstacle = -1;
+  SceneView* owner = nullptr;
+  void placeBoxWidget();
+  void onBoxWidgetMoved();
+
+  // Reach cloud and envelope.
+  vtkNew<vtkPoints> cloud_points;
+  vtkNew<vtkCellArray> cloud_vertices;
+  vtkNew<vtkUnsignedCharArray> cloud_colours;
+  vtkNew<vtkPolyData> cloud;
+  vtkSmartPointer<vtkActor> cloud_actor;
+  vtkSmartPointer<vtkPolyData> envelope;
+  vtkSmartPointer<vtkActor> envelope_actor;
+  bool envelope_enabled = true;
+  void buildLayers(vtkRenderer& renderer);
 };
 
 }  // namespace reachlab::widgets

@@ -1,0 +1,31 @@
+// The numbers the comparison panel and charts show for one frame: each solver's wrist error
+// (to the ground truth when the source has it, else to the wrist goal) and how far the two
+// solvers' postures disagree (elbows, swivel angles, trunk axes). Pure functions, no Qt.
+#pragma once
+
+#include <array>
+#include <optional>
+
+#include "reachlab/ik/goals.h"
+#include "reachlab/ik/posture.h"
+#include "reachlab/pipeline/stereo_frame.h"
+
+namespace reachlab::widgets {
+
+struct PostureDisagreement {
+  bool valid = false;                         // both postures valid
+  std::array<double, 2> elbow_distance{};     // per ik::Side, metres
+  std::array<double, 2> wrist_distance{};     // per ik::Side, metres
+  std::array<double, 2> swivel_difference{};  // per ik::Side, |analytic - numeric|, radians
+  double trunk_axis_angle = 0.0;              // between the back→neck axes, radians
+  double shoulder_line_angle = 0.0;           // between the left→right shoulder lines, radians
+};
+
+PostureDisagreement comparePostures(const ik::Posture& analytic, const ik::Posture& numeric);
+
+// Largest of the two wrists' errors of `posture`, metres: to the true wrist centres when
+// `truth` is given, else to the wrist goals present. Empty when nothing to compare with.
+std::optional<double> wristError(const ik::Posture& posture, const ik::EffectorGoals& goals,
+                                 const std::optional<pipeline::GroundTruth>& truth);
+
+}  // namespace reachlab::widgets

@@ -1,0 +1,141 @@
+#include "reachlab/widgets/rolling_chart.h"
+
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkAxis.h>
+#include <vtkBrush.h>
+#include <vtkChartLegend.h>
+#include <vtkChartXY.h>
+#include <vtkContextScene.h>
+#include <vtkContextView.h>
+#include <vtkDoubleArray.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkNew.h>
+#include <vtkPen.h>
+#include <vtkPlot.h>
+#include <vtkRenderer.h>
+#include <vtkTable.h>
+#include <vtkTextProperty.h>
+
+#include <QVBoxLayout>
+#include <deque>
+
+namespace reachlab::widgets {
+
+struct RollingChart::Impl {
+  QVTKOpenGLNativeWidget* vtk_widget = nullptr;
+  vtkNew<vtkGenericOpenGLRenderWindow> window;
+  vtkNew<vtkContextView> view;
+  vtkNew<vtkChartXY> chart;
+  vtkNew<vtkTable> table;
+  std::vector<vtkSmartPointer<vtkDoubleArray>> columns;  // x, then one per series
+  std::deque<std::vector<double>> rows;                  // newest last
+  int window_samples = 300;
+  bool dirty = false;
+
+  void fill() {
+    const auto n = static_cast<vtkIdType>(rows.size());
+    for (auto& column : columns) column->SetNumberOfTuples(n);
+    for (vtkIdType i = 0; i < n; ++i)
+      for (std::size_t c = 0; c < columns.size(); ++c)
+        columns[c]->SetValue(i, rows[static_cast<std::size_t>(i)][c]);
+    for (auto& column : columns) column->Modified();
+    table->Modified();
+    dirty = false;
+  }
+};
+
+RollingChart::RollingChart(const QString& title, const QString& x_label, const QString& y_label,
+                           const std::vector<ChartSeries>& series, int window_samples, QWidget* parent)
+    : QWidget(parent), m_impl(std::make_unique<Impl>()) {
+  Impl& d = *m_impl;
+  d.window_samples = window_samples;
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  d.vtk_widget = new QVTKOpenGLNativeWidget(this);
+  d.vtk_widget->setRenderWindow(d.window);
+  d.vtk_widget->setMinimumSize(200, 140);
+  layout->addWidget(d.vtk_widget);
+  d.view->SetRenderWindow(d.window);
+  d.view->SetInteractor(d.window->GetInteractor());
+  d.view->GetRenderer()->SetBackground(colours::kBackground.rf(), colours::kBackground.gf(),
+                                       colours::kBackground.bf());
+  d.view->GetScene()->AddItem(d.chart);
+
+  d.chart->SetTitle(title.toUtf8().constData());
+  d.chart->GetTitleProperties()->SetColor(0.8, 0.85, 0.92);
+  d.chart->GetTitleProperties()->SetFontSize(13);
+  d.chart->SetShowLegend(true);
+  d.chart->GetLegend()->GetLabelProperties()->SetColor(0.85, 0.87, 0.9);
+  d.chart->GetLegend()->GetBrush()->SetColor(40, 43, 50, 200);
+  d.chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::LEFT);
+  d.chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
+  const char* labels[2] = {nullptr, nullptr};
+  const QByteArray x = x_label.toUtf8(), y = y_label.toUtf8();
+  labels[0] = x.constData();
+  labels[1] = y.constData();
+  const int axes[2] = {vtkAxis::BOTTOM, vtkAxis::LEFT};
+  for (int i = 0; i < 2; ++i) {
+    vtkAxis* axis = d.chart->GetAxis(axes[i]);
+    axis->SetTitle(labels[i]);
+    axis->GetTitleProperties()->SetColor(0.75, 0.78, 0.85);
+    axis->GetTitleProperties()->SetFontSize(11);
+    axis->GetLabelProperties()->SetColor(0.7, 0.72, 0.78);
+    axis->GetLabelProperties()->SetFontSize(10);
+    axis->GetPen()->SetColor(120, 125, 135, 255);
+    axis->GetGridPen()->SetColor(60, 64, 72, 255);
+  }
+  d.chart->GetAxis(vtkAxis::LEFT)->SetMinimum(0.0);
+
+  auto x_column = vtkSmartPointer<vtkDoubleArray>::New();
+  x_column->SetName(x.constData());
+  d.table->AddColumn(x_column);
+  d.columns.push_back(x_column);
+  for (const auto& s : series) {
+    auto column = vtkSmartPointer<vtkDoubleArray>::New();
+    column->SetName(s.name.c_str());
+    d.table->AddColumn(column);
+    d.columns.push_back(column);
+  }
+  d.fill();
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    vtkPlot* plot = d.chart->AddPlot(vtkChart::LINE);
+    plot->SetInputData(d.table, 0, static_cast<vtkIdType>(i + 1));
+    plot->SetColor(series[i].colour.r, series[i].colour.g, series[i].colour.b, 255);
+    plot->SetWidth(2.0);
+  }
+}
+
+RollingChart::~RollingChart() = default;
+
+void RollingChart::append(double x, const std::vector<double>& values) {
+  Impl& d = *m_impl;
+  std::vector<double> row(d.columns.size(), std::numeric_limits<double>::quiet_NaN());
+  row[0] = x;
+  for (std::size_t i = 0; i < values.size() && i + 1 < row.size(); ++i) row[i + 1] = values[i];
+  // A source that restarted (x went back) starts a new trace.
+  if (!d.rows.empty() && x < d.rows.back()[0]) d.rows.clear();
+  d.rows.push_back(std::move(row));
+  while (static_cast<int>(d.rows.size()) > d.window_samples) d.rows.pop_front();
+  d.dirty = true;
+}
+
+void RollingChart::clear() {
+  m_impl->rows.clear();
+  m_impl->dirty = true;
+}
+
+void RollingChart::render() {
+  if (m_impl->dirty) m_impl->fill();
+  m_impl->chart->RecalculateBounds();
+  m_impl->window->Render();
+}
+
+int RollingChart::sampleCount() const {
+  return static_cast<int>(m_impl->rows.size());
+}
+
+int RollingChart::seriesCount() const {
+  return static_cast<int>(m_impl->chart->GetNumberOfPlots());
+}
+
+}  // namespace reachlab::widgets

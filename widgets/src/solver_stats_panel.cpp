@@ -1,0 +1,135 @@
+#include "reachlab/widgets/solver_stats_panel.h"
+
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QLabel>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "reachlab/widgets/palette.h"
+
+namespace reachlab::widgets {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+QString mm(double m) {
+  return QString::number(m * 1000.0, 'f', 1);
+}
+QString deg(double rad) {
+  return QString::number(rad * kRadToDeg, 'f', 1);
+}
+QString colourCss(Rgb c) {
+  return QString("color: rgb(%1,%2,%3); font-weight: bold;").arg(c.r).arg(c.g).arg(c.b);
+}
+
+}  // namespace
+
+SolverStatsPanel::SolverStatsPanel(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(4, 4, 4, 4);
+  auto* stats_box = new QGroupBox("Solver statistics (frame on screen)");
+  auto* grid = new QGridLayout(stats_box);
+  grid->setVerticalSpacing(2);
+  auto* a = new QLabel("Analytic");
+  auto* n = new QLabel("Numeric");
+  a->setStyleSheet(colourCss(colours::kAnalytic));
+  n->setStyleSheet(colourCss(colours::kNumeric));
+  grid->addWidget(a, 0, 1);
+  grid->addWidget(n, 0, 2);
+  const QStringList names = {"status",           "iterations",     "residual / level (mm)",
+                             "clamped joints",   "observer L / R", "swivel L / R (°)",
+                             "wrist error (mm)", "solve time (µs)"};
+  for (const QString& name : names) {
+    Row row{name, {new QLabel("–"), new QLabel("–")}};
+    const int r = static_cast<int>(m_rows.size()) + 1;
+    auto* label = new QLabel(name);
+    label->setStyleSheet("color: #9aa3b0;");
+    grid->addWidget(label, r, 0);
+    for (int c = 0; c < 2; ++c) {
+      row.cells[c]->setTextInteractionFlags(Qt::TextSelectableByMouse);
+      grid->addWidget(row.cells[c], r, c + 1);
+    }
+    m_rows.push_back(row);
+  }
+  grid->setColumnStretch(1, 1);
+  grid->setColumnStretch(2, 1);
+  layout->addWidget(stats_box);
+
+  auto* dis_box = new QGroupBox("Disagreement analytic ↔ numeric");
+  auto* dgrid = new QGridLayout(dis_box);
+  dgrid->setVerticalSpacing(2);
+  dgrid->addWidget(new QLabel("Left"), 0, 1);
+  dgrid->addWidget(new QLabel("Right"), 0, 2);
+  const QStringList dnames = {"elbow distance (mm)", "wrist distance (mm)", "swivel difference (°)",
+                              "trunk axis angle (°)", "shoulder line angle (°)"};
+  for (const QString& name : dnames) {
+    Row row{name, {new QLabel("–"), new QLabel("–")}};
+    const int r = static_cast<int>(m_disagreement.size()) + 1;
+    auto* label = new QLabel(name);
+    label->setStyleSheet("color: #9aa3b0;");
+    dgrid->addWidget(label, r, 0);
+    dgrid->addWidget(row.cells[0], r, 1);
+    dgrid->addWidget(row.cells[1], r, 2);
+    m_disagreement.push_back(row);
+  }
+  dgrid->setColumnStretch(1, 1);
+  dgrid->setColumnStretch(2, 1);
+  layout->addWidget(dis_box);
+}
+
+void SolverStatsPanel::showPostures(const ik::Posture& analytic, const ik::Posture& numeric,
+                                    const std::optional<double>& analytic_error,
+                                    const std::optional<double>& numeric_error) {
+  const ik::Posture* postures[2] = {&analytic, &numeric};
+  const std::optional<double>* errors[2] = {&analytic_error, &numeric_error};
+  for (int c = 0; c < 2; ++c) {
+    const ik::Posture& p = *postures[c];
+    const ik::SolverStats& s = p.stats;
+    const bool ran = p.valid && s.status != ik::SolveStatus::NotRun;
+    auto set = [&](int row, const QString& text) {
+      m_rows[static_cast<std::size_t>(row)].cells[c]->setText(text);
+    };
+    set(0, QString::fromUtf8(ik::statusName(s.status).data(),
+                             static_cast<int>(ik::statusName(s.status).size())));
+    if (!ran) {
+      for (int r = 1; r < static_cast<int>(m_rows.size()); ++r) set(r, "–");
+      continue;
+    }
+    set(1, QString::number(s.iterations));
+    QStringList levels;
+    for (int l = 0; l < std::min(s.level_count, ik::kMaxPriorityLevels); ++l)
+      levels << mm(s.level_residual[static_cast<std::size_t>(l)]);
+    set(2, levels.isEmpty() ? "–" : levels.join(" · "));
+    set(3, QString::number(s.clamped_joints));
+    set(4, QString("%1 / %2").arg(s.observer_fired[0] ? "fired" : "–", s.observer_fired[1] ? "fired" : "–"));
+    set(5, QString("%1 / %2").arg(deg(s.swivel_angle[0]), deg(s.swivel_angle[1])));
+    set(6, *errors[c] ? mm(**errors[c]) : "–");
+    set(7, QString::number(s.solve_time_us, 'f', 1));
+  }
+  const PostureDisagreement d = comparePostures(analytic, numeric);
+  for (int side = 0; side < 2; ++side) {
+    const auto s = static_cast<std::size_t>(side);
+    m_disagreement[0].cells[side]->setText(d.valid ? mm(d.elbow_distance[s]) : "–");
+    m_disagreement[1].cells[side]->setText(d.valid ? mm(d.wrist_distance[s]) : "–");
+    m_disagreement[2].cells[side]->setText(d.valid ? deg(d.swivel_difference[s]) : "–");
+  }
+  m_disagreement[3].cells[0]->setText(d.valid ? deg(d.trunk_axis_angle) : "–");
+  m_disagreement[4].cells[0]->setText(d.valid ? deg(d.shoulder_line_angle) : "–");
+  m_disagreement[3].cells[1]->clear();
+  m_disagreement[4].cells[1]->clear();
+}
+
+QLabel* SolverStatsPanel::cell(const QString& row, int column) const {
+  for (const auto* rows : {&m_rows, &m_disagreement})
+    for (const Row& r : *rows)
+      if (r.name == row) return r.cells[column];
+  return nullptr;
+}
+
+QString SolverStatsPanel::cellText(const QString& row, int column) const {
+  QLabel* label = cell(row, column);
+  return label ? label->text() : QString();
+}
+
+}  // namespace reachlab::widgets
