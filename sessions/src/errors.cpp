@@ -5,17 +5,19 @@
 #include <filesystem>
 #include <fstream>
 
+#include "hdf5_errors.h"
+
 namespace reachlab::sessions {
 
 bool isHdf5File(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw IoError("no such file: " + path);
   if (!std::ifstream(path, std::ios::binary)) throw IoError("cannot read " + path);
-  H5::Exception::dontPrint();
+  detail::silenceHdf5();
   try {
     return H5::H5File::isHdf5(path.c_str());
   } catch (const H5::Exception& e) {
-    throw IoError(path + ": " + e.getDetailMsg());
+    throw IoError(path + ": " + detail::describe(e));
   }
 }
 

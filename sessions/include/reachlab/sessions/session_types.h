@@ -1,0 +1,83 @@
+// Plain values a session file holds, shared by the writer, the reader, reanalysis, reports
+// and exports: the session-wide metadata and the per-frame columns as loaded into memory.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "reachlab/ik/goals.h"
+#include "reachlab/ik/posture.h"
+#include "reachlab/ik/skeleton.h"
+#include "reachlab/pipeline/frame_result.h"
+#include "reachlab/pipeline/stereo_calibration.h"
+
+namespace reachlab::sessions {
+
+// The format version this build writes and the newest it reads (docs/session-format.md).
+inline constexpr int kSessionFormatVersion = 1;
+
+// How raw stereo frames are stored, the user's choice per recording.
+enum class ImageStorage : int {
+  None = 0,  // no images (smallest; IK-only reanalysis still possible)
+  Raw = 1,   // [N,H,W,3] uint8, one frame per chunk, deflate (level 0: uncompressed)
+  Jpeg = 2,  // encoded bytes per frame, flat uint8 dataset + per-frame offset/size
+  Png = 3,   // as Jpeg, lossless
+};
+std::string imageStorageName(ImageStorage storage);
+// Parses "none", "raw", "jpeg", "png"; throws std::invalid_argument naming the value.
+ImageStorage parseImageStorage(const std::string& name);
+
+// Session-wide values, written once when recording starts.
+struct SessionMetadata {
+  std::string created_utc;  // ISO-8601; the writer fills it when empty
+  std::string source;       // FrameSource::describe() of the recorded source
+  double frame_rate = 0.0;  // nominal, frames per second (0: unknown)
+  std::optional<pipeline::StereoCalibration> calibration;
+  std::optional<ik::Skeleton> skeleton;
+  std::string scene_json;                            // obstacles etc. as JSON text ("" when none)
+  std::map<std::string, std::string> settings_json;  // stage name → that stage's settings JSON
+};
+
+// How the recording ended, from /recording in the file.
+struct RecordingStatus {
+  std::int64_t frames_received = 0;  // frames the pipeline handed to the writer
+  std::int64_t frames_written = 0;   // frames in the file when the counters were last flushed
+  std::int64_t frames_dropped = 0;   // frames lost entirely (queue full or after a stop)
+  std::int64_t images_dropped = 0;   // frames kept without their images (disk too slow)
+  bool closed_cleanly = false;       // false: the process died or the writer failed
+  std::string state;                 // "recording", "closed" or "failed: <reason>"
+};
+
+// The per-frame data of a recording (or an analysis) as columns of equal length.
+struct FrameColumns {
+  std::vector<std::int64_t> index;
+  std::vector<double> t_s;
+  std::vector<ik::EffectorGoals> goals;
+  std::vector<ik::Posture> analytic;  // valid == false where the solver did not run
+  std::vector<ik::Posture> numeric;
+  std::vector<std::optional<pipeline::GroundTruth>> truth;  // empty when the source had none
+  std::vector<pipeline::StageTimings> timings;
+  std::size_t size() const { return index.size(); }
+};
+
+// One named posture sequence inside an analysis: "analytic", "pik_5", ...
+struct AnalysisTrack {
+  std::string name;
+  ik::SolverKind solver = ik::SolverKind::Analytic;
+  int pik_steps = 0;  // numeric solver's step budget (0 for analytic)
+  std::vector<ik::Posture> postures;
+};
+
+// A reanalysis stored under /analyses/<name>: settings used and one or more tracks over the
+// same frames as the recording.
+struct Analysis {
+  std::string name;
+  std::string created_utc;
+  std::string settings_json;
+  std::vector<AnalysisTrack> tracks;
+};
+
+}  // namespace reachlab::sessions

@@ -1,0 +1,213 @@
+#include "metadata_io.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "h5_io.h"
+#include "reachlab/sessions/errors.h"
+#include "session_schema.h"
+
+namespace reachlab::sessions::detail {
+namespace {
+
+template <int R, int C>
+std::vector<double> rowMajor(const cv::Matx<double, R, C>& m) {
+  return std::vector<double>(m.val, m.val + R * C);
+}
+
+std::vector<double> rowMajor(const cv::Mat& m) {
+  cv::Mat d;
+  m.convertTo(d, CV_64F);
+  d = d.reshape(1, 1);
+  return std::vector<double>(d.begin<double>(), d.end<double>());
+}
+
+std::vector<double> readFixed(const H5::Group& group, const std::string& name, const std::string& path,
+                              const std::vector<hsize_t>& dims) {
+  const std::string full = path + "/" + name;
+  if (!group.nameExists(name)) throw FormatError("missing dataset " + full);
+  if (group.childObjType(name) != H5O_TYPE_DATASET) throw FormatError(full + " is not a dataset");
+  H5::DataSet ds = group.openDataSet(name);
+  if (ds.getTypeClass() != H5T_FLOAT) throw FormatError(full + " is not floating point");
+  H5::DataSpace space = ds.getSpace();
+  const int rank = space.getSimpleExtentNdims();
+  std::vector<hsize_t> actual(static_cast<std::size_t>(std::max(rank, 0)));
+  if (rank > 0) space.getSimpleExtentDims(actual.data());
+  if (actual != dims) {
+    std::string want, got;
+    for (hsize_t d : dims) want += (want.empty() ? "" : "x") + std::to_string(d);
+    for (hsize_t d : actual) got += (got.empty() ? "" : "x") + std::to_string(d);
+    throw FormatError(full + " has shape " + (got.empty() ? "scalar" : got) + ", expected " + want);
+  }
+  std::size_t n = 1;
+  for (hsize_t d : dims) n *= d;
+  std::vector<double> out(n);
+  ds.read(out.data(), H5::PredType::NATIVE_DOUBLE);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(out[i]))
+      throw FormatError(full + " holds a non-finite value at element " + std::to_string(i));
+  return out;
+}
+
+template <int R, int C>
+void fill(cv::Matx<double, R, C>& m, const std::vector<double>& v) {
+  for (int i = 0; i < R * C; ++i) m.val[i] = v[static_cast<std::size_t>(i)];
+}
+
+nlohmann::json parseJson(const std::string& text, const std::string& where) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError(where + " is not valid JSON: " + e.what());
+  }
+}
+
+}  // namespace
+
+std::string skeletonToJson(const ik::Skeleton& s) {
+  nlohmann::json j;
+  j["subject_height"] = s.subject_height;
+  j["upper_arm_length"] = {s.upper_arm_length[0], s.upper_arm_length[1]};
+  j["forearm_length"] = {s.forearm_length[0], s.forearm_length[1]};
+  j["shoulder_width"] = s.shoulder_width;
+  j["back_to_thorax"] = s.back_to_thorax;
+  j["thorax_to_neck"] = s.thorax_to_neck;
+  j["foot_to_back"] = s.foot_to_back;
+  j["neck_to_head"] = s.neck_to_head;
+  return j.dump();
+}
+
+void writeMetadata(H5::H5File& file, const SessionMetadata& m, ImageStorage images) {
+  H5::Group root = file.openGroup("/");
+  writeStringAttribute(root, "reachlab_format", kFormatTag);
+  writeIntAttribute(root, "format_version", kSessionFormatVersion);
+  writeStringAttribute(root, "created_utc", m.created_utc);
+  writeStringAttribute(root, "source", m.source);
+  writeDoubleAttribute(root, "frame_rate", m.frame_rate);
+  writeStringAttribute(root, "units", "m,rad,s");
+  writeStringAttribute(root, "world_frame",
+                       "right-handed, z up, x forward (subject toward cameras), y to the subject's left, "
+                       "origin on the floor under the virtual foot joint");
+  writeStringAttribute(root, "joints",
+                       "foot,back,thorax,neck,head,shoulder_left,shoulder_right,elbow_left,elbow_right,"
+                       "wrist_left,wrist_right");
+  writeStringAttribute(root, "image_storage", imageStorageName(images));
+
+  if (m.calibration) {
+    const pipeline::StereoCalibration& c = *m.calibration;
+    H5::Group g = file.createGroup("calibration");
+    writeMatrix(g, "M1", {3, 3}, rowMajor(c.M1).data());
+    writeMatrix(g, "M2", {3, 3}, rowMajor(c.M2).data());
+    const auto d1 = rowMajor(c.D1), d2 = rowMajor(c.D2);
+    writeMatrix(g, "D1", {d1.size()}, d1.data());
+    writeMatrix(g, "D2", {d2.size()}, d2.data());
+    writeMatrix(g, "R", {3, 3}, rowMajor(c.R).data());
+    writeMatrix(g, "T", {3}, c.T.val);
+    writeMatrix(g, "E", {3, 3}, rowMajor(c.E).data());
+    writeMatrix(g, "F", {3, 3}, rowMajor(c.F).data());
+    Eigen::Matrix<double, 4, 4, Eigen::RowMajor> X = c.X_WCl.matrix();
+    writeMatrix(g, "X_WCl", {4, 4}, X.data());
+    const double size[2] = {static_cast<double>(c.image_size.width),
+                            static_cast<double>(c.image_size.height)};
+    writeMatrix(g, "image_size", {2}, size);
+    writeDoubleAttribute(g, "rms_px", c.rms_px);
+    writeStringAttribute(g, "conventions",
+                         "OpenCV stereo_calib names; camera frames x right, y down, z forward; "
+                         "p_Cr = R p_Cl + T; X_WCl = left camera pose in world (4x4 row-major)");
+  }
+  if (m.skeleton) {
+    H5::Group g = file.createGroup("skeleton");
+    writeStringAttribute(g, "json", skeletonToJson(*m.skeleton));
+    std::vector<double> rest;
+    for (const auto& p : m.skeleton->rest_W) rest.insert(rest.end(), {p.x(), p.y(), p.z()});
+    writeMatrix(g, "rest_W", {ik::kJointCount, 3}, rest.data());
+  }
+  H5::Group settings = file.createGroup("settings");
+  for (const auto& [stage, json] : m.settings_json) writeStringAttribute(settings, stage, json);
+  H5::Group scene = file.createGroup("scene");
+  writeStringAttribute(scene, "json", m.scene_json.empty() ? "{}" : m.scene_json);
+}
+
+SessionMetadata readMetadata(const H5::H5File& file) {
+  SessionMetadata m;
+  H5::Group root = file.openGroup("/");
+  m.created_utc = readStringAttribute(root, "created_utc").value_or("");
+  m.source = readStringAttribute(root, "source").value_or("");
+  m.frame_rate = readDoubleAttribute(root, "frame_rate").value_or(0.0);
+  if (!std::isfinite(m.frame_rate) || m.frame_rate < 0)
+    throw FormatError("attribute /frame_rate is not a rate");
+  if (file.nameExists("calibration")) {
+    H5::Group g = file.openGroup("calibration");
+    pipeline::StereoCalibration c;
+    fill(c.M1, readFixed(g, "M1", "/calibration", {3, 3}));
+    fill(c.M2, readFixed(g, "M2", "/calibration", {3, 3}));
+    for (auto [mat, name] : {std::pair{&c.D1, "D1"}, std::pair{&c.D2, "D2"}}) {
+      const hsize_t n = rowCount(g, name, "/calibration");
+      if (n < 4 || n > 14)
+        throw FormatError("/calibration/" + std::string(name) + " has " + std::to_string(n) +
+                          " coefficients, expected 4..14");
+      const auto v = readFixed(g, name, "/calibration", {n});
+      *mat = cv::Mat(1, static_cast<int>(n), CV_64F);
+      for (hsize_t i = 0; i < n; ++i) mat->at<double>(static_cast<int>(i)) = v[i];
+    }
+    fill(c.R, readFixed(g, "R", "/calibration", {3, 3}));
+    const auto t = readFixed(g, "T", "/calibration", {3});
+    c.T = cv::Vec3d(t[0], t[1], t[2]);
+    fill(c.E, readFixed(g, "E", "/calibration", {3, 3}));
+    fill(c.F, readFixed(g, "F", "/calibration", {3, 3}));
+    const auto x = readFixed(g, "X_WCl", "/calibration", {4, 4});
+    Eigen::Matrix<double, 4, 4, Eigen::RowMajor> X(x.data());
+    c.X_WCl.matrix() = X;
+    const auto size = readFixed(g, "image_size", "/calibration", {2});
+    if (size[0] < 0 || size[1] < 0 || size[0] > 1e5 || size[1] > 1e5)
+      throw FormatError("/calibration/image_size is not an image size");
+    c.image_size = cv::Size(static_cast<int>(size[0]), static_cast<int>(size[1]));
+    c.rms_px = readDoubleAttribute(g, "rms_px").value_or(0.0);
+    m.calibration = c;
+  }
+  if (file.nameExists("skeleton")) {
+    H5::Group g = file.openGroup("skeleton");
+    const auto text = readStringAttribute(g, "json");
+    if (!text) throw FormatError("missing attribute /skeleton json");
+    const nlohmann::json j = parseJson(*text, "/skeleton json");
+    ik::Skeleton s;
+    try {
+      s.subject_height = j.at("subject_height").get<double>();
+      s.upper_arm_length = {j.at("upper_arm_length").at(0).get<double>(),
+                            j.at("upper_arm_length").at(1).get<double>()};
+      s.forearm_length = {j.at("forearm_length").at(0).get<double>(),
+                          j.at("forearm_length").at(1).get<double>()};
+      s.shoulder_width = j.at("shoulder_width").get<double>();
+      s.back_to_thorax = j.at("back_to_thorax").get<double>();
+      s.thorax_to_neck = j.at("thorax_to_neck").get<double>();
+      s.foot_to_back = j.at("foot_to_back").get<double>();
+      s.neck_to_head = j.at("neck_to_head").get<double>();
+    } catch (const nlohmann::json::exception& e) {
+      throw FormatError(std::string("/skeleton json lacks a field: ") + e.what());
+    }
+    const auto rest = readFixed(g, "rest_W", "/skeleton", {ik::kJointCount, 3});
+    for (std::size_t k = 0; k < ik::kJointCount; ++k)
+      s.rest_W[k] = {rest[3 * k], rest[3 * k + 1], rest[3 * k + 2]};
+    m.skeleton = s;
+  }
+  if (file.nameExists("settings")) {
+    H5::Group g = file.openGroup("settings");
+    const int count = g.getNumAttrs();
+    for (int i = 0; i < count; ++i) {
+      H5::Attribute a = g.openAttribute(static_cast<unsigned>(i));
+      const std::string name = a.getName();
+      a.close();
+      m.settings_json[name] = readStringAttribute(g, name).value_or("");
+      parseJson(m.settings_json[name], "/settings " + name);
+    }
+  }
+  if (file.nameExists("scene")) {
+    H5::Group g = file.openGroup("scene");
+    m.scene_json = readStringAttribute(g, "json").value_or("{}");
+    parseJson(m.scene_json, "/scene json");
+  }
+  return m;
+}
+
+}  // namespace reachlab::sessions::detail

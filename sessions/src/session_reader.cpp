@@ -1,0 +1,463 @@
+#include "reachlab/sessions/session_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
+
+#include "h5_io.h"
+#include "hdf5_errors.h"
+#include "metadata_io.h"
+#include "reachlab/sessions/errors.h"
+#include "session_schema.h"
+
+namespace reachlab::sessions {
+
+using detail::readDoubles;
+using detail::readInts;
+using detail::rowCount;
+
+namespace {
+
+constexpr std::size_t kJoints = ik::kJointCount;
+constexpr std::uint64_t kMaxRecoveryBytes = std::uint64_t{4} << 30;
+
+std::optional<Eigen::Vector3d> goalAt(const std::vector<double>& v, std::size_t i) {
+  const Eigen::Vector3d p(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+  if (!p.allFinite()) return std::nullopt;
+  return p;
+}
+
+// Per-frame datasets of a group, recursively, with their row counts (images excluded).
+void collectRowCounts(const H5::Group& group, const std::string& path,
+                      std::vector<std::pair<std::string, std::size_t>>& out) {
+  const hsize_t n = group.getNumObjs();
+  if (n > 10000) throw FormatError(path + " has an implausible number of members");
+  for (hsize_t i = 0; i < n; ++i) {
+    const std::string name = group.getObjnameByIdx(i);
+    const std::string full = path + "/" + name;
+    const H5O_type_t type = group.childObjType(name);
+    if (type == H5O_TYPE_GROUP) {
+      if (name == "images") continue;  // flat byte datasets are not per-frame
+      collectRowCounts(group.openGroup(name), full, out);
+    } else if (type == H5O_TYPE_DATASET) {
+      out.emplace_back(full, rowCount(group, name, path));
+    }
+  }
+}
+
+}  // namespace
+
+struct SessionReader::Impl {
+  std::string path;
+  mutable std::mutex mutex;  // HDF5 handles below, for readImages/readAnalysis
+  H5::H5File file;
+  int version = 0;
+  SessionMetadata metadata;
+  RecordingStatus recording;
+  FrameColumns frames;
+  ImageStorage storage = ImageStorage::None;
+  std::vector<std::string> warnings;
+  std::vector<unsigned char> image;  // in-memory copy of a truncated file being recovered
+  // Images
+  cv::Size image_size;
+  std::vector<std::uint8_t> image_present;                                     // Raw
+  std::vector<std::int64_t> left_offset, left_size, right_offset, right_size;  // Jpeg/Png
+  H5::DataSet left_ds, right_ds;                                               // raw frames or byte datasets
+
+  void open();
+  void readRecording();
+  void readFrames();
+  void readImageIndex(const H5::Group& images, std::size_t rows);
+};
+
+SessionReader::SessionReader(const std::string& path) : m_impl(std::make_unique<Impl>()) {
+  detail::silenceHdf5();
+  m_impl->path = path;
+  if (!isHdf5File(path))
+    throw FormatError(path + " is not an HDF5 file (no HDF5 signature): not a ReachLab session");
+  try {
+    m_impl->open();
+  } catch (const FormatError& e) {
+    throw FormatError(path + ": " + e.what());
+  } catch (const H5::Exception& e) {
+    throw FormatError(path + ": damaged session file: " + detail::describe(e));
+  } catch (const std::bad_alloc&) {
+    throw FormatError(path + ": damaged session file: a dataset claims an impossible size");
+  } catch (const std::length_error&) {
+    throw FormatError(path + ": damaged session file: a dataset claims an impossible size");
+  }
+}
+
+SessionReader::~SessionReader() = default;
+SessionReader::SessionReader(SessionReader&&) noexcept = default;
+SessionReader& SessionReader::operator=(SessionReader&&) noexcept = default;
+
+// The end-of-file address the superblock (version 2 or 3, at offset 0) records: a recording
+// stopped by a full disk has it past the physical end, which HDF5 refuses to open.
+static std::optional<std::uint64_t> storedEndOfFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char sb[36] = {};
+  if (!in.read(reinterpret_cast<char*>(sb), sizeof sb)) return std::nullopt;
+  if (std::memcmp(sb, "\x89HDF\r\n\x1a\n", 8) != 0 || (sb[8] != 2 && sb[8] != 3) || sb[9] != 8)
+    return std::nullopt;
+  std::uint64_t eof = 0;
+  for (int i = 7; i >= 0; --i) eof = (eof << 8) | sb[28 + i];
+  return eof;
+}
+
+void SessionReader::Impl::open() {
+  // Strong close: closing the file closes whatever a damaged file left open.
+  H5::FileAccPropList strong;
+  strong.setFcloseDegree(H5F_CLOSE_STRONG);
+  try {
+    file = H5::H5File(path, H5F_ACC_RDONLY, H5::FileCreatPropList::DEFAULT, strong);
+  } catch (const H5::Exception& plain) {
+    // A recording whose process died is still marked "open for SWMR writing"; a SWMR reader
+    // may open it and sees everything up to the last flush.
+    const std::string first = detail::describe(plain);
+    try {
+      file = H5::H5File(path, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5::FileCreatPropList::DEFAULT, strong);
+      warnings.push_back(
+          "the recording was not closed (process killed or writer failed); reading what was flushed");
+    } catch (const H5::Exception&) {
+      // A write error (full disk) leaves space allocated past the physical end of the file.
+      // The metadata that was flushed lies before it: read the file from memory, padded to
+      // the recorded size, so everything flushed is still available.
+      const auto stored = storedEndOfFile(path);
+      std::error_code ec;
+      const auto actual = std::filesystem::file_size(path, ec);
+      if (!stored || ec || *stored <= actual || *stored > kMaxRecoveryBytes ||
+          first.find("truncated") == std::string::npos)
+        throw FormatError("HDF5 cannot open it (damaged or truncated file?): " + first);
+      image.assign(static_cast<std::size_t>(*stored), 0);
+      std::ifstream in(path, std::ios::binary);
+      in.read(reinterpret_cast<char*>(image.data()), static_cast<std::streamsize>(actual));
+      H5::FileAccPropList access;
+      access.setFcloseDegree(H5F_CLOSE_STRONG);
+      H5Pset_fapl_core(access.getId(), 1 << 20, 0);
+      H5Pset_file_image(access.getId(), image.data(), image.size());
+      try {
+        // The name only labels the memory image (the core driver would open a real file of that name).
+        file =
+            H5::H5File(path + ".in-memory-recovery", H5F_ACC_RDONLY, H5::FileCreatPropList::DEFAULT, access);
+      } catch (const H5::Exception& recovered) {
+        throw FormatError("HDF5 cannot open it (damaged or truncated file?): " + first +
+                          "; reading the intact part failed too: " + detail::describe(recovered));
+      }
+      image = {};  // HDF5 keeps its own copy
+      warnings.push_back("the file is truncated (" + std::to_string(actual) + " of " +
+                         std::to_string(*stored) +
+                         " bytes; the disk filled or a copy was cut short): reading the intact part");
+    }
+  }
+  H5::Group root = file.openGroup("/");
+  const auto tag = detail::readStringAttribute(root, "reachlab_format");
+  if (!tag || *tag != detail::kFormatTag)
+    throw FormatError("an HDF5 file but not a ReachLab session (root attribute reachlab_format is " +
+                      (tag ? "'" + *tag + "'" : std::string("missing")) + ", expected '" +
+                      detail::kFormatTag + "')");
+  const auto v = detail::readIntAttribute(root, "format_version");
+  if (!v) throw FormatError("missing root attribute format_version");
+  if (*v > kSessionFormatVersion)
+    throw FormatError("format version " + std::to_string(*v) + " is newer than this build reads (" +
+                      std::to_string(kSessionFormatVersion) + "): update ReachLab to open it");
+  if (*v < 1) throw FormatError("format_version " + std::to_string(*v) + " is not a valid version");
+  version = static_cast<int>(*v);
+  metadata = detail::readMetadata(file);
+  const std::string storage_name = detail::readStringAttribute(root, "image_storage").value_or("none");
+  try {
+    storage = parseImageStorage(storage_name);
+  } catch (const std::invalid_argument&) {
+    throw FormatError("root attribute image_storage is '" + storage_name + "', expected none|raw|jpeg|png");
+  }
+  readRecording();
+  readFrames();
+}
+
+void SessionReader::Impl::readRecording() {
+  if (!file.nameExists("recording")) throw FormatError("missing group /recording");
+  H5::Group g = file.openGroup("recording");
+  const auto counters = readInts(g, "counters", "/recording", 6, {});
+  recording.frames_received = counters[0];
+  recording.frames_written = counters[1];
+  recording.frames_dropped = counters[2];
+  recording.images_dropped = counters[3];
+  recording.closed_cleanly = counters[4] == 1;
+  if (!g.nameExists("state") || g.childObjType("state") != H5O_TYPE_DATASET)
+    throw FormatError("missing dataset /recording/state");
+  H5::DataSet state = g.openDataSet("state");
+  if (state.getTypeClass() != H5T_STRING) throw FormatError("/recording/state is not a string");
+  H5::StrType type = state.getStrType();
+  if (type.isVariableStr() || type.getSize() > 4096 || state.getSpace().getSimpleExtentNpoints() != 1)
+    throw FormatError("/recording/state is not a fixed-length string");
+  std::string text(type.getSize(), '\0');
+  state.read(text.data(), type);
+  text.resize(std::min(text.find('\0'), text.size()));
+  recording.state = text;
+  if (!recording.closed_cleanly && warnings.empty())
+    warnings.push_back("the recording was not closed cleanly (state: " + text + ")");
+}
+
+void SessionReader::Impl::readFrames() {
+  if (!file.nameExists("frames")) return;  // closed before the first frame: an empty session
+  if (file.childObjType("frames") != H5O_TYPE_GROUP) throw FormatError("/frames is not a group");
+  H5::Group g = file.openGroup("frames");
+  std::vector<std::pair<std::string, std::size_t>> counts;
+  collectRowCounts(g, "/frames", counts);
+  std::size_t rows = rowCount(g, "index", "/frames");
+  std::size_t longest = rows;
+  for (const auto& [name, n] : counts) {
+    rows = std::min(rows, n);
+    longest = std::max(longest, n);
+  }
+  const bool has_images = storage != ImageStorage::None && g.nameExists("images");
+  H5::Group images;
+  if (has_images) {
+    images = g.openGroup("images");
+    for (const char* name : {"present", "left_offset", "left_size", "right_offset", "right_size"})
+      if (images.nameExists(name)) rows = std::min(rows, rowCount(images, name, "/frames/images"));
+    if (storage == ImageStorage::Raw)
+      for (const char* name : {"left", "right"})
+        rows = std::min(rows, rowCount(images, name, "/frames/images"));
+  }
+  if (rows != longest)
+    warnings.push_back("per-frame datasets end unevenly (" + std::to_string(rows) + " to " +
+                       std::to_string(longest) + " rows; the writer stopped mid-batch): using the first " +
+                       std::to_string(rows) + " frames");
+
+  frames.index.resize(rows);
+  const auto index = readInts(g, "index", "/frames", rows, {});
+  const auto t = readDoubles(g, "t_s", "/frames", rows, {});
+  for (std::size_t i = 0; i < rows; ++i) {
+    if (i > 0 && index[i] <= index[i - 1])
+      throw FormatError("/frames/index is not increasing at row " + std::to_string(i) + " (" +
+                        std::to_string(index[i - 1]) + " then " + std::to_string(index[i]) + ")");
+    if (!std::isfinite(t[i]) || (i > 0 && t[i] < t[i - 1]))
+      throw FormatError("/frames/t_s is not finite and non-decreasing at row " + std::to_string(i));
+  }
+  frames.index.assign(index.begin(), index.end());
+  frames.t_s = t;
+
+  H5::Group timings_group = g.openGroup("timings");
+  frames.timings.resize(rows);
+  for (std::size_t s = 0; s < detail::kStageNames.size(); ++s) {
+    const auto v =
+        readDoubles(timings_group, std::string(detail::kStageNames[s]) + "_us", "/frames/timings", rows, {});
+    for (std::size_t i = 0; i < rows; ++i) {
+      pipeline::StageTimings& tm = frames.timings[i];
+      double* fields[] = {&tm.source_us,    &tm.vision_us, &tm.analytic_us, &tm.numeric_us,
+                          &tm.collision_us, &tm.reach_us,  &tm.total_us};
+      *fields[s] = v[i];
+    }
+  }
+  if (!g.nameExists("goals")) throw FormatError("missing group /frames/goals");
+  H5::Group goals = g.openGroup("goals");
+  std::array<std::vector<double>, 4> goal_values;
+  for (std::size_t k = 0; k < 4; ++k)
+    goal_values[k] = readDoubles(goals, detail::kGoalNames[k], "/frames/goals", rows, {3});
+  frames.goals.resize(rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    frames.goals[i].head_W = goalAt(goal_values[0], i);
+    frames.goals[i].wrist_left_W = goalAt(goal_values[1], i);
+    frames.goals[i].wrist_right_W = goalAt(goal_values[2], i);
+    frames.goals[i].cog_W = goalAt(goal_values[3], i);
+  }
+  if (!g.nameExists("postures")) throw FormatError("missing group /frames/postures");
+  H5::Group postures = g.openGroup("postures");
+  for (const char* name : {"analytic", "numeric"})
+    if (!postures.nameExists(name)) throw FormatError(std::string("missing group /frames/postures/") + name);
+  frames.analytic = detail::readPostureColumns(postures.openGroup("analytic"), "/frames/postures/analytic",
+                                               rows, ik::SolverKind::Analytic);
+  frames.numeric = detail::readPostureColumns(postures.openGroup("numeric"), "/frames/postures/numeric", rows,
+                                              ik::SolverKind::Numeric);
+  if (g.nameExists("truth")) {
+    H5::Group truth = g.openGroup("truth");
+    const auto present = readInts(truth, "present", "/frames/truth", rows, {});
+    const auto p = readDoubles(truth, "p_W", "/frames/truth", rows, {kJoints, 3});
+    const auto com = readDoubles(truth, "com_W", "/frames/truth", rows, {3});
+    const auto lpx = readDoubles(truth, "left_px", "/frames/truth", rows, {kJoints, 2});
+    const auto rpx = readDoubles(truth, "right_px", "/frames/truth", rows, {kJoints, 2});
+    const auto vis = readInts(truth, "effector_visible", "/frames/truth", rows, {3, 2});
+    frames.truth.resize(rows);
+    for (std::size_t i = 0; i < rows; ++i) {
+      if (!present[i]) continue;
+      pipeline::GroundTruth gt;
+      for (std::size_t j = 0; j < kJoints; ++j) {
+        gt.p_W[j] = {p[(i * kJoints + j) * 3], p[(i * kJoints + j) * 3 + 1], p[(i * kJoints + j) * 3 + 2]};
+        gt.left_px[j] = {lpx[(i * kJoints + j) * 2], lpx[(i * kJoints + j) * 2 + 1]};
+        gt.right_px[j] = {rpx[(i * kJoints + j) * 2], rpx[(i * kJoints + j) * 2 + 1]};
+      }
+      gt.com_W = {com[3 * i], com[3 * i + 1], com[3 * i + 2]};
+      for (int e = 0; e < 3; ++e)
+        for (int v = 0; v < 2; ++v) gt.effector_visible[e][v] = vis[i * 6 + e * 2 + v] != 0;
+      frames.truth[i] = gt;
+    }
+  }
+  if (has_images) readImageIndex(images, rows);
+}
+
+void SessionReader::Impl::readImageIndex(const H5::Group& images, std::size_t rows) {
+  const auto width = detail::readIntAttribute(images, "width").value_or(0);
+  const auto height = detail::readIntAttribute(images, "height").value_or(0);
+  if (width < 0 || height < 0 || width > 100000 || height > 100000)
+    throw FormatError("/frames/images width/height attributes are not an image size");
+  image_size = cv::Size(static_cast<int>(width), static_cast<int>(height));
+  if (storage == ImageStorage::Raw) {
+    const auto present = readInts(images, "present", "/frames/images", rows, {});
+    image_present.assign(present.begin(), present.end());
+    const std::vector<hsize_t> dims{static_cast<hsize_t>(height), static_cast<hsize_t>(width), 3};
+    for (auto [ds, name] : {std::pair{&left_ds, "left"}, std::pair{&right_ds, "right"}}) {
+      readInts(images, name, "/frames/images", 0, dims);  // shape check only
+      *ds = images.openDataSet(name);
+    }
+    return;
+  }
+  left_offset = readInts(images, "left_offset", "/frames/images", rows, {});
+  left_size = readInts(images, "left_size", "/frames/images", rows, {});
+  right_offset = readInts(images, "right_offset", "/frames/images", rows, {});
+  right_size = readInts(images, "right_size", "/frames/images", rows, {});
+  for (auto [ds, name, offsets, sizes] : {std::tuple{&left_ds, "left_bytes", &left_offset, &left_size},
+                                          std::tuple{&right_ds, "right_bytes", &right_offset, &right_size}}) {
+    const std::int64_t total = static_cast<std::int64_t>(rowCount(images, name, "/frames/images"));
+    for (std::size_t i = 0; i < rows; ++i) {
+      const std::int64_t o = (*offsets)[i], s = (*sizes)[i];
+      if (o < 0 || s < 0 || s > total || o > total - s)
+        throw FormatError(std::string("/frames/images/") + name + ": frame row " + std::to_string(i) +
+                          " points outside the stored bytes (offset " + std::to_string(o) + ", size " +
+                          std::to_string(s) + ", " + std::to_string(total) + " bytes stored)");
+    }
+    *ds = images.openDataSet(name);
+  }
+}
+
+const std::string& SessionReader::path() const {
+  return m_impl->path;
+}
+int SessionReader::formatVersion() const {
+  return m_impl->version;
+}
+const SessionMetadata& SessionReader::metadata() const {
+  return m_impl->metadata;
+}
+const RecordingStatus& SessionReader::recording() const {
+  return m_impl->recording;
+}
+const FrameColumns& SessionReader::frames() const {
+  return m_impl->frames;
+}
+std::size_t SessionReader::frameCount() const {
+  return m_impl->frames.size();
+}
+ImageStorage SessionReader::imageStorage() const {
+  return m_impl->storage;
+}
+const std::vector<std::string>& SessionReader::warnings() const {
+  return m_impl->warnings;
+}
+
+bool SessionReader::readImages(std::size_t i, cv::Mat& left, cv::Mat& right) const {
+  const Impl& d = *m_impl;
+  if (i >= d.frames.size())
+    throw std::out_of_range("frame " + std::to_string(i) + " is past the session's end");
+  if (d.storage == ImageStorage::None || (d.storage == ImageStorage::Raw && d.image_present.empty()) ||
+      (d.storage != ImageStorage::Raw && d.left_offset.empty()))
+    return false;
+  std::lock_guard lock(d.mutex);
+  try {
+    if (d.storage == ImageStorage::Raw) {
+      if (!d.image_present[i]) return false;
+      for (auto [ds, out] : {std::pair{&d.left_ds, &left}, std::pair{&d.right_ds, &right}}) {
+        *out = cv::Mat(d.image_size, CV_8UC3);
+        const hsize_t offset[4] = {i, 0, 0, 0};
+        const hsize_t count[4] = {1, static_cast<hsize_t>(d.image_size.height),
+                                  static_cast<hsize_t>(d.image_size.width), 3};
+        H5::DataSpace file_space = ds->getSpace();
+        file_space.selectHyperslab(H5S_SELECT_SET, count, offset);
+        H5::DataSpace mem_space(4, count);
+        ds->read(out->data, H5::PredType::NATIVE_UINT8, mem_space, file_space);
+      }
+      return true;
+    }
+    if (d.left_size[i] == 0 || d.right_size[i] == 0) return false;
+    for (auto [ds, out, offset, size, name] :
+         {std::tuple{&d.left_ds, &left, d.left_offset[i], d.left_size[i], "left"},
+          std::tuple{&d.right_ds, &right, d.right_offset[i], d.right_size[i], "right"}}) {
+      std::vector<uchar> bytes(static_cast<std::size_t>(size));
+      const hsize_t start[1] = {static_cast<hsize_t>(offset)};
+      const hsize_t count[1] = {static_cast<hsize_t>(size)};
+      H5::DataSpace file_space = ds->getSpace();
+      file_space.selectHyperslab(H5S_SELECT_SET, count, start);
+      H5::DataSpace mem_space(1, count);
+      ds->read(bytes.data(), H5::PredType::NATIVE_UINT8, mem_space, file_space);
+      *out = cv::imdecode(bytes, cv::IMREAD_COLOR);
+      if (out->empty())
+        throw FormatError(d.path + ": /frames/images/" + name + "_bytes of frame row " + std::to_string(i) +
+                          " do not decode as " + imageStorageName(d.storage));
+    }
+    return true;
+  } catch (const H5::Exception& e) {
+    throw FormatError(d.path + ": reading the images of frame row " + std::to_string(i) +
+                      " failed: " + detail::describe(e));
+  }
+}
+
+std::vector<std::string> SessionReader::analysisNames() const {
+  std::lock_guard lock(m_impl->mutex);
+  std::vector<std::string> names;
+  try {
+    if (!m_impl->file.nameExists("analyses")) return names;
+    H5::Group g = m_impl->file.openGroup("analyses");
+    for (hsize_t i = 0; i < g.getNumObjs(); ++i) names.push_back(g.getObjnameByIdx(i));
+  } catch (const H5::Exception& e) {
+    throw FormatError(m_impl->path + ": /analyses is damaged: " + detail::describe(e));
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+Analysis SessionReader::readAnalysis(const std::string& name) const {
+  const auto names = analysisNames();
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument(m_impl->path + " has no analysis named '" + name +
+                                "' (has: " + (known.empty() ? "none" : known) + ")");
+  }
+  std::lock_guard lock(m_impl->mutex);
+  const std::string path = "/analyses/" + name;
+  try {
+    H5::Group g = m_impl->file.openGroup(path);
+    Analysis a;
+    a.name = name;
+    a.created_utc = detail::readStringAttribute(g, "created_utc").value_or("");
+    a.settings_json = detail::readStringAttribute(g, "settings_json").value_or("{}");
+    const std::size_t rows = m_impl->frames.size();
+    for (hsize_t i = 0; i < g.getNumObjs(); ++i) {
+      const std::string track_name = g.getObjnameByIdx(i);
+      if (g.childObjType(track_name) != H5O_TYPE_GROUP) continue;
+      H5::Group t = g.openGroup(track_name);
+      AnalysisTrack track;
+      track.name = track_name;
+      const std::string solver = detail::readStringAttribute(t, "solver").value_or("");
+      if (solver != "analytic" && solver != "numeric")
+        throw FormatError(path + "/" + track_name + " attribute solver is '" + solver +
+                          "', expected analytic|numeric");
+      track.solver = solver == "analytic" ? ik::SolverKind::Analytic : ik::SolverKind::Numeric;
+      track.pik_steps = static_cast<int>(detail::readIntAttribute(t, "pik_steps").value_or(0));
+      track.postures = detail::readPostureColumns(t, path + "/" + track_name, rows, track.solver);
+      a.tracks.push_back(std::move(track));
+    }
+    return a;
+  } catch (const FormatError& e) {
+    throw FormatError(m_impl->path + ": " + e.what());
+  } catch (const H5::Exception& e) {
+    throw FormatError(m_impl->path + ": analysis " + name + " is damaged: " + detail::describe(e));
+  }
+}
+
+}  // namespace reachlab::sessions

@@ -1,0 +1,70 @@
+// The session file layout in code (docs/session-format.md in prose): names of groups and
+// datasets, and the column sets that the writer appends to and the reader validates.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "h5_io.h"
+#include "reachlab/sessions/session_types.h"
+
+namespace reachlab::sessions::detail {
+
+inline constexpr const char* kFormatTag = "reachlab-session";
+inline constexpr const char* kQuaternionOrder = "wxyz";
+inline constexpr std::array<const char*, 7> kStageNames = {"source",    "vision", "analytic", "numeric",
+                                                           "collision", "reach",  "total"};
+inline constexpr std::array<const char*, 4> kGoalNames = {"head_W", "wrist_left_W", "wrist_right_W", "cog_W"};
+
+// Appends postures to the datasets of one posture group (frames/postures/analytic,
+// analyses/<name>/<track>), created in `group`.
+class PostureColumnsWriter {
+ public:
+  PostureColumnsWriter(H5::Group& group, hsize_t chunk, int deflate);
+  void append(const ik::Posture& posture);
+  void write();
+
+ private:
+  Column m_valid, m_p, m_q, m_com, m_status, m_iterations, m_residual, m_level_count, m_clamped, m_observer,
+      m_swivel, m_time;
+};
+
+// Every per-frame column of /frames except images.
+class FrameColumnsWriter {
+ public:
+  FrameColumnsWriter(H5::Group& frames, bool with_truth, hsize_t chunk, int deflate);
+  void append(const pipeline::FrameResult& result);
+  void write();
+  std::size_t rowsBuffered() const { return m_index.rowsBuffered(); }
+
+ private:
+  Column m_index, m_t;
+  std::array<Column, kStageNames.size()> m_timings;
+  std::array<Column, kGoalNames.size()> m_goals;
+  std::optional<PostureColumnsWriter> m_analytic, m_numeric;
+  bool m_with_truth = false;
+  Column m_truth_present, m_truth_p, m_truth_com, m_truth_left_px, m_truth_right_px, m_truth_visible;
+};
+
+// Reading. Every function validates rank, shape and type class of what it reads and throws
+// FormatError naming the dataset (full path in the file) on a mismatch; `rows` is the
+// number of frames expected.
+std::vector<ik::Posture> readPostureColumns(const H5::Group& group, const std::string& path, std::size_t rows,
+                                            ik::SolverKind solver);
+// Number of rows of a per-frame dataset (first dimension); FormatError when not a dataset.
+std::size_t rowCount(const H5::Group& group, const std::string& name, const std::string& path);
+
+// Reads a whole [rows, row_dims...] dataset into doubles/int64 (converted by HDF5).
+std::vector<double> readDoubles(const H5::Group& group, const std::string& name, const std::string& path,
+                                std::size_t rows, const std::vector<hsize_t>& row_dims);
+std::vector<std::int64_t> readInts(const H5::Group& group, const std::string& name, const std::string& path,
+                                   std::size_t rows, const std::vector<hsize_t>& row_dims);
+
+// String attribute (fixed or variable length); nullopt when absent.
+std::optional<std::string> readStringAttribute(const H5::H5Object& object, const std::string& name);
+std::optional<std::int64_t> readIntAttribute(const H5::H5Object& object, const std::string& name);
+std::optional<double> readDoubleAttribute(const H5::H5Object& object, const std::string& name);
+
+}  // namespace reachlab::sessions::detail
