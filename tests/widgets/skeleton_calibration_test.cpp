@@ -1,0 +1,329 @@
+// The skeleton calibration step: clicks at known joint projections triangulate back to the
+// joints, a click whose rays miss is refused with its reason, the lengths shown match the
+// skeleton, and the clicks survive a JSON round trip. The window tests click with the mouse.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QDir>
+#include <QTest>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "reachlab/ik/skeleton.h"
+#include "reachlab/widgets/palette.h"
+#include "reachlab/widgets/skeleton_calibration_step.h"
+#include "reachlab/widgets/skeleton_clicks.h"
+#include "reachlab/widgets/stereo_view.h"
+#include "test_rig.h"
+
+namespace reachlab::widgets {
+namespace {
+
+Eigen::Vector3d trueJoint(const ik::Skeleton& s, ClickJoint c) {
+  return s.rest(toIkJoint(c));
+}
+
+cv::Point2d project(const pipeline::StereoCalibration& calib, StereoSide side, const Eigen::Vector3d& p) {
+  return side == StereoSide::Left ? pipeline::projectLeft(calib, p) : pipeline::projectRight(calib, p);
+}
+
+// A skeleton of random height standing at a random spot in front of the rig.
+ik::Skeleton randomSkeleton(std::mt19937& rng) {
+  std::uniform_real_distribution<double> height(1.55, 1.95), shift(-0.3, 0.3);
+  ik::Skeleton s = ik::defaultSkeleton(height(rng));
+  const Eigen::Vector3d offset(shift(rng), shift(rng), 0.0);
+  for (auto& p : s.rest_W) p += offset;
+  return s;
+}
+
+TEST(SkeletonClicks, ExactProjectionsTriangulateToTheJointsAndGiveTheLengths) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 40; ++trial) {
+    const auto calib = test::testRig(trial % 2 == 0 ? 0.0 : -0.12);
+    const ik::Skeleton truth = randomSkeleton(rng);
+    SkeletonClicks clicks(calib);
+    for (int i = 0; i < kRequiredClickJoints; ++i) {
+      const auto c = static_cast<ClickJoint>(i);
+      ASSERT_EQ(clicks.current(), c) << "the window asks for the joints in order";
+      // Alternate which view is clicked first.
+      const StereoSide first = i % 2 == 0 ? StereoSide::Left : StereoSide::Right;
+      const StereoSide second = i % 2 == 0 ? StereoSide::Right : StereoSide::Left;
+      EXPECT_EQ(clicks.click(first, project(calib, first, trueJoint(truth, c))).kind,
+                ClickOutcome::Kind::FirstView);
+      const ClickOutcome out = clicks.click(second, project(calib, second, trueJoint(truth, c)));
+      ASSERT_EQ(out.kind, ClickOutcome::Kind::Accepted) << out.message;
+      const auto& t = clicks.joint(c).triangulation;
+      EXPECT_LT(t.ray_gap, 1e-6);
+      EXPECT_LT(t.reprojection_px, 1e-3);
+      EXPECT_LT((t.p_W - trueJoint(truth, c)).norm(), 1e-6);
+      EXPECT_NE(out.message.find("ray gap"), std::string::npos);
+    }
+    ASSERT_TRUE(clicks.requiredDone());
+    EXPECT_EQ(clicks.current(), ClickJoint::Back) << "optional joints come after the arms";
+    const auto lengths = clicks.segmentLengths();
+    ASSERT_TRUE(lengths);
+    for (int s = 0; s < 2; ++s) {
+      EXPECT_NEAR(lengths->upper_arm[s], truth.upper_arm_length[s], 1e-6);
+      EXPECT_NEAR(lengths->forearm[s], truth.forearm_length[s], 1e-6);
+    }
+    EXPECT_NEAR(lengths->shoulder_width, truth.shoulder_width, 1e-6);
+    const ik::SkeletonResult built = clicks.buildSkeleton();
+    ASSERT_TRUE(built.skeleton) << built.error;
+    EXPECT_NEAR(built.skeleton->upper_arm_length[0], truth.upper_arm_length[0], 1e-6);
+  }
+}
+
+TEST(SkeletonClicks, AClickWhoseRaysMissIsRefusedWithTheGapAndTheFirstClickKept) {
+  const auto calib = test::testRig(-0.1);
+  const ik::Skeleton truth = ik::defaultSkeleton();
+  SkeletonClicks clicks(calib);
+  const Eigen::Vector3d p = trueJoint(truth, ClickJoint::ShoulderLeft);
+  clicks.click(StereoSide::Left, pipeline::projectLeft(calib, p));
+  // 30 px below the true point: off the epipolar line (which is nearly horizontal here).
+  const ClickOutcome out =
+      clicks.click(StereoSide::Right, pipeline::projectRight(calib, p) + cv::Point2d(0, 30));
+  EXPECT_EQ(out.kind, ClickOutcome::Kind::Rejected);
+  EXPECT_NE(out.message.find("miss each other by"), std::string::npos) << out.message;
+  EXPECT_NE(out.message.find("at most 20 mm"), std::string::npos) << out.message;
+  EXPECT_NE(out.message.find("left shoulder"), std::string::npos) << out.message;
+  EXPECT_TRUE(clicks.joint(ClickJoint::ShoulderLeft).left_px);
+  EXPECT_FALSE(clicks.joint(ClickJoint::ShoulderLeft).right_px);
+  EXPECT_EQ(clicks.current(), ClickJoint::ShoulderLeft);
+  StereoSide into = StereoSide::Left;
+  std::vector<cv::Point2d> curve;
+  ASSERT_TRUE(clicks.pendingEpipolar(into, curve));
+  EXPECT_EQ(into, StereoSide::Right);
+  // The (distorted) curve passes through the true projection.
+  double closest = 1e9;
+  const cv::Point2d q = pipeline::projectRight(calib, p);
+  for (std::size_t i = 0; i + 1 < curve.size(); ++i) {
+    const cv::Point2d a = curve[i], d = curve[i + 1] - curve[i];
+    const double s = std::clamp((q - a).dot(d) / std::max(d.dot(d), 1e-12), 0.0, 1.0);
+    closest = std::min(closest, cv::norm(a + s * d - q));
+  }
+  EXPECT_LT(closest, 0.5);
+  // A small click error stays below the limit and is accepted with its residual.
+  const ClickOutcome ok =
+      clicks.click(StereoSide::Right, pipeline::projectRight(calib, p) + cv::Point2d(0.4, 1.0));
+  EXPECT_EQ(ok.kind, ClickOutcome::Kind::Accepted) << ok.message;
+  EXPECT_GT(clicks.joint(ClickJoint::ShoulderLeft).triangulation.ray_gap, 1e-4);
+  EXPECT_LT(clicks.joint(ClickJoint::ShoulderLeft).triangulation.ray_gap, kMaxRayGap);
+}
+
+TEST(SkeletonClicks, RedoSkipAndSwappedSidesAreHandled) {
+  const auto calib = test::testRig();
+  const ik::Skeleton truth = ik::defaultSkeleton();
+  SkeletonClicks clicks(calib);
+  auto clickBoth = [&](ClickJoint as, ClickJoint at) {
+    clicks.select(as);
+    clicks.click(StereoSide::Left, pipeline::projectLeft(calib, trueJoint(truth, at)));
+    return clicks.click(StereoSide::Right, pipeline::projectRight(calib, trueJoint(truth, at)));
+  };
+  // Left and right clicked the wrong way round: lengths are fine, the skeleton is refused.
+  const std::pair<ClickJoint, ClickJoint> swapped[] = {{ClickJoint::ShoulderLeft, ClickJoint::ShoulderRight},
+                                                       {ClickJoint::ShoulderRight, ClickJoint::ShoulderLeft},
+                                                       {ClickJoint::ElbowLeft, ClickJoint::ElbowRight},
+                                                       {ClickJoint::ElbowRight, ClickJoint::ElbowLeft},
+                                                       {ClickJoint::WristLeft, ClickJoint::WristRight},
+                                                       {ClickJoint::WristRight, ClickJoint::WristLeft}};
+  for (const auto& [as, at] : swapped) ASSERT_EQ(clickBoth(as, at).kind, ClickOutcome::Kind::Accepted);
+  ik::SkeletonResult r = clicks.buildSkeleton();
+  EXPECT_FALSE(r.skeleton);
+  EXPECT_NE(r.error.find("swapped"), std::string::npos) << r.error;
+  // Redo each joint with the right point.
+  for (int i = 0; i < kRequiredClickJoints; ++i) {
+    const auto c = static_cast<ClickJoint>(i);
+    clicks.redo(c);
+    EXPECT_FALSE(clicks.joint(c).accepted());
+    ASSERT_EQ(clickBoth(c, c).kind, ClickOutcome::Kind::Accepted);
+  }
+  r = clicks.buildSkeleton();
+  ASSERT_TRUE(r.skeleton) << r.error;
+  // A joint already done ignores clicks until redone.
+  clicks.select(ClickJoint::ElbowLeft);
+  EXPECT_EQ(clicks.click(StereoSide::Left, {10, 10}).kind, ClickOutcome::Kind::Ignored);
+  // Optional joints: skipping the back, clicking the head sets the height from it.
+  clicks.select(ClickJoint::Back);
+  clicks.skip();
+  EXPECT_TRUE(clicks.skipped(ClickJoint::Back));
+  EXPECT_EQ(clicks.current(), ClickJoint::Head);
+  EXPECT_FALSE(clicks.allDone());
+  ASSERT_EQ(clickBoth(ClickJoint::Head, ClickJoint::Head).kind, ClickOutcome::Kind::Accepted);
+  EXPECT_TRUE(clicks.allDone());
+  r = clicks.buildSkeleton();
+  ASSERT_TRUE(r.skeleton) << r.error;
+  EXPECT_NEAR(r.skeleton->subject_height, truth.subject_height, 0.02);
+  // Implausible lengths: buildSkeleton's message is passed on.
+  clicks.redo(ClickJoint::WristLeft);
+  clicks.click(StereoSide::Left, pipeline::projectLeft(calib, trueJoint(truth, ClickJoint::ElbowLeft) +
+                                                                  Eigen::Vector3d(0, 0, -0.03)));
+  clicks.click(StereoSide::Right, pipeline::projectRight(calib, trueJoint(truth, ClickJoint::ElbowLeft) +
+                                                                    Eigen::Vector3d(0, 0, -0.03)));
+  r = clicks.buildSkeleton();
+  EXPECT_FALSE(r.skeleton);
+  EXPECT_FALSE(r.error.empty());
+}
+
+TEST(SkeletonClicks, ClicksRoundTripThroughJsonAndBadFilesAreNamed) {
+  const auto calib = test::testRig(-0.05);
+  const ik::Skeleton truth = ik::defaultSkeleton(1.8);
+  SkeletonClicks clicks(calib);
+  for (int i = 0; i < kRequiredClickJoints; ++i) {
+    const auto c = static_cast<ClickJoint>(i);
+    clicks.click(StereoSide::Left, pipeline::projectLeft(calib, trueJoint(truth, c)));
+    clicks.click(StereoSide::Right, pipeline::projectRight(calib, trueJoint(truth, c)));
+  }
+  clicks.skip();  // back
+  clicks.click(StereoSide::Right, pipeline::projectRight(calib, trueJoint(truth, ClickJoint::Head)));
+  clicks.subject_height = 1.8;
+  const std::string json = clicks.toJson();
+  EXPECT_NE(json.find("\"upper_arm_m\""), std::string::npos);
+
+  SkeletonClicks loaded(calib);
+  loaded.fromJson(json, "clicks.json");
+  for (int i = 0; i < kClickJointCount; ++i) {
+    const auto c = static_cast<ClickJoint>(i);
+    EXPECT_EQ(loaded.joint(c).accepted(), clicks.joint(c).accepted()) << clickJointLabel(c);
+    if (clicks.joint(c).accepted()) {
+      EXPECT_LT((loaded.joint(c).triangulation.p_W - clicks.joint(c).triangulation.p_W).norm(), 1e-9);
+    }
+  }
+  EXPECT_TRUE(loaded.skipped(ClickJoint::Back));
+  EXPECT_EQ(loaded.current(), ClickJoint::Head) << "the half-clicked head is next";
+  EXPECT_TRUE(loaded.joint(ClickJoint::Head).right_px);
+  ASSERT_TRUE(loaded.subject_height);
+  EXPECT_DOUBLE_EQ(*loaded.subject_height, 1.8);
+
+  auto message = [&](const std::string& text, const pipeline::StereoCalibration& c) {
+    SkeletonClicks s(c);
+    try {
+      s.fromJson(text, "bad.json");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("{", calib).find("bad.json: not a JSON object"), std::string::npos);
+  EXPECT_NE(message("{\"format\": \"x\"}", calib).find("'format'"), std::string::npos);
+  const std::string bad_px =
+      R"({"format": "reachlab-skeleton-clicks", "version": 1, "joints": {"shoulder_left": {"left_px": ["a", 2]}}})";
+  EXPECT_NE(message(bad_px, calib).find("joints.shoulder_left.left_px"), std::string::npos)
+      << message(bad_px, calib);
+  auto other = calib;
+  other.image_size = {1280, 960};
+  EXPECT_NE(message(json, other).find("'image_size' is 640x480"), std::string::npos) << message(json, other);
+}
+
+// A stick figure drawn where the skeleton projects, so the views show something to click on.
+cv::Mat drawFigure(const pipeline::StereoCalibration& calib, StereoSide side, const ik::Skeleton& s) {
+  cv::Mat image(calib.image_size, CV_8UC3, cv::Scalar(70, 140, 60));
+  const std::pair<ik::Joint, ik::Joint> bones[] = {{ik::Joint::Foot, ik::Joint::Back},
+                                                   {ik::Joint::Back, ik::Joint::Neck},
+                                                   {ik::Joint::Neck, ik::Joint::Head},
+                                                   {ik::Joint::ShoulderLeft, ik::Joint::ShoulderRight},
+                                                   {ik::Joint::ShoulderLeft, ik::Joint::ElbowLeft},
+                                                   {ik::Joint::ElbowLeft, ik::Joint::WristLeft},
+                                                   {ik::Joint::ShoulderRight, ik::Joint::ElbowRight},
+                                                   {ik::Joint::ElbowRight, ik::Joint::WristRight}};
+  for (const auto& [a, b] : bones)
+    cv::line(image, project(calib, side, s.rest(a)), project(calib, side, s.rest(b)),
+             cv::Scalar(180, 190, 230), 9, cv::LINE_AA);
+  cv::circle(image, project(calib, side, s.rest(ik::Joint::Head)), 22, cv::Scalar(150, 170, 220), cv::FILLED,
+             cv::LINE_AA);
+  return image;
+}
+
+void saveScreenshot(QWidget& widget, const char* name) {
+  const QByteArray dir = qgetenv("REACHLAB_SCREENSHOT_DIR");
+  if (dir.isEmpty()) return;
+  QDir().mkpath(QString::fromUtf8(dir));
+  widget.grab().save(QDir(QString::fromUtf8(dir)).filePath(name));
+}
+
+void mouseClickImage(SkeletonCalibrationStep& step, StereoSide side, const cv::Point2d& px) {
+  QPoint pos;
+  ASSERT_TRUE(step.widgetPosition(side, px, pos)) << "pixel " << px << " is not on screen";
+  QTest::mouseClick(step.clickSurface(side), Qt::LeftButton, Qt::NoModifier, pos);
+}
+
+TEST(SkeletonCalibrationStep, MouseClicksInBothViewsTriangulateShowResidualsAndLengths) {
+  const auto calib = test::testRig(-0.08);
+  const ik::Skeleton truth = ik::defaultSkeleton(1.72);
+  applyDarkTheme(*qApp);
+  SkeletonCalibrationStep step;
+  step.resize(1550, 820);
+  step.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&step));
+  step.setCalibration(calib);
+  step.setImages(drawFigure(calib, StereoSide::Left, truth), drawFigure(calib, StereoSide::Right, truth),
+                 "frame 0");
+  QApplication::processEvents();
+  EXPECT_TRUE(step.instructionText().contains("left shoulder")) << step.instructionText().toStdString();
+  std::vector<ik::Skeleton> accepted;
+  QObject::connect(&step, &SkeletonCalibrationStep::skeletonAccepted,
+                   [&](const ik::CalibrationJoints&, const ik::Skeleton& s) { accepted.push_back(s); });
+
+  for (int i = 0; i < kRequiredClickJoints; ++i) {
+    const auto c = static_cast<ClickJoint>(i);
+    const Eigen::Vector3d p = trueJoint(truth, c);
+    mouseClickImage(step, StereoSide::Left, pipeline::projectLeft(calib, p));
+    EXPECT_TRUE(step.instructionText().contains("RIGHT view")) << step.instructionText().toStdString();
+    EXPECT_GT(step.view(StereoSide::Right)->epipolarPointCount(), 10)
+        << "epipolar curve drawn in the other view";
+    EXPECT_EQ(step.view(StereoSide::Left)->epipolarPointCount(), 0);
+    if (c == ClickJoint::ElbowLeft) {
+      // A click far off the line is refused and says why; the screenshot shows the step mid-way.
+      mouseClickImage(step, StereoSide::Right, pipeline::projectRight(calib, p) + cv::Point2d(0, 40));
+      EXPECT_TRUE(step.messageText().contains("Refused")) << step.messageText().toStdString();
+      EXPECT_TRUE(step.messageText().contains("miss each other by")) << step.messageText().toStdString();
+      EXPECT_FALSE(step.clicks().joint(c).accepted());
+      saveScreenshot(step, "skeleton_step_rejected.png");
+    }
+    mouseClickImage(step, StereoSide::Right, pipeline::projectRight(calib, p));
+    const JointClicks& j = step.clicks().joint(c);
+    ASSERT_TRUE(j.accepted()) << step.messageText().toStdString();
+    // Mouse positions are whole widget pixels: about half an image pixel of click error.
+    EXPECT_LT(j.triangulation.ray_gap, 0.005);
+    EXPECT_LT(j.triangulation.reprojection_px, 1.5);
+    // The mouse lands within an image pixel of the target in both views; along the viewing
+    // direction that fraction of a pixel of disparity is centimetres at 2.5 m.
+    EXPECT_LT(cv::norm(*j.left_px - pipeline::projectLeft(calib, p)), 1.0);
+    EXPECT_LT(cv::norm(*j.right_px - pipeline::projectRight(calib, p)), 1.0);
+    EXPECT_LT((j.triangulation.p_W - p).norm(), 0.06);
+    EXPECT_TRUE(step.messageText().contains("ray gap")) << step.messageText().toStdString();
+    if (c == ClickJoint::WristLeft) {
+      // Mid-way: the right wrist clicked in the left view, its epipolar curve in the right.
+      mouseClickImage(step, StereoSide::Left,
+                      pipeline::projectLeft(calib, trueJoint(truth, ClickJoint::WristRight)));
+      saveScreenshot(step, "skeleton_step_midway.png");
+      step.redoJoint(ClickJoint::WristRight);
+    }
+  }
+  ASSERT_TRUE(step.confirmationVisible());
+  const auto lengths = step.clicks().segmentLengths();
+  ASSERT_TRUE(lengths);
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_NEAR(lengths->upper_arm[s], truth.upper_arm_length[s], 0.01);
+    EXPECT_NEAR(lengths->forearm[s], truth.forearm_length[s], 0.01);
+  }
+  EXPECT_NEAR(lengths->shoulder_width, truth.shoulder_width, 0.01);
+  EXPECT_TRUE(step.lengthsText().contains("upper arm")) << step.lengthsText().toStdString();
+  EXPECT_TRUE(step.confirmationError().contains("Plausible")) << step.confirmationError().toStdString();
+  saveScreenshot(step, "skeleton_step_lengths.png");
+  ASSERT_TRUE(step.accept());
+  ASSERT_EQ(accepted.size(), 1u);
+  EXPECT_NEAR(accepted[0].upper_arm_length[0], truth.upper_arm_length[0], 0.01);
+
+  // Save, then load into a fresh step: same joints.
+  const QString path = QDir::temp().filePath("reachlab_skeleton_clicks_test.json");
+  ASSERT_TRUE(step.saveClicks(path));
+  SkeletonCalibrationStep reloaded;
+  reloaded.setCalibration(calib);
+  ASSERT_TRUE(reloaded.loadClicks(path)) << reloaded.messageText().toStdString();
+  EXPECT_TRUE(reloaded.clicks().requiredDone());
+  EXPECT_FALSE(reloaded.loadClicks(path + ".missing"));
+  EXPECT_TRUE(reloaded.messageText().contains("Cannot read")) << reloaded.messageText().toStdString();
+}
+
+}  // namespace
+}  // namespace reachlab::widgets
