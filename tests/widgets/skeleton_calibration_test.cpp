@@ -10,6 +10,9 @@
 #include <random>
 
 #include "reachlab/ik/skeleton.h"
+#include "reachlab/pipeline/performer_model.h"
+#include "reachlab/pipeline/performer_renderer.h"
+#include "reachlab/pipeline/synthetic_source.h"
 #include "reachlab/widgets/palette.h"
 #include "reachlab/widgets/skeleton_calibration_step.h"
 #include "reachlab/widgets/skeleton_clicks.h"
@@ -323,6 +326,110 @@ TEST(SkeletonCalibrationStep, MouseClicksInBothViewsTriangulateShowResidualsAndL
   EXPECT_TRUE(reloaded.clicks().requiredDone());
   EXPECT_FALSE(reloaded.loadClicks(path + ".missing"));
   EXPECT_TRUE(reloaded.messageText().contains("Cannot read")) << reloaded.messageText().toStdString();
+}
+
+// The synthetic performer standing in its calibration posture, rendered by its own rig: the
+// operator's clicks land on the true joint projections of the rendered images.
+struct RenderedCalibrationFrame {
+  pipeline::StereoCalibration rig;
+  cv::Mat left, right;
+  pipeline::GroundTruth truth;
+  ik::Skeleton true_skeleton;
+};
+
+RenderedCalibrationFrame renderCalibrationFrame(bool distortion) {
+  pipeline::SyntheticSourceOptions options;
+  options.rig.distortion = distortion;
+  options.subject_height = 1.68;
+  pipeline::SyntheticSource source(options);
+  RenderedCalibrationFrame out;
+  out.rig = source.rig();
+  const pipeline::PerformerPose pose = pipeline::restPose(source.model());
+  pipeline::PerformerRenderer renderer(source.model(), out.rig, options.appearance);
+  std::array<pipeline::ViewVisibility, 2> visibility{};
+  renderer.render(pose, 0, out.left, out.right, visibility);
+  out.truth = pipeline::groundTruthOf(source.model(), pose, out.rig);
+  out.true_skeleton = source.trueSkeleton();
+  return out;
+}
+
+TEST(SkeletonCalibrationStep, OnTheSyntheticPerformerClicksAtTheTrueProjectionsGiveTheTrueLengths) {
+  for (const bool distortion : {false, true}) {
+    SCOPED_TRACE(distortion ? "distorted rig" : "pinhole rig");
+    const RenderedCalibrationFrame frame = renderCalibrationFrame(distortion);
+    applyDarkTheme(*qApp);
+    SkeletonCalibrationStep step;
+    step.resize(1550, 820);
+    step.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&step));
+    step.setCalibration(frame.rig);
+    step.setImages(frame.left, frame.right, "synthetic performer, calibration posture");
+    QApplication::processEvents();
+    for (int i = 0; i < kRequiredClickJoints; ++i) {
+      const auto c = static_cast<ClickJoint>(i);
+      const std::size_t k = ik::index(toIkJoint(c));
+      // Exact clicks (the operator's ideal): the residual is that of the rig alone.
+      const ClickOutcome first = step.clickImage(StereoSide::Right, frame.truth.right_px[k]);
+      ASSERT_EQ(first.kind, ClickOutcome::Kind::FirstView) << first.message;
+      ASSERT_GT(step.view(StereoSide::Left)->epipolarPointCount(), 10);
+      if (c == ClickJoint::ShoulderRight) {
+        // Another joint's pixel in the other view: refused, with the reason.
+        const ClickOutcome refused =
+            step.clickImage(StereoSide::Left, frame.truth.left_px[ik::index(ik::Joint::ElbowRight)]);
+        EXPECT_EQ(refused.kind, ClickOutcome::Kind::Rejected);
+        EXPECT_TRUE(step.messageText().contains("miss each other by")) << step.messageText().toStdString();
+      }
+      const ClickOutcome second = step.clickImage(StereoSide::Left, frame.truth.left_px[k]);
+      ASSERT_EQ(second.kind, ClickOutcome::Kind::Accepted) << second.message;
+      const auto& t = step.clicks().joint(c).triangulation;
+      EXPECT_LT(t.ray_gap, 1e-4) << clickJointLabel(c);
+      EXPECT_LT(t.reprojection_px, 0.01) << clickJointLabel(c);
+      EXPECT_LT((t.p_W - frame.truth.p_W[k]).norm(), 1e-3) << clickJointLabel(c);
+    }
+    const auto lengths = step.clicks().segmentLengths();
+    ASSERT_TRUE(lengths);
+    const ik::Skeleton& truth = frame.true_skeleton;
+    for (int s = 0; s < 2; ++s) {
+      EXPECT_NEAR(lengths->upper_arm[s], truth.upper_arm_length[s], 0.01);
+      EXPECT_NEAR(lengths->forearm[s], truth.forearm_length[s], 0.01);
+    }
+    EXPECT_NEAR(lengths->shoulder_width, truth.shoulder_width, 0.01);
+    ik::Skeleton accepted;
+    QObject::connect(&step, &SkeletonCalibrationStep::skeletonAccepted,
+                     [&](const ik::CalibrationJoints&, const ik::Skeleton& s) { accepted = s; });
+    ASSERT_TRUE(step.accept()) << step.confirmationError().toStdString();
+    EXPECT_NEAR(accepted.upper_arm_length[1], truth.upper_arm_length[1], 0.01);
+    EXPECT_NEAR(accepted.forearm_length[0], truth.forearm_length[0], 0.01);
+  }
+}
+
+TEST(SkeletonCalibrationStep, OnTheSyntheticPerformerMouseClicksGiveLengthsWithinACentimetre) {
+  const RenderedCalibrationFrame frame = renderCalibrationFrame(true);
+  applyDarkTheme(*qApp);
+  SkeletonCalibrationStep step;
+  step.resize(1550, 820);
+  step.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&step));
+  step.setCalibration(frame.rig);
+  step.setImages(frame.left, frame.right, "synthetic performer, calibration posture");
+  QApplication::processEvents();
+  for (int i = 0; i < kRequiredClickJoints; ++i) {
+    const auto c = static_cast<ClickJoint>(i);
+    const std::size_t k = ik::index(toIkJoint(c));
+    mouseClickImage(step, StereoSide::Left, frame.truth.left_px[k]);
+    if (c == ClickJoint::ElbowRight) saveScreenshot(step, "skeleton_step_synthetic_midway.png");
+    mouseClickImage(step, StereoSide::Right, frame.truth.right_px[k]);
+    ASSERT_TRUE(step.clicks().joint(c).accepted()) << step.messageText().toStdString();
+    EXPECT_LT(step.clicks().joint(c).triangulation.ray_gap, 0.01);
+  }
+  const auto lengths = step.clicks().segmentLengths();
+  ASSERT_TRUE(lengths);
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_NEAR(lengths->upper_arm[s], frame.true_skeleton.upper_arm_length[s], 0.01);
+    EXPECT_NEAR(lengths->forearm[s], frame.true_skeleton.forearm_length[s], 0.01);
+  }
+  EXPECT_NEAR(lengths->shoulder_width, frame.true_skeleton.shoulder_width, 0.01);
+  saveScreenshot(step, "skeleton_step_synthetic_lengths.png");
 }
 
 }  // namespace
