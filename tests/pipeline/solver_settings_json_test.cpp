@@ -1,0 +1,81 @@
+#include "reachlab/pipeline/solver_settings_json.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+namespace reachlab::pipeline {
+namespace {
+
+std::string errorOf(const std::string& json) {
+  try {
+    analyticSettingsFromJson(json);
+  } catch (const SettingsError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SolverSettingsJson, AnalyticSettingsRoundTripExactly) {
+  ik::AnalyticSettings s;
+  s.use_cog = false;
+  s.trunk_hand_weight = 0.3;
+  s.swivel_coarse_step = 0.05;
+  s.swivel_fine_step = 0.005;
+  s.swivel_fine_half_range = 0.05;
+  s.swivel_refined_minima = 1;
+  s.shoulder_limits.min = {-2.9, -0.4, -1.2};
+  s.shoulder_limits.max = {0.9, 1.4, 1.3};
+  s.elbow_min = 0.01;
+  s.elbow_max = 2.4;
+  s.limit_penalty = 1234.5;
+  s.reach_tolerance = 2e-4;
+  s.masses.lower_body_fraction = 0.65;
+  s.masses.back = 0.3;
+  const ik::AnalyticSettings t = analyticSettingsFromJson(analyticSettingsToJson(s));
+  EXPECT_EQ(t.use_cog, s.use_cog);
+  EXPECT_EQ(t.trunk_hand_weight, s.trunk_hand_weight);
+  EXPECT_EQ(t.swivel_coarse_step, s.swivel_coarse_step);
+  EXPECT_EQ(t.swivel_fine_step, s.swivel_fine_step);
+  EXPECT_EQ(t.swivel_fine_half_range, s.swivel_fine_half_range);
+  EXPECT_EQ(t.swivel_refined_minima, s.swivel_refined_minima);
+  EXPECT_EQ(t.shoulder_limits.min, s.shoulder_limits.min);
+  EXPECT_EQ(t.shoulder_limits.max, s.shoulder_limits.max);
+  EXPECT_EQ(t.elbow_min, s.elbow_min);
+  EXPECT_EQ(t.elbow_max, s.elbow_max);
+  EXPECT_EQ(t.limit_penalty, s.limit_penalty);
+  EXPECT_EQ(t.reach_tolerance, s.reach_tolerance);
+  EXPECT_EQ(t.masses.lower_body_fraction, s.masses.lower_body_fraction);
+  EXPECT_EQ(t.masses.back, s.masses.back);
+  // Every field is written (a session must record all of them).
+  const auto j = nlohmann::json::parse(analyticSettingsToJson(s));
+  EXPECT_EQ(j.size(), 12u);
+  EXPECT_EQ(j["masses"].size(), 6u);
+}
+
+TEST(SolverSettingsJson, AbsentFieldsKeepThePaperDefaults) {
+  const ik::AnalyticSettings s = analyticSettingsFromJson(R"({"swivel_fine_step": 0.02})");
+  EXPECT_EQ(s.swivel_fine_step, 0.02);
+  EXPECT_EQ(s.trunk_hand_weight, 0.5);
+  EXPECT_EQ(s.swivel_coarse_step, 0.1);
+  EXPECT_TRUE(s.use_cog);
+}
+
+TEST(SolverSettingsJson, BadInputNamesTheField) {
+  EXPECT_NE(errorOf(R"({"use_cgo": true})").find("use_cgo"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"trunk_hand_weight": "half"})").find("trunk_hand_weight"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"trunk_hand_weight": 2})").find("trunk_hand_weight"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"elbow_max": 3.5})").find("elbow_max"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"swivel_refined_minima": 1.5})").find("swivel_refined_minima"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"shoulder_limits": {"min": [0, "x", 0]}})").find("shoulder_limits.min[1]"),
+            std::string::npos);
+  EXPECT_NE(errorOf(R"({"shoulder_limits": {"min": [-1, -1]}})").find("shoulder_limits.min"),
+            std::string::npos);
+  EXPECT_NE(errorOf(R"({"masses": {"legs": 0.5}})").find("masses.legs"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"masses": {"back_fraction": 1.5}})").find("masses.back_fraction"), std::string::npos);
+  EXPECT_NE(errorOf(R"([1, 2])").find("expected a JSON object"), std::string::npos);
+  EXPECT_NE(errorOf("{\"use_cog\": tru").find("not valid JSON"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace reachlab::pipeline
