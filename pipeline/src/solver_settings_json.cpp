@@ -12,6 +12,43 @@ using detail::ObjectReader;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+json taskJson(const ik::PikTaskSettings& t) {
+  return {{"damping", t.damping}, {"max_error_norm", t.max_error_norm}};
+}
+
+void readTask(ObjectReader& parent, const char* key, ik::PikTaskSettings& t) {
+  if (const json* o = parent.object(key)) {
+    ObjectReader r(*o, parent.field(key));
+    r.number("damping", t.damping, -kInf, kInf);
+    r.number("max_error_norm", t.max_error_norm, -kInf, kInf);
+    r.finish();
+  }
+}
+
+json perDof(const ik::BodyVector& v) {
+  json j = json::object();
+  for (int d = 0; d < ik::kBodyDofs; ++d) j[std::string(ik::dofName(static_cast<ik::BodyDof>(d)))] = v[d];
+  return j;
+}
+
+void readPerDof(ObjectReader& parent, const char* key, ik::BodyVector& v) {
+  if (const json* o = parent.object(key)) {
+    ObjectReader r(*o, parent.field(key));
+    for (int d = 0; d < ik::kBodyDofs; ++d) {
+      const std::string name(ik::dofName(static_cast<ik::BodyDof>(d)));
+      r.number(name.c_str(), v[d], -kInf, kInf);
+    }
+    r.finish();
+  }
+}
+
+std::array<const char*, ik::kJointCount> jointNames() {
+  std::array<const char*, ik::kJointCount> names{};
+  for (std::size_t j = 0; j < ik::kJointCount; ++j)
+    names[j] = ik::jointName(static_cast<ik::Joint>(j)).data();
+  return names;
+}
+
 }  // namespace
 
 std::string analyticSettingsToJson(const ik::AnalyticSettings& s) {
@@ -75,6 +112,117 @@ ik::AnalyticSettings analyticSettingsFromJson(const std::string& text) {
   }
   r.finish();
   if (const std::string error = ik::validateAnalyticSettings(s); !error.empty()) throw SettingsError(error);
+  return s;
+}
+
+std::string pikSettingsToJson(const ik::PikSettings& s) {
+  json j;
+  j["steps"] = s.steps;
+  j["tolerance"] = s.tolerance;
+  j["stall_threshold"] = s.stall_threshold;
+  j["balance_correction_threshold"] = s.balance_correction_threshold;
+  j["com"] = taskJson(s.com);
+  j["wrist"] = taskJson(s.wrist);
+  j["shoulder"] = taskJson(s.shoulder);
+  j["rest_gain"] = s.rest_gain;
+  j["max_optimisation_norm"] = s.max_optimisation_norm;
+  j["joint_weights"] = perDof(s.joint_weights);
+  j["rank_tolerance"] = s.rank_tolerance;
+  j["max_joint_step"] = s.max_joint_step;
+  j["backtrack_increase"] = s.backtrack_increase;
+  j["observer"] = {{"enabled", s.observer.enabled},
+                   {"extension_threshold", s.observer.extension_threshold},
+                   {"direction_threshold", s.observer.direction_threshold},
+                   {"flexion_increment", s.observer.flexion_increment}};
+  json extras = json::array();
+  for (const ik::PikExtraTask& e : s.extra_tasks)
+    extras.push_back({{"joint", std::string(ik::jointName(e.joint))},
+                      {"level", e.level},
+                      {"task", taskJson(e.task)},
+                      {"counts_for_convergence", e.counts_for_convergence}});
+  j["extra_tasks"] = extras;
+  const ik::MassDistribution& m = s.body.mass;
+  j["body"] = {{"limits", {{"lower", perDof(s.body.limits.lower)}, {"upper", perDof(s.body.limits.upper)}}},
+               {"mass",
+                {{"lower_body", m.lower_body},
+                 {"back", m.back},
+                 {"thorax", m.thorax},
+                 {"lower_body_fraction", m.lower_body_fraction},
+                 {"back_fraction", m.back_fraction},
+                 {"thorax_fraction", m.thorax_fraction}}}};
+  return j.dump(2);
+}
+
+ik::PikSettings pikSettingsFromJson(const std::string& text) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw SettingsError(std::string("PIK settings: not valid JSON: ") + e.what());
+  }
+  ik::PikSettings s;
+  ObjectReader r(root, "");
+  r.integer("steps", s.steps, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
+  r.number("tolerance", s.tolerance, -kInf, kInf);
+  r.number("stall_threshold", s.stall_threshold, -kInf, kInf);
+  r.number("balance_correction_threshold", s.balance_correction_threshold, -kInf, kInf);
+  readTask(r, "com", s.com);
+  readTask(r, "wrist", s.wrist);
+  readTask(r, "shoulder", s.shoulder);
+  r.number("rest_gain", s.rest_gain, -kInf, kInf);
+  r.number("max_optimisation_norm", s.max_optimisation_norm, -kInf, kInf);
+  readPerDof(r, "joint_weights", s.joint_weights);
+  r.number("rank_tolerance", s.rank_tolerance, -kInf, kInf);
+  r.number("max_joint_step", s.max_joint_step, -kInf, kInf);
+  r.number("backtrack_increase", s.backtrack_increase, -kInf, kInf);
+  if (const json* o = r.object("observer")) {
+    ObjectReader ob(*o, "observer");
+    ob.boolean("enabled", s.observer.enabled);
+    ob.number("extension_threshold", s.observer.extension_threshold, -kInf, kInf);
+    ob.number("direction_threshold", s.observer.direction_threshold, -kInf, kInf);
+    ob.number("flexion_increment", s.observer.flexion_increment, -kInf, kInf);
+    ob.finish();
+  }
+  if (const json* list = r.object("extra_tasks")) {
+    if (!list->is_array()) ObjectReader::fail("extra_tasks", "expected an array, got " + list->dump());
+    s.extra_tasks.clear();
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      ObjectReader e((*list)[i], "extra_tasks[" + std::to_string(i) + "]");
+      ik::PikExtraTask task;
+      e.choice("joint", task.joint, jointNames());
+      e.integer("level", task.level, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
+      readTask(e, "task", task.task);
+      e.boolean("counts_for_convergence", task.counts_for_convergence);
+      e.finish();
+      s.extra_tasks.push_back(task);
+    }
+  }
+  if (const json* o = r.object("body")) {
+    ObjectReader b(*o, "body");
+    if (const json* l = b.object("limits")) {
+      ObjectReader lr(*l, "body.limits");
+      readPerDof(lr, "lower", s.body.limits.lower);
+      readPerDof(lr, "upper", s.body.limits.upper);
+      lr.finish();
+    }
+    if (const json* m = b.object("mass")) {
+      ObjectReader mr(*m, "body.mass");
+      mr.number("lower_body", s.body.mass.lower_body, -kInf, kInf);
+      mr.number("back", s.body.mass.back, -kInf, kInf);
+      mr.number("thorax", s.body.mass.thorax, -kInf, kInf);
+      mr.number("lower_body_fraction", s.body.mass.lower_body_fraction, -kInf, kInf);
+      mr.number("back_fraction", s.body.mass.back_fraction, -kInf, kInf);
+      mr.number("thorax_fraction", s.body.mass.thorax_fraction, -kInf, kInf);
+      mr.finish();
+    }
+    b.finish();
+  }
+  r.finish();
+  try {
+    const ik::PikSolver check(ik::defaultSkeleton(), s);
+  } catch (const std::invalid_argument& e) {
+    throw SettingsError(e.what());
+  }
   return s;
 }
 

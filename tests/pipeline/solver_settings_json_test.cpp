@@ -77,5 +77,59 @@ TEST(SolverSettingsJson, BadInputNamesTheField) {
   EXPECT_NE(errorOf("{\"use_cog\": tru").find("not valid JSON"), std::string::npos);
 }
 
+std::string pikErrorOf(const std::string& json) {
+  try {
+    pikSettingsFromJson(json);
+  } catch (const SettingsError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SolverSettingsJson, PikSettingsRoundTripExactly) {
+  ik::PikSettings s;
+  s.steps = 20;
+  s.tolerance = 0.001;
+  s.wrist.damping = 0.02;
+  s.shoulder.max_error_norm = 0.01;
+  s.joint_weights[3] = 0.25;
+  s.observer.enabled = false;
+  s.observer.direction_threshold = 0.1745;
+  s.body.limits.upper[ik::dofIndex(ik::BodyDof::ThoraxTwist)] = 0.6;
+  s.body.mass.lower_body_fraction = 0.68;
+  ik::PikExtraTask head;
+  head.joint = ik::Joint::Head;
+  head.level = 3;
+  head.counts_for_convergence = false;
+  s.extra_tasks.push_back(head);
+  const ik::PikSettings t = pikSettingsFromJson(pikSettingsToJson(s));
+  EXPECT_EQ(t.steps, 20);
+  EXPECT_EQ(t.tolerance, s.tolerance);
+  EXPECT_EQ(t.wrist.damping, s.wrist.damping);
+  EXPECT_EQ(t.shoulder.max_error_norm, s.shoulder.max_error_norm);
+  EXPECT_EQ(t.joint_weights, s.joint_weights);
+  EXPECT_EQ(t.observer.enabled, false);
+  EXPECT_EQ(t.observer.direction_threshold, s.observer.direction_threshold);
+  EXPECT_EQ(t.body.limits.lower, s.body.limits.lower);
+  EXPECT_EQ(t.body.limits.upper, s.body.limits.upper);
+  EXPECT_EQ(t.body.mass.lower_body_fraction, 0.68);
+  ASSERT_EQ(t.extra_tasks.size(), 1u);
+  EXPECT_EQ(t.extra_tasks[0].joint, ik::Joint::Head);
+  EXPECT_EQ(t.extra_tasks[0].level, 3);
+  EXPECT_FALSE(t.extra_tasks[0].counts_for_convergence);
+  EXPECT_EQ(pikSettingsFromJson("{}").steps, 5);  // the paper's compromise
+}
+
+TEST(SolverSettingsJson, BadPikInputNamesTheField) {
+  EXPECT_NE(pikErrorOf(R"({"stepz": 5})").find("stepz"), std::string::npos);
+  EXPECT_NE(pikErrorOf(R"({"steps": 0})").find("steps"), std::string::npos);
+  EXPECT_NE(pikErrorOf(R"({"wrist": {"damping": "x"}})").find("wrist.damping"), std::string::npos);
+  EXPECT_NE(pikErrorOf(R"({"joint_weights": {"elbow_leftt_flexion": 1}})").find("joint_weights.elbow_leftt"),
+            std::string::npos);
+  EXPECT_NE(pikErrorOf(R"({"extra_tasks": [{"joint": "nose"}]})").find("extra_tasks[0].joint"),
+            std::string::npos);
+  EXPECT_NE(pikErrorOf(R"({"body": {"mass": {"back": "heavy"}}})").find("body.mass.back"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace reachlab::pipeline
