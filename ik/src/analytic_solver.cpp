@@ -303,6 +303,11 @@ CostModel costModel(const AnalyticSettings& settings) {
 // The swivel cost of n candidates (cos ψ, sin ψ) at once. Written as one flat loop of selects
 // so the compiler vectorises it: this loop is nearly all of the solve time.
 // (Built with -fno-math-errno -fno-trapping-math, see ik/CMakeLists.txt, or it does not vectorise.)
+// An AVX2 clone, picked at load time where the CPU has it, does four candidates per instruction;
+// without FMA contraction (ISO mode) both clones compute bit-identical costs.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void swivelCosts(const CostModel& m, const std::array<double, kEntries>& K,
                  const std::array<double, kEntries>& P, const std::array<double, kEntries>& Q,
                  const double* __restrict cos_psi, const double* __restrict sin_psi, double* __restrict out,
