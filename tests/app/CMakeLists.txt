@@ -41,3 +41,8 @@ set_tests_properties(app.cli_calibrate_stereo_bad_board_exit_2 PROPERTIES LABELS
 add_test(NAME app.cli_calibrate_stereo_unreadable_image_exit_3
          COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/unreadable_calib' && mkdir -p \"$d\" && printf 'not a jpeg' > \"$d/L01.jpg\" && cp '${opencv_stereo_dir}/right01.jpg' \"$d/R01.jpg\" && $<TARGET_FILE:reachlab-cli> calibrate-stereo --left \"$d/L*.jpg\" --right \"$d/R*.jpg\" --square 0.025 --out /dev/null 2>&1 | grep -q 'L01.jpg: unreadable' && $<TARGET_FILE:reachlab-cli> calibrate-stereo --left \"$d/L*.jpg\" --right \"$d/R*.jpg\" --square 0.025 --out /dev/null; test $? -eq 3")
 set_tests_properties(app.cli_calibrate_stereo_unreadable_image_exit_3 PROPERTIES LABELS app FIXTURES_OPTIONAL opencv_stereo)
+
+# bench and evaluate (issue 10): every key of the documented JSON layout is present and numeric.
+add_test(NAME app.cli_bench_json_keys
+         COMMAND sh -c "$<TARGET_FILE:reachlab-cli> bench --json --repetitions 3 --warmup 1 | /usr/bin/python3 -c 'import json,sys; j=json.load(sys.stdin); keys=[\"analytic_us\",\"pik_iteration_us\",\"vision_320x240_ms\",\"vision_640x480_ms\",\"collision_10_boxes_us\",\"render_640x480_ms\",\"frame_640x480_ms\"]; objs=[j[k] for k in keys]+[j[\"pik_steps_us\"][s] for s in (\"1\",\"5\",\"10\",\"20\")]; ok=all(isinstance(o[f],(int,float)) and o[f]>0 for o in objs for f in (\"median\",\"p95\")) and isinstance(j[\"cpu\"],str) and j[\"cpu\"]; sys.exit(0 if ok else 1)'")
+set_tests_properties(app.cli_bench_json_keys PROPERTIES LABELS app)
