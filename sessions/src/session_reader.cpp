@@ -298,6 +298,10 @@ void SessionReader::Impl::readFrames() {
       frames.truth[i] = gt;
     }
   }
+  frames.reach = detail::readReachColumns(g, rows);
+  for (ik::FrameReach& reach : frames.reach)
+    for (auto* samples : {&reach.analytic, &reach.numeric})
+      for (ik::ReachSample& sample : *samples) sample.frame = frames.index[&reach - frames.reach.data()];
   if (has_images) readImageIndex(images, rows);
 }
 

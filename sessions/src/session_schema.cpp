@@ -99,6 +99,36 @@ FrameColumnsWriter::FrameColumnsWriter(H5::Group& frames, bool with_truth, hsize
   H5::Group numeric = postures.createGroup("numeric");
   m_analytic.emplace(analytic, chunk, deflate);
   m_numeric.emplace(numeric, chunk, deflate);
+  H5::Group vision = frames.createGroup("vision");
+  m_vision_valid = Column(vision, "valid", Element::U8, {}, chunk, deflate);
+  m_track_state = Column(vision, "track_state", Element::I8, {3}, chunk, deflate);
+  writeStringAttribute(m_track_state.dataset(), "values", "tracked,occluded,predicted,lost");
+  writeStringAttribute(m_track_state.dataset(), "effectors", "head,hand_left,hand_right");
+  m_track_confidence = Column(vision, "track_confidence", Element::F64, {3}, chunk, deflate);
+  m_track_p = Column(vision, "track_p_W", Element::F64, {3, 3}, chunk, deflate);
+  m_track_px = Column(vision, "track_px", Element::F64, {3, 2, 2}, chunk, deflate);
+  m_wrist_found = Column(vision, "wrist_found", Element::U8, {2, 2}, chunk, deflate);
+  m_wrist_px = Column(vision, "wrist_px", Element::F64, {2, 2, 2}, chunk, deflate);
+  m_cog_found = Column(vision, "cog_found", Element::U8, {2}, chunk, deflate);
+  m_cog_px = Column(vision, "cog_px", Element::F64, {2, 2}, chunk, deflate);
+  H5::Group collision = frames.createGroup("collision");
+  const char* collision_names[3] = {"analytic", "numeric", "truth"};
+  for (std::size_t k = 0; k < 3; ++k) {
+    H5::Group g = collision.createGroup(collision_names[k]);
+    m_collision[k][0] = Column(g, "evaluated", Element::U8, {}, chunk, deflate);
+    m_collision[k][1] = Column(g, "contact_count", Element::I32, {}, chunk, deflate);
+    m_collision[k][2] = Column(g, "min_distance", Element::F64, {}, chunk, deflate);
+    m_collision[k][3] = Column(g, "nearest_obstacle", Element::I32, {}, chunk, deflate);
+  }
+  H5::Group reach = frames.createGroup("reach");
+  writeStringAttribute(reach, "axes", "frame, solver (analytic, numeric), hand (left, right)");
+  m_reach_valid = Column(reach, "valid", Element::U8, {2, 2}, chunk, deflate);
+  m_reach_tag = Column(reach, "tag", Element::I8, {2, 2}, chunk, deflate);
+  writeStringAttribute(m_reach_tag.dataset(), "values", "reachable,unreachable,collision");
+  m_reach_position = Column(reach, "position_W", Element::F64, {2, 2, 3}, chunk, deflate);
+  m_reach_achieved = Column(reach, "achieved_W", Element::F64, {2, 2, 3}, chunk, deflate);
+  m_reach_residual = Column(reach, "residual", Element::F64, {2, 2}, chunk, deflate);
+  m_reach_free = Column(reach, "collision_free", Element::U8, {2, 2}, chunk, deflate);
   if (with_truth) {
     H5::Group truth = frames.createGroup("truth");
     m_truth_present = Column(truth, "present", Element::U8, {}, chunk, deflate);
@@ -124,6 +154,64 @@ void FrameColumnsWriter::append(const pipeline::FrameResult& r) {
   putGoal(m_goals[3], r.goals.cog_W);
   m_analytic->append(r.analytic);
   m_numeric->append(r.numeric);
+  {
+    const pipeline::VisionResult& v = r.vision;
+    *static_cast<std::uint8_t*>(m_vision_valid.appendRow()) = v.valid ? 1 : 0;
+    auto* state = static_cast<std::int8_t*>(m_track_state.appendRow());
+    auto* confidence = static_cast<double*>(m_track_confidence.appendRow());
+    auto* p = static_cast<double*>(m_track_p.appendRow());
+    auto* px = static_cast<double*>(m_track_px.appendRow());
+    for (std::size_t e = 0; e < 3; ++e) {
+      state[e] = static_cast<std::int8_t>(v.effectors[e].state);
+      confidence[e] = v.effectors[e].confidence;
+      putVector(p + 3 * e, v.effectors[e].p_W);
+      for (std::size_t view = 0; view < 2; ++view) {
+        px[e * 4 + view * 2] = v.effectors[e].px[view].x;
+        px[e * 4 + view * 2 + 1] = v.effectors[e].px[view].y;
+      }
+    }
+    auto* wrist_found = static_cast<std::uint8_t*>(m_wrist_found.appendRow());
+    auto* wrist_px = static_cast<double*>(m_wrist_px.appendRow());
+    auto* cog_found = static_cast<std::uint8_t*>(m_cog_found.appendRow());
+    auto* cog_px = static_cast<double*>(m_cog_px.appendRow());
+    for (std::size_t view = 0; view < 2; ++view) {
+      const pipeline::ViewOverlay& o = v.views[view];
+      for (std::size_t side = 0; side < 2; ++side) {
+        wrist_found[view * 2 + side] = o.wrist_found[side] ? 1 : 0;
+        wrist_px[view * 4 + side * 2] = o.wrist_px[side].x;
+        wrist_px[view * 4 + side * 2 + 1] = o.wrist_px[side].y;
+      }
+      cog_found[view] = o.cog_found ? 1 : 0;
+      cog_px[view * 2] = o.cog_px.x;
+      cog_px[view * 2 + 1] = o.cog_px.y;
+    }
+    const ik::CollisionReport* reports[3] = {&r.collision_analytic, &r.collision_numeric, &r.collision_truth};
+    for (std::size_t k = 0; k < 3; ++k) {
+      *static_cast<std::uint8_t*>(m_collision[k][0].appendRow()) = reports[k]->evaluated ? 1 : 0;
+      *static_cast<std::int32_t*>(m_collision[k][1].appendRow()) =
+          reports[k]->contact_count + reports[k]->contacts_dropped;
+      *static_cast<double*>(m_collision[k][2].appendRow()) = reports[k]->min_distance;
+      *static_cast<std::int32_t*>(m_collision[k][3].appendRow()) = reports[k]->nearest_obstacle;
+    }
+    auto* valid = static_cast<std::uint8_t*>(m_reach_valid.appendRow());
+    auto* tag = static_cast<std::int8_t*>(m_reach_tag.appendRow());
+    auto* position = static_cast<double*>(m_reach_position.appendRow());
+    auto* achieved = static_cast<double*>(m_reach_achieved.appendRow());
+    auto* residual = static_cast<double*>(m_reach_residual.appendRow());
+    auto* free = static_cast<std::uint8_t*>(m_reach_free.appendRow());
+    const std::array<ik::ReachSample, 2>* solvers[2] = {&r.reach.analytic, &r.reach.numeric};
+    for (std::size_t sv = 0; sv < 2; ++sv)
+      for (std::size_t h = 0; h < 2; ++h) {
+        const ik::ReachSample& sample = (*solvers[sv])[h];
+        const std::size_t k = sv * 2 + h;
+        valid[k] = sample.valid ? 1 : 0;
+        tag[k] = static_cast<std::int8_t>(sample.tag);
+        putVector(position + 3 * k, sample.position_W);
+        putVector(achieved + 3 * k, sample.achieved_W);
+        residual[k] = sample.residual;
+        free[k] = sample.collision_free ? 1 : 0;
+      }
+  }
   if (m_with_truth) {
     *static_cast<std::uint8_t*>(m_truth_present.appendRow()) = r.truth ? 1 : 0;
     auto* p = static_cast<double*>(m_truth_p.appendRow());
@@ -158,6 +246,12 @@ void FrameColumnsWriter::write() {
   for (Column& c : m_goals) c.write();
   m_analytic->write();
   m_numeric->write();
+  for (Column* c : {&m_vision_valid, &m_track_state, &m_track_confidence, &m_track_p, &m_track_px,
+                    &m_wrist_found, &m_wrist_px, &m_cog_found, &m_cog_px, &m_reach_valid, &m_reach_tag,
+                    &m_reach_position, &m_reach_achieved, &m_reach_residual, &m_reach_free})
+    c->write();
+  for (auto& columns : m_collision)
+    for (Column& c : columns) c.write();
   if (m_with_truth)
     for (Column* c :
          {&m_truth_present, &m_truth_p, &m_truth_com, &m_truth_left_px, &m_truth_right_px, &m_truth_visible})
@@ -301,6 +395,40 @@ std::vector<ik::Posture> readPostureColumns(const H5::Group& group, const std::s
     s.observer_fired = {observer[2 * i] != 0, observer[2 * i + 1] != 0};
     s.swivel_angle = {swivel[2 * i], swivel[2 * i + 1]};
     s.solve_time_us = time[i];
+  }
+  return out;
+}
+
+std::vector<ik::FrameReach> readReachColumns(const H5::Group& frames, std::size_t rows) {
+  std::vector<ik::FrameReach> out;
+  if (!frames.nameExists("reach")) return out;
+  const H5::Group g = frames.openGroup("reach");
+  const std::string path = "/frames/reach";
+  const auto valid = readInts(g, "valid", path, rows, {2, 2});
+  const auto tag = readInts(g, "tag", path, rows, {2, 2});
+  const auto position = readDoubles(g, "position_W", path, rows, {2, 2, 3});
+  const auto achieved = readDoubles(g, "achieved_W", path, rows, {2, 2, 3});
+  const auto residual = readDoubles(g, "residual", path, rows, {2, 2});
+  const auto free = readInts(g, "collision_free", path, rows, {2, 2});
+  out.resize(rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    std::array<ik::ReachSample, 2>* solvers[2] = {&out[i].analytic, &out[i].numeric};
+    for (std::size_t sv = 0; sv < 2; ++sv)
+      for (std::size_t h = 0; h < 2; ++h) {
+        const std::size_t k = i * 4 + sv * 2 + h;
+        ik::ReachSample& sample = (*solvers[sv])[h];
+        if (tag[k] < 0 || tag[k] >= static_cast<std::int64_t>(ik::kReachTagCount))
+          throw FormatError(path + "/tag row " + std::to_string(i) + " holds " + std::to_string(tag[k]) +
+                            ", not a reach tag (0..2)");
+        sample.valid = valid[k] != 0;
+        sample.hand = static_cast<ik::Side>(h);
+        sample.solver = static_cast<ik::SolverKind>(sv);
+        sample.tag = static_cast<ik::ReachTag>(tag[k]);
+        sample.position_W = vec(&position[3 * k]);
+        sample.achieved_W = vec(&achieved[3 * k]);
+        sample.residual = residual[k];
+        sample.collision_free = free[k] != 0;
+      }
   }
   return out;
 }

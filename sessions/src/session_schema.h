@@ -44,9 +44,17 @@ class FrameColumnsWriter {
   std::array<Column, kStageNames.size()> m_timings;
   std::array<Column, kGoalNames.size()> m_goals;
   std::optional<PostureColumnsWriter> m_analytic, m_numeric;
+  // Vision (2D detections, tracker states), collision and reach: additive to format v1.
+  Column m_vision_valid, m_track_state, m_track_confidence, m_track_p, m_track_px, m_wrist_found, m_wrist_px,
+      m_cog_found, m_cog_px;
+  std::array<std::array<Column, 4>, 3> m_collision;  // [analytic, numeric, truth] × fields
+  Column m_reach_valid, m_reach_tag, m_reach_position, m_reach_achieved, m_reach_residual, m_reach_free;
   bool m_with_truth = false;
   Column m_truth_present, m_truth_p, m_truth_com, m_truth_left_px, m_truth_right_px, m_truth_visible;
 };
+
+// Reach samples of /frames/reach ([N, solver, hand]); empty when the group is absent.
+std::vector<ik::FrameReach> readReachColumns(const H5::Group& frames, std::size_t rows);
 
 // Reading. Every function validates rank, shape and type class of what it reads and throws
 // FormatError naming the dataset (full path in the file) on a mismatch; `rows` is the

@@ -60,6 +60,7 @@ struct FrameColumns {
   std::vector<ik::Posture> numeric;
   std::vector<std::optional<pipeline::GroundTruth>> truth;  // empty when the source had none
   std::vector<pipeline::StageTimings> timings;
+  std::vector<ik::FrameReach> reach;  // empty when the recording has no /frames/reach
   std::size_t size() const { return index.size(); }
 };
 

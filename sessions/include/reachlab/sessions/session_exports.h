@@ -1,0 +1,43 @@
+// Exports of a session for other tools: the recovered posture sequence as BVH (Blender,
+// MotionBuilder), the reach cloud as VTK XML PolyData (.vtp, ParaView), PLY and CSV.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "reachlab/ik/posture.h"
+#include "reachlab/ik/reach.h"
+#include "reachlab/ik/skeleton.h"
+
+namespace reachlab::sessions {
+
+// BVH of the 11-joint skeleton: ROOT foot (position + rotation channels), the spine to the
+// neck, the neck's three children (head, both shoulders), elbows, wrists; head and wrists end
+// in End Sites. Offsets from the skeleton's rest posture (its rotations are zero), in
+// centimetres, z up as in our world frame (Blender: import with "Z up"). Each joint's rotation
+// is recovered from the joint positions (the rotation carrying the rest offsets of its
+// children onto the posture's), so re-reading gives the posture's joint positions. Invalid
+// postures repeat the previous frame. Throws IoError when the file cannot be written and
+// std::invalid_argument for an empty sequence or frame_time_s <= 0.
+void writePostureBvh(const std::string& path, const ik::Skeleton& skeleton,
+                     const std::vector<ik::Posture>& postures, double frame_time_s);
+
+// A BVH clip read back: every joint's world position per frame (metres, same axes as the
+// file), by joint name in file order. Reads any BVH (channel orders per joint). Throws
+// FormatError naming the line when the file is malformed.
+struct BvhClip {
+  std::vector<std::string> joint_names;  // ROOT and JOINT names, file order
+  double frame_time_s = 0;
+  std::vector<std::vector<Eigen::Vector3d>> positions;  // [frame][joint]
+};
+BvhClip readBvh(const std::string& path, double units_to_metres = 0.01);
+
+// Reach cloud files: one point per valid sample at its wrist goal position, with tag,
+// residual, hand, solver and frame. VTP is VTK XML PolyData as ASCII (points + vertices +
+// point data); PLY is ASCII with a colour per tag (green reachable, orange unreachable, red
+// collision); CSV has a header. The format follows the extension (.vtp, .ply, .csv); throws
+// std::invalid_argument for another extension and IoError when the file cannot be written.
+void writeReachCloud(const std::string& path, const std::vector<ik::ReachSample>& samples);
+
+}  // namespace reachlab::sessions

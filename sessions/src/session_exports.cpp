@@ -1,0 +1,323 @@
+#include "reachlab/sessions/session_exports.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "reachlab/sessions/errors.h"
+
+namespace reachlab::sessions {
+namespace {
+
+using ik::Joint;
+
+// The BVH tree over ik::Joint: parent of each joint (-1 for the root).
+constexpr std::array<int, ik::kJointCount> kParent = {-1,  // foot
+                                                      static_cast<int>(Joint::Foot),
+                                                      static_cast<int>(Joint::Back),
+                                                      static_cast<int>(Joint::Thorax),
+                                                      static_cast<int>(Joint::Neck),  // head
+                                                      static_cast<int>(Joint::Neck),
+                                                      static_cast<int>(Joint::Neck),  // shoulders
+                                                      static_cast<int>(Joint::ShoulderLeft),
+                                                      static_cast<int>(Joint::ShoulderRight),
+                                                      static_cast<int>(Joint::ElbowLeft),
+                                                      static_cast<int>(Joint::ElbowRight)};
+
+std::vector<std::size_t> childrenOf(std::size_t j) {
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < ik::kJointCount; ++k)
+    if (kParent[k] == static_cast<int>(j)) out.push_back(k);
+  return out;
+}
+
+// Rotation R (world) with R * a_k ≈ b_k for the offset pairs: the smallest rotation for one
+// pair, the least-squares rotation (Kabsch) for several.
+Eigen::Matrix3d fitRotation(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+  if (a.size() == 1) {
+    const Eigen::Vector3d u = a[0].normalized(), v = b[0].normalized();
+    if (!u.allFinite() || !v.allFinite()) return Eigen::Matrix3d::Identity();
+    return Eigen::Quaterniond::FromTwoVectors(u, v).toRotationMatrix();
+  }
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < a.size(); ++k) H += a[k] * b[k].transpose();
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  return svd.matrixV() * D * svd.matrixU().transpose();
+}
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+constexpr double kMetresToBvh = 100.0;  // centimetres
+
+}  // namespace
+
+void writePostureBvh(const std::string& path, const ik::Skeleton& skeleton,
+                     const std::vector<ik::Posture>& postures, double frame_time_s) {
+  if (postures.empty()) throw std::invalid_argument("BVH export needs at least one posture");
+  if (!(frame_time_s > 0)) throw std::invalid_argument("BVH export needs a frame time > 0");
+  std::ofstream out(path);
+  if (!out) throw IoError("cannot write " + path);
+  const auto& rest = skeleton.rest_W;
+  char buffer[256];
+  // Hierarchy, depth first.
+  out << "HIERARCHY\n";
+  std::vector<std::size_t> order;  // joints in channel order
+  std::function<void(std::size_t, int)> emit = [&](std::size_t j, int depth) {
+    const std::string indent(static_cast<std::size_t>(depth) * 2, ' ');
+    const Eigen::Vector3d offset =
+        kParent[j] < 0 ? rest[j] : Eigen::Vector3d(rest[j] - rest[static_cast<std::size_t>(kParent[j])]);
+    out << indent << (kParent[j] < 0 ? "ROOT " : "JOINT ") << ik::jointName(static_cast<Joint>(j)) << "\n"
+        << indent << "{\n";
+    std::snprintf(buffer, sizeof buffer, "%s  OFFSET %.6f %.6f %.6f\n", indent.c_str(),
+                  offset.x() * kMetresToBvh, offset.y() * kMetresToBvh, offset.z() * kMetresToBvh);
+    out << buffer;
+    out << indent
+        << (kParent[j] < 0 ? "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+                           : "  CHANNELS 3 Zrotation Xrotation Yrotation\n");
+    order.push_back(j);
+    const auto children = childrenOf(j);
+    if (children.empty()) {
+      // End Site a short way along the segment, so viewers draw the last bone.
+      const Eigen::Vector3d dir =
+          (rest[j] - rest[static_cast<std::size_t>(kParent[j])]).normalized() * 0.08 * kMetresToBvh;
+      std::snprintf(buffer, sizeof buffer, "%s  End Site\n%s  {\n%s    OFFSET %.6f %.6f %.6f\n%s  }\n",
+                    indent.c_str(), indent.c_str(), indent.c_str(), dir.x(), dir.y(), dir.z(),
+                    indent.c_str());
+      out << buffer;
+    }
+    for (std::size_t c : children) emit(c, depth + 1);
+    out << indent << "}\n";
+  };
+  emit(0, 0);
+  out << "MOTION\nFrames: " << postures.size() << "\n";
+  std::snprintf(buffer, sizeof buffer, "Frame Time: %.8f\n", frame_time_s);
+  out << buffer;
+
+  std::array<Eigen::Vector3d, ik::kJointCount> p = rest;  // last valid posture (rest before any)
+  for (const ik::Posture& posture : postures) {
+    if (posture.valid && std::all_of(posture.p_W.begin(), posture.p_W.end(),
+                                     [](const Eigen::Vector3d& v) { return v.allFinite(); }))
+      p = posture.p_W;
+    std::array<Eigen::Matrix3d, ik::kJointCount> R_world;
+    for (std::size_t j : order) {
+      const auto children = childrenOf(j);
+      if (children.empty()) {
+        R_world[j] = R_world[static_cast<std::size_t>(kParent[j])];
+        continue;
+      }
+      std::vector<Eigen::Vector3d> a, b;
+      for (std::size_t c : children) {
+        a.push_back(rest[c] - rest[j]);
+        b.push_back(p[c] - p[j]);
+      }
+      R_world[j] = fitRotation(a, b);
+    }
+    std::ostringstream line;
+    for (std::size_t j : order) {
+      const Eigen::Matrix3d local =
+          kParent[j] < 0
+              ? R_world[j]
+              : Eigen::Matrix3d(R_world[static_cast<std::size_t>(kParent[j])].transpose() * R_world[j]);
+      const Eigen::Vector3d zxy = local.eulerAngles(2, 0, 1);  // local = Rz * Rx * Ry
+      if (kParent[j] < 0) {
+        std::snprintf(buffer, sizeof buffer, "%.6f %.6f %.6f ", p[j].x() * kMetresToBvh,
+                      p[j].y() * kMetresToBvh, p[j].z() * kMetresToBvh);
+        line << buffer;
+      }
+      std::snprintf(buffer, sizeof buffer, "%.8f %.8f %.8f ", zxy[0] * kRadToDeg, zxy[1] * kRadToDeg,
+                    zxy[2] * kRadToDeg);
+      line << buffer;
+    }
+    std::string text = line.str();
+    text.pop_back();
+    out << text << "\n";
+  }
+  if (!out) throw IoError("writing " + path + " failed (disk full?)");
+}
+
+BvhClip readBvh(const std::string& path, double units_to_metres) {
+  std::ifstream in(path);
+  if (!in) throw IoError("cannot read " + path);
+  struct Node {
+    std::string name;
+    int parent = -1;
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+    std::vector<std::string> channels;
+    bool end_site = false;
+  };
+  std::vector<Node> nodes;
+  std::vector<int> stack;
+  std::string token;
+  int line_number = 1;
+  auto next = [&]() -> std::string {
+    std::string t;
+    if (!(in >> t)) throw FormatError(path + ": unexpected end of file");
+    return t;
+  };
+  if (next() != "HIERARCHY") throw FormatError(path + ": does not start with HIERARCHY (not a BVH file)");
+  int pending = -1;
+  while (true) {
+    token = next();
+    if (token == "ROOT" || token == "JOINT") {
+      Node node;
+      node.name = next();
+      node.parent = stack.empty() ? -1 : stack.back();
+      nodes.push_back(node);
+      pending = static_cast<int>(nodes.size()) - 1;
+    } else if (token == "End") {
+      next();  // "Site"
+      Node node;
+      node.name = "End Site";
+      node.parent = stack.empty() ? -1 : stack.back();
+      node.end_site = true;
+      nodes.push_back(node);
+      pending = static_cast<int>(nodes.size()) - 1;
+    } else if (token == "{") {
+      if (pending < 0) throw FormatError(path + ": '{' without a joint");
+      stack.push_back(pending);
+      pending = -1;
+    } else if (token == "}") {
+      if (stack.empty()) throw FormatError(path + ": unbalanced '}'");
+      stack.pop_back();
+    } else if (token == "OFFSET") {
+      if (stack.empty()) throw FormatError(path + ": OFFSET outside a joint");
+      Eigen::Vector3d& o = nodes[static_cast<std::size_t>(stack.back())].offset;
+      for (int k = 0; k < 3; ++k) o[k] = std::stod(next()) * units_to_metres;
+    } else if (token == "CHANNELS") {
+      if (stack.empty()) throw FormatError(path + ": CHANNELS outside a joint");
+      const int n = std::stoi(next());
+      if (n < 0 || n > 6) throw FormatError(path + ": CHANNELS count " + std::to_string(n) + " is not 0..6");
+      for (int k = 0; k < n; ++k) nodes[static_cast<std::size_t>(stack.back())].channels.push_back(next());
+    } else if (token == "MOTION") {
+      break;
+    } else {
+      throw FormatError(path + ": unexpected '" + token + "' in HIERARCHY");
+    }
+  }
+  (void)line_number;
+  BvhClip clip;
+  if (next() != "Frames:") throw FormatError(path + ": expected 'Frames:' after MOTION");
+  const long frames = std::stol(next());
+  if (next() != "Frame" || next() != "Time:") throw FormatError(path + ": expected 'Frame Time:'");
+  clip.frame_time_s = std::stod(next());
+  std::vector<int> joint_nodes;
+  for (std::size_t k = 0; k < nodes.size(); ++k)
+    if (!nodes[k].end_site) {
+      joint_nodes.push_back(static_cast<int>(k));
+      clip.joint_names.push_back(nodes[k].name);
+    }
+  for (long f = 0; f < frames; ++f) {
+    std::vector<Eigen::Isometry3d> X(nodes.size(), Eigen::Isometry3d::Identity());
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+      const Node& node = nodes[k];
+      Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
+      local.translation() = node.offset;
+      Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+      for (const std::string& c : node.channels) {
+        const double v = std::stod(next());
+        if (c == "Xposition")
+          local.translation().x() = v * units_to_metres;
+        else if (c == "Yposition")
+          local.translation().y() = v * units_to_metres;
+        else if (c == "Zposition")
+          local.translation().z() = v * units_to_metres;
+        else if (c == "Xrotation")
+          R = R * Eigen::AngleAxisd(v / kRadToDeg, Eigen::Vector3d::UnitX()).toRotationMatrix();
+        else if (c == "Yrotation")
+          R = R * Eigen::AngleAxisd(v / kRadToDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
+        else if (c == "Zrotation")
+          R = R * Eigen::AngleAxisd(v / kRadToDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        else
+          throw FormatError(path + ": unknown channel " + c);
+      }
+      local.linear() = R;
+      X[k] = node.parent < 0 ? local : X[static_cast<std::size_t>(node.parent)] * local;
+    }
+    std::vector<Eigen::Vector3d> positions;
+    for (int k : joint_nodes) positions.push_back(X[static_cast<std::size_t>(k)].translation());
+    clip.positions.push_back(std::move(positions));
+  }
+  return clip;
+}
+
+void writeReachCloud(const std::string& path, const std::vector<ik::ReachSample>& all) {
+  std::vector<ik::ReachSample> samples;
+  for (const ik::ReachSample& s : all)
+    if (s.valid && s.position_W.allFinite()) samples.push_back(s);
+  const auto dot = path.rfind('.');
+  const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+  if (ext != ".vtp" && ext != ".ply" && ext != ".csv")
+    throw std::invalid_argument("reach cloud file " + path + ": extension must be .vtp, .ply or .csv");
+  std::ofstream out(path);
+  if (!out) throw IoError("cannot write " + path);
+  char buffer[256];
+  if (ext == ".csv") {
+    out << "frame,solver,hand,tag,x,y,z,achieved_x,achieved_y,achieved_z,residual_m,collision_free\n";
+    for (const ik::ReachSample& s : samples) {
+      std::snprintf(buffer, sizeof buffer, "%lld,%s,%s,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d\n",
+                    static_cast<long long>(s.frame),
+                    s.solver == ik::SolverKind::Analytic ? "analytic" : "numeric",
+                    s.hand == ik::Side::Left ? "left" : "right", std::string(ik::reachTagName(s.tag)).c_str(),
+                    s.position_W.x(), s.position_W.y(), s.position_W.z(), s.achieved_W.x(), s.achieved_W.y(),
+                    s.achieved_W.z(), s.residual, s.collision_free ? 1 : 0);
+      out << buffer;
+    }
+  } else if (ext == ".ply") {
+    out << "ply\nformat ascii 1.0\ncomment ReachLab reach cloud: wrist goal positions, metres, z up\n"
+        << "element vertex " << samples.size() << "\n"
+        << "property float x\nproperty float y\nproperty float z\n"
+        << "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+        << "property int tag\nproperty float residual\nend_header\n";
+    const int colours[3][3] = {{40, 170, 60}, {240, 150, 30}, {220, 30, 30}};
+    for (const ik::ReachSample& s : samples) {
+      const int* c = colours[static_cast<int>(s.tag)];
+      std::snprintf(buffer, sizeof buffer, "%.6f %.6f %.6f %d %d %d %d %.6f\n", s.position_W.x(),
+                    s.position_W.y(), s.position_W.z(), c[0], c[1], c[2], static_cast<int>(s.tag),
+                    s.residual);
+      out << buffer;
+    }
+  } else {
+    const std::size_t n = samples.size();
+    out << "<?xml version=\"1.0\"?>\n"
+        << "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+        << "  <PolyData>\n"
+        << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
+        << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+        << "      <PointData Scalars=\"tag\">\n";
+    const auto array = [&](const char* type, const char* name, auto value) {
+      out << "        <DataArray type=\"" << type << "\" Name=\"" << name
+          << "\" format=\"ascii\">\n          ";
+      for (const ik::ReachSample& s : samples) out << value(s) << ' ';
+      out << "\n        </DataArray>\n";
+    };
+    array("Int32", "tag", [](const ik::ReachSample& s) { return static_cast<int>(s.tag); });
+    array("Float64", "residual", [](const ik::ReachSample& s) { return s.residual; });
+    array("Int32", "hand", [](const ik::ReachSample& s) { return static_cast<int>(s.hand); });
+    array("Int32", "solver", [](const ik::ReachSample& s) { return static_cast<int>(s.solver); });
+    array("Int64", "frame", [](const ik::ReachSample& s) { return static_cast<long long>(s.frame); });
+    out << "      </PointData>\n      <Points>\n"
+        << "        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    for (const ik::ReachSample& s : samples) {
+      std::snprintf(buffer, sizeof buffer, "          %.6f %.6f %.6f\n", s.position_W.x(), s.position_W.y(),
+                    s.position_W.z());
+      out << buffer;
+    }
+    out << "        </DataArray>\n      </Points>\n      <Verts>\n"
+        << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n          ";
+    for (std::size_t i = 0; i < n; ++i) out << i << ' ';
+    out << "\n        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n   "
+           "       ";
+    for (std::size_t i = 0; i < n; ++i) out << i + 1 << ' ';
+    out << "\n        </DataArray>\n      </Verts>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  }
+  if (!out) throw IoError("writing " + path + " failed (disk full?)");
+}
+
+}  // namespace reachlab::sessions
