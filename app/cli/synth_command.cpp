@@ -12,6 +12,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "cli/cli_values.h"
 #include "cli/command.h"
 #include "reachlab/pipeline/synthetic_source.h"
 
@@ -146,15 +147,6 @@ std::string csvRow(const pipeline::StereoFrame& f, const std::string& left, cons
     for (const auto& p : *px) r << ',' << p.x << ',' << p.y;
   for (const auto& v : t.effector_visible) r << ',' << int(v[0]) << ',' << int(v[1]);
   return r.str();
-}
-
-cv::Size parseResolution(const std::string& text) {
-  int w = 0, h = 0;
-  char x = 0;
-  std::istringstream in(text);
-  if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || w < 64 || h < 48 || w > 4096 || h > 4096 || !in.eof())
-    throw CLI::ValidationError("--resolution", "expected WxH such as 640x480 or 320x240, got '" + text + "'");
-  return {w, h};
 }
 
 void runSynth(const SynthArgs& a, const GlobalOptions& global) {

@@ -46,3 +46,10 @@ set_tests_properties(app.cli_calibrate_stereo_unreadable_image_exit_3 PROPERTIES
 add_test(NAME app.cli_bench_json_keys
          COMMAND sh -c "$<TARGET_FILE:reachlab-cli> bench --json --repetitions 3 --warmup 1 | /usr/bin/python3 -c 'import json,sys; j=json.load(sys.stdin); keys=[\"analytic_us\",\"pik_iteration_us\",\"vision_320x240_ms\",\"vision_640x480_ms\",\"collision_10_boxes_us\",\"render_640x480_ms\",\"frame_640x480_ms\"]; objs=[j[k] for k in keys]+[j[\"pik_steps_us\"][s] for s in (\"1\",\"5\",\"10\",\"20\")]; ok=all(isinstance(o[f],(int,float)) and o[f]>0 for o in objs for f in (\"median\",\"p95\")) and isinstance(j[\"cpu\"],str) and j[\"cpu\"]; sys.exit(0 if ok else 1)'")
 set_tests_properties(app.cli_bench_json_keys PROPERTIES LABELS app)
+add_test(NAME app.cli_evaluate_json_keys
+         COMMAND sh -c "$<TARGET_FILE:reachlab-cli> evaluate --motion arm-flex --seconds 0.5 --json | /usr/bin/python3 -c 'import json,sys; j=json.load(sys.stdin); num=lambda o: isinstance(o[\"rmse\"],(int,float)) and isinstance(o[\"std\"],(int,float)); v=j[\"vision\"]; ok=j[\"frames\"]>=15 and all(num(v[k]) for k in (\"head_mm\",\"wrist_left_mm\",\"wrist_right_mm\")); t=[\"wrist_left_mm\",\"wrist_right_mm\",\"elbow_left_mm\",\"elbow_right_mm\",\"shoulder_left_mm\",\"shoulder_right_mm\",\"head_mm\",\"com_mm\"]; ok=ok and all(num(j[\"solvers\"][s][\"goal\"][w]) for s in (\"analytic\",\"pik1\",\"pik5\",\"pik10\",\"pik20\") for w in t[:2]) and all(num(j[\"solvers\"][s][\"truth\"][k]) for s in (\"analytic\",\"pik1\",\"pik5\",\"pik10\",\"pik20\") for k in t); sys.exit(0 if ok else 1)'")
+set_tests_properties(app.cli_evaluate_json_keys PROPERTIES LABELS app)
+# An unknown motion exits with status 3 and lists the built-in motions.
+add_test(NAME app.cli_evaluate_bad_motion_exit_3
+         COMMAND sh -c "$<TARGET_FILE:reachlab-cli> evaluate --motion no-such-motion 2>&1 | grep -q 'built-in motions: .*imaginary-box' && $<TARGET_FILE:reachlab-cli> evaluate --motion no-such-motion; test $? -eq 3")
+set_tests_properties(app.cli_evaluate_bad_motion_exit_3 PROPERTIES LABELS app)

@@ -1,0 +1,237 @@
+// `reachlab-cli evaluate`: the synthetic performer through the whole live pipeline, scored like
+// the paper's Table 2 (wrist error to the vision goal) and against the performer's ground truth.
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "cli/cli_values.h"
+#include "cli/command.h"
+#include "reachlab/pipeline/evaluation.h"
+#include "reachlab/pipeline/performer_motion.h"
+
+namespace reachlab::cli {
+namespace {
+
+using nlohmann::json;
+
+struct EvaluateArgs {
+  std::string motion = "imaginary-box";
+  std::string skeleton_map;
+  std::string resolution = "640x480";
+  std::uint64_t seed = 1;
+  double seconds = 0.0;
+  double fps = 30.0;
+  double noise = 2.0;
+};
+
+std::string builtinList() {
+  std::string names;
+  for (const auto& n : pipeline::builtinMotionNames()) names += (names.empty() ? "" : ", ") + n;
+  return names;
+}
+
+json errorJson(const ik::ErrorStatistics& e) {
+  return {{"rmse", 1e3 * e.rmse()},
+          {"std", 1e3 * e.stddev()},
+          {"mean", 1e3 * e.mean()},
+          {"max", 1e3 * e.max()},
+          {"count", e.count()}};
+}
+
+json optionalJson(const std::optional<double>& v) {
+  return v ? json(*v) : json(nullptr);
+}
+
+json evaluationJson(const pipeline::EvaluationResult& r) {
+  json j;
+  j["frames"] = r.frames;
+  j["motion"] = r.motion;
+  j["image_size"] = {r.image_width, r.image_height};
+  j["seed"] = r.seed;
+  j["skeleton"] = r.skeleton_source;
+  j["vision"] = {
+      {"head_mm", errorJson(r.vision_head)},
+      {"wrist_left_mm", errorJson(r.vision_wrist[0])},
+      {"wrist_right_mm", errorJson(r.vision_wrist[1])},
+      {"lost_frames",
+       {{"head", r.lost_frames[0]}, {"wrist_left", r.lost_frames[1]}, {"wrist_right", r.lost_frames[2]}}},
+      {"frames_with_a_lost_goal", r.frames_with_a_lost_goal},
+      {"swap_frames", r.swap_frames}};
+  for (const pipeline::SolverEvaluation& s : r.solvers) {
+    json solver;
+    solver["goal"] = {{"wrist_left_mm", errorJson(s.goal[0])}, {"wrist_right_mm", errorJson(s.goal[1])}};
+    solver["goal_reachable"] = {{"wrist_left_mm", errorJson(s.goal_reachable[0])},
+                                {"wrist_right_mm", errorJson(s.goal_reachable[1])}};
+    for (std::size_t p = 0; p < ik::kComparedPointCount; ++p) {
+      const auto point = static_cast<ik::ComparedPoint>(p);
+      solver["truth"][std::string(ik::comparedPointName(point)) + "_mm"] = errorJson(s.truth.of(point));
+    }
+    for (std::size_t k = 0; k < s.status_counts.size(); ++k)
+      if (s.status_counts[k])
+        solver["status"][std::string(ik::statusName(static_cast<ik::SolveStatus>(k)))] = s.status_counts[k];
+    if (s.steps) solver["steps"] = s.steps;
+    if (r.has_scene) {
+      solver["collision"] = {{"frames_colliding", s.collision.predicted_colliding()},
+                             {"true_positive", s.collision.true_positive},
+                             {"false_positive", s.collision.false_positive},
+                             {"false_negative", s.collision.false_negative},
+                             {"precision", optionalJson(s.collision.precision())},
+                             {"recall", optionalJson(s.collision.recall())}};
+      solver["reach"] = {{"reachable", s.reach[ik::ReachTag::Reachable]},
+                         {"unreachable", s.reach[ik::ReachTag::Unreachable]},
+                         {"collision", s.reach[ik::ReachTag::Collision]}};
+    }
+    j["solvers"][s.name] = solver;
+  }
+  if (r.has_scene) {
+    // Top level: the live numeric solver (PIK 5 steps); every solver under solvers.<name>.
+    const pipeline::SolverEvaluation* live = r.solver("pik5");
+    if (!live) live = &r.solvers.front();
+    j["collision"] = {{"solver", live->name},
+                      {"scene", r.scene_name},
+                      {"obstacles", r.obstacles},
+                      {"frames_colliding", live->collision.predicted_colliding()},
+                      {"frames_colliding_truth", r.truth_colliding_frames},
+                      {"precision", optionalJson(live->collision.precision())},
+                      {"recall", optionalJson(live->collision.recall())}};
+    j["reach"] = {{"solver", live->name},
+                  {"reachable", live->reach[ik::ReachTag::Reachable]},
+                  {"unreachable", live->reach[ik::ReachTag::Unreachable]},
+                  {"collision", live->reach[ik::ReachTag::Collision]}};
+  }
+  j["timing_median_us"] = {
+      {"vision", r.vision_median_us}, {"analytic", r.analytic_median_us}, {"pik5", r.numeric_median_us}};
+  return j;
+}
+
+// The paper's Table 2 (imaginary box, 320x240, error to its own vision goal), mm: "RMSE" is by
+// its text the average error norm.
+struct PaperRow {
+  const char* solver;
+  int side;  // ik::Side
+  double mean, stddev;
+};
+constexpr PaperRow kPaperTable2[] = {
+    {"pik1", 1, 103.4, 133.3},  {"pik1", 0, 108.3, 142.5},  {"pik5", 1, 4.8, 12.0},  {"pik5", 0, 5.1, 12.3},
+    {"pik10", 1, 2.6, 11.0},    {"pik10", 0, 2.3, 9.5},     {"pik20", 1, 2.5, 10.9}, {"pik20", 0, 2.3, 9.5},
+    {"analytic", 1, 2.2, 10.9}, {"analytic", 0, 2.2, 10.0},
+};
+
+std::string label(const pipeline::SolverEvaluation& s) {
+  return s.steps ? "PIK + " + std::to_string(s.steps) : "Analytic IK";
+}
+
+void printText(const pipeline::EvaluationResult& r) {
+  std::printf("evaluate '%s': %lld frames at %dx%d, seed %llu\n", r.motion.c_str(),
+              static_cast<long long>(r.frames), r.image_width, r.image_height,
+              static_cast<unsigned long long>(r.seed));
+  std::printf("solvers' skeleton: %s\n\n", r.skeleton_source.c_str());
+  std::printf(
+      "(a) Table 2 layout: wrist error to the vision goal, mm (ours: mean = the paper's \"RMSE\" column)\n");
+  std::printf("  %-26s %8s %8s %8s %9s | %12s %8s\n", "case", "mean", "rmse", "std", "reach.rmse",
+              "paper RMSE", "std");
+  for (const PaperRow& row : kPaperTable2) {
+    const pipeline::SolverEvaluation* s = r.solver(row.solver);
+    if (!s) continue;
+    const auto side = static_cast<std::size_t>(row.side);
+    const ik::ErrorStatistics& e = s->goal[side];
+    const std::string name = label(*s) + (row.side == 0 ? " left wrist" : " right wrist");
+    std::printf("  %-26s %8.2f %8.2f %8.2f %9.2f | %12.1f %8.1f\n", name.c_str(), 1e3 * e.mean(),
+                1e3 * e.rmse(), 1e3 * e.stddev(), 1e3 * s->goal_reachable[side].rmse(), row.mean, row.stddev);
+  }
+  std::printf("\n(b) against ground truth, RMS error mm (the paper had no ground truth)\n");
+  std::printf("  %-12s %7s %7s %7s %7s %7s %7s %7s %7s\n", "", "head", "wristL", "wristR", "elbowL", "elbowR",
+              "shldrL", "shldrR", "CoM");
+  std::printf("  %-12s %7.1f %7.1f %7.1f %7s %7s %7s %7s %7s\n", "vision", 1e3 * r.vision_head.rmse(),
+              1e3 * r.vision_wrist[0].rmse(), 1e3 * r.vision_wrist[1].rmse(), "-", "-", "-", "-", "-");
+  using P = ik::ComparedPoint;
+  for (const pipeline::SolverEvaluation& s : r.solvers) {
+    const auto rms = [&](P p) { return 1e3 * s.truth.of(p).rmse(); };
+    std::printf("  %-12s %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f\n", s.name.c_str(), rms(P::Head),
+                rms(P::WristLeft), rms(P::WristRight), rms(P::ElbowLeft), rms(P::ElbowRight),
+                rms(P::ShoulderLeft), rms(P::ShoulderRight), rms(P::Com));
+  }
+  std::printf(
+      "  lost goals (frames): head %zu, left wrist %zu, right wrist %zu; frames with a lost goal %zu; "
+      "left/right swapped %zu\n",
+      r.lost_frames[0], r.lost_frames[1], r.lost_frames[2], r.frames_with_a_lost_goal, r.swap_frames);
+  if (r.has_scene) {
+    std::printf("\n(c) collision with scene '%s' (%zu obstacles): true body colliding in %zu frames\n",
+                r.scene_name.c_str(), r.obstacles, r.truth_colliding_frames);
+    std::printf("  %-12s %9s %9s %7s %10s %10s %10s\n", "solver", "colliding", "precision", "recall",
+                "reachable", "unreachable", "collision");
+    for (const pipeline::SolverEvaluation& s : r.solvers) {
+      const auto fmt = [](const std::optional<double>& v) {
+        char b[16];
+        if (v)
+          std::snprintf(b, sizeof b, "%.3f", *v);
+        else
+          std::snprintf(b, sizeof b, "n/a");
+        return std::string(b);
+      };
+      std::printf("  %-12s %9zu %9s %7s %10u %10u %10u\n", s.name.c_str(), s.collision.predicted_colliding(),
+                  fmt(s.collision.precision()).c_str(), fmt(s.collision.recall()).c_str(),
+                  s.reach[ik::ReachTag::Reachable], s.reach[ik::ReachTag::Unreachable],
+                  s.reach[ik::ReachTag::Collision]);
+    }
+  }
+  std::printf("\nper-frame medians: vision %.0f us, analytic %.1f us, PIK5 %.1f us\n", r.vision_median_us,
+              r.analytic_median_us, r.numeric_median_us);
+}
+
+void runEvaluate(const EvaluateArgs& a, const GlobalOptions& global) {
+  pipeline::EvaluationOptions o;
+  o.source.motion = a.motion;
+  o.source.skeleton_map = a.skeleton_map;
+  o.source.frame_rate = a.fps;
+  o.source.seconds = a.seconds;
+  o.source.rig.image_size = parseResolution(a.resolution);
+  o.source.appearance.seed = a.seed;
+  o.source.appearance.noise_sigma = a.noise;
+  if (!pipeline::isBuiltinMotion(a.motion) && !std::filesystem::is_regular_file(a.motion))
+    throw InputError(
+        "evaluate: '" + a.motion +
+        "' is neither a built-in motion nor a readable .bvh file (built-in motions: " + builtinList() + ")");
+  try {
+    pipeline::SyntheticSource check(o.source);  // bad motion, BVH or skeleton map: exit 3
+  } catch (const std::exception& e) {
+    throw InputError("evaluate: motion '" + a.motion + "': " + e.what() +
+                     " (built-in motions: " + builtinList() + ")");
+  }
+  const bool progress = !global.json && isatty(STDERR_FILENO);
+  const pipeline::EvaluationResult r = pipeline::runEvaluation(o, [&](std::int64_t done, std::int64_t total) {
+    if (progress && (done % 10 == 0 || done == total))
+      std::cerr << "\revaluate: frame " << done << " / " << total << std::flush;
+  });
+  if (progress) std::cerr << '\n';
+  if (global.json)
+    std::cout << evaluationJson(r).dump() << '\n';
+  else
+    printText(r);
+}
+
+const CommandRegistration registration(61, [](CLI::App& root, const GlobalOptions& options) {
+  auto* cmd = root.add_subcommand(
+      "evaluate", "Synthetic performer through the live pipeline: Table 2 and errors against ground truth");
+  auto a = std::make_shared<EvaluateArgs>();
+  cmd->add_option("--motion", a->motion, "Built-in motion (" + builtinList() + ") or a .bvh file")
+      ->capture_default_str();
+  cmd->add_option("--skeleton-map", a->skeleton_map, "BVH joint mapping file for non-CMU skeletons")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--resolution", a->resolution, "Image size WxH")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Seed of the rendering noise")->capture_default_str();
+  cmd->add_option("--seconds", a->seconds, "Evaluate only the first seconds (default: the whole motion)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--fps", a->fps, "Frames per second")->check(CLI::Range(1.0, 240.0))->capture_default_str();
+  cmd->add_option("--noise", a->noise, "Sensor noise sigma, grey levels")
+      ->check(CLI::Range(0.0, 50.0))
+      ->capture_default_str();
+  cmd->callback([a, &options] { runEvaluate(*a, options); });
+});
+
+}  // namespace
+}  // namespace reachlab::cli
