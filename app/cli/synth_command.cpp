@@ -14,6 +14,7 @@
 
 #include "cli/cli_values.h"
 #include "cli/command.h"
+#include "reachlab/pipeline/bvh.h"
 #include "reachlab/pipeline/synthetic_source.h"
 
 namespace reachlab::cli {
@@ -40,38 +41,6 @@ struct SynthArgs {
   bool distortion = false;
   std::string truth_format = "json";
 };
-
-json matJson(const cv::Mat& m) {
-  json rows = json::array();
-  for (int r = 0; r < m.rows; ++r) {
-    json row = json::array();
-    for (int c = 0; c < m.cols; ++c) row.push_back(m.at<double>(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-json calibrationJson(const pipeline::StereoCalibration& c) {
-  json j;
-  j["image_size"] = {c.image_size.width, c.image_size.height};
-  j["M1"] = matJson(cv::Mat(c.M1));
-  j["D1"] = matJson(c.D1);
-  j["M2"] = matJson(cv::Mat(c.M2));
-  j["D2"] = matJson(c.D2);
-  j["R"] = matJson(cv::Mat(c.R));
-  j["T"] = {c.T[0], c.T[1], c.T[2]};
-  j["E"] = matJson(cv::Mat(c.E));
-  j["F"] = matJson(cv::Mat(c.F));
-  json X = json::array();
-  for (int r = 0; r < 4; ++r) {
-    json row = json::array();
-    for (int col = 0; col < 4; ++col) row.push_back(c.X_WCl.matrix()(r, col));
-    X.push_back(row);
-  }
-  j["X_WCl"] = X;
-  j["rms_px"] = c.rms_px;
-  return j;
-}
 
 json vec(const Eigen::Vector3d& v) {
   return {v.x(), v.y(), v.z()};
@@ -169,6 +138,8 @@ void runSynth(const SynthArgs& a, const GlobalOptions& global) {
   std::unique_ptr<pipeline::SyntheticSource> source;
   try {
     source = std::make_unique<pipeline::SyntheticSource>(o);
+  } catch (const pipeline::BvhError& e) {
+    throw InputError(e.what());
   } catch (const std::invalid_argument& e) {
     throw InputError(e.what());
   }
@@ -215,9 +186,9 @@ void runSynth(const SynthArgs& a, const GlobalOptions& global) {
   }
   if (progress) std::cerr << '\n';
 
-  json calib = calibrationJson(source->rig());
-  const fs::path calib_path = out / "rig_calibration.json";
-  std::ofstream(calib_path) << calib.dump(2) << '\n';
+  // The same file format as a real stereo calibration, so the pipeline cannot tell them apart.
+  const fs::path calib_path = out / "rig_calibration.yml";
+  pipeline::saveStereoCalibration(source->rig(), calib_path.string());
   const json truth_calib = calibrationJointsJson(source->trueCalibration(), source->trueSkeleton());
   std::ofstream(out / "true_calibration.json") << truth_calib.dump(2) << '\n';
   if (!csv) {

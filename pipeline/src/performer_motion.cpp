@@ -229,6 +229,7 @@ class ProceduralMotion final : public PerformerMotion {
       : m_name(std::move(name)), m_duration(duration), m_posture(posture), m_model(model) {}
   std::string name() const override { return m_name; }
   double duration() const override { return m_duration; }
+  double subjectHeight() const override { return m_model.height; }
   void evaluate(double t_s, PerformerPose& pose) const override {
     pose = buildPose(m_model, m_posture(m_model, std::clamp(t_s, 0.0, m_duration)));
   }

@@ -4,6 +4,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "reachlab/pipeline/bvh.h"
+#include "reachlab/pipeline/frame_source_spec.h"
+
 namespace reachlab::pipeline {
 namespace {
 
@@ -30,12 +33,12 @@ GroundTruth groundTruthOf(const PerformerModel& model, const PerformerPose& pose
 }
 
 SyntheticSource::SyntheticSource(const SyntheticSourceOptions& options)
-    : SyntheticSource(options, makeMotion(validated(options), makePerformerModel(options.subject_height))) {}
+    : SyntheticSource(options, makeMotion(validated(options))) {}
 
 SyntheticSource::SyntheticSource(const SyntheticSourceOptions& options,
                                  std::unique_ptr<PerformerMotion> motion)
     : m_options(validated(options)),
-      m_model(makePerformerModel(options.subject_height)),
+      m_model(makePerformerModel(motion ? motion->subjectHeight() : options.subject_height)),
       m_motion(std::move(motion)),
       m_rig(makeStereoRig(options.rig)),
       m_renderer(m_model, m_rig, options.appearance),
@@ -83,9 +86,28 @@ std::string SyntheticSource::describe() const {
   return out.str();
 }
 
-std::unique_ptr<PerformerMotion> makeMotion(const SyntheticSourceOptions& options,
-                                            const PerformerModel& model) {
-  return makeBuiltinMotion(options.motion, model);
+std::unique_ptr<PerformerMotion> makeMotion(const SyntheticSourceOptions& options) {
+  const std::string& m = options.motion;
+  const bool bvh =
+      m.size() > 4 && (m.compare(m.size() - 4, 4, ".bvh") == 0 || m.compare(m.size() - 4, 4, ".BVH") == 0);
+  if (bvh) return loadBvhMotion(m, options.skeleton_map, options.subject_height);
+  return makeBuiltinMotion(m, makePerformerModel(options.subject_height));
+}
+
+void registerSyntheticFrameSource() {
+  registerFrameSourceKind(
+      "synth",
+      [](const std::string& argument) -> std::unique_ptr<FrameSource> {
+        SyntheticSourceOptions options;
+        if (!argument.empty()) options.motion = argument;
+        try {
+          return std::make_unique<SyntheticSource>(options);
+        } catch (const std::exception& e) {
+          throw FrameSourceError(std::string("synth:") + argument + ": " + e.what());
+        }
+      },
+      "MOTION   the synthetic performer playing a built-in motion (imaginary-box, arm-flex, ...) or a .bvh "
+      "file");
 }
 
 }  // namespace reachlab::pipeline

@@ -53,3 +53,13 @@ set_tests_properties(app.cli_evaluate_json_keys PROPERTIES LABELS app)
 add_test(NAME app.cli_evaluate_bad_motion_exit_3
          COMMAND sh -c "$<TARGET_FILE:reachlab-cli> evaluate --motion no-such-motion 2>&1 | grep -q 'built-in motions: .*imaginary-box' && $<TARGET_FILE:reachlab-cli> evaluate --motion no-such-motion; test $? -eq 3")
 set_tests_properties(app.cli_evaluate_bad_motion_exit_3 PROPERTIES LABELS app)
+# reachlab-cli synth: the synthetic performer's frames, ground truth and rig on disk.
+add_test(NAME app.cli_synth_json
+         COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/synth_out' && rm -rf \"$d\" && $<TARGET_FILE:reachlab-cli> --json synth --motion arm-flex --seconds 0.2 --resolution 320x240 --out \"$d\" && test -f \"$d/left_000006.png\" && test -f \"$d/right_000006.png\" && test -f \"$d/rig_calibration.yml\" && grep -q '\"wrist_left\"' \"$d/ground_truth.json\"")
+set_tests_properties(app.cli_synth_json PROPERTIES LABELS app PASS_REGULAR_EXPRESSION "\"frames\":7")
+add_test(NAME app.cli_synth_bad_bvh_exit_3
+         COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/synth_bad' && mkdir -p \"$d\" && printf 'HIERARCHY\\nROOT Hips\\n{\\n OFFSET 0 0\\n}\\n' > \"$d/bad.bvh\" && $<TARGET_FILE:reachlab-cli> synth --motion \"$d/bad.bvh\" --out \"$d/out\" 2>&1 | grep -q 'bad.bvh:5: expected a number' && $<TARGET_FILE:reachlab-cli> synth --motion \"$d/bad.bvh\" --out \"$d/out\"; test $? -eq 3")
+set_tests_properties(app.cli_synth_bad_bvh_exit_3 PROPERTIES LABELS app)
+add_test(NAME app.cli_synth_unknown_motion_exit_3
+         COMMAND sh -c "$<TARGET_FILE:reachlab-cli> synth --motion moonwalk --out '${CMAKE_CURRENT_BINARY_DIR}/synth_unknown'; test $? -eq 3")
+set_tests_properties(app.cli_synth_unknown_motion_exit_3 PROPERTIES LABELS app)

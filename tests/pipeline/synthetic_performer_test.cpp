@@ -2,6 +2,7 @@
 // projected joints say they are, determinism, balance, feet and segment lengths.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <opencv2/imgproc.hpp>
 
 #include "reachlab/pipeline/synthetic_source.h"
@@ -51,6 +52,25 @@ TEST(StereoRig, RoundTripProjectTriangulateOverRandomPointsWithAndWithoutDistort
       EXPECT_NEAR((cv::Vec3d(r.x, r.y, 1).t() * rig.F * cv::Vec3d(l.x, l.y, 1))(0), 0.0, 1e-6);
     }
   }
+}
+
+TEST(StereoRig, SavedAndLoadedLikeARealCalibration) {
+  StereoRigOptions o;
+  o.distortion = true;
+  o.image_size = {320, 240};
+  const StereoCalibration rig = makeStereoRig(o);
+  const std::string path = (std::filesystem::temp_directory_path() / "reachlab_synthetic_rig.yml").string();
+  saveStereoCalibration(rig, path);
+  const StereoCalibration back = loadStereoCalibration(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(back.image_size, rig.image_size);
+  EXPECT_LT(cv::norm(cv::Mat(back.M1), cv::Mat(rig.M1)), 1e-9);
+  EXPECT_LT(cv::norm(back.D2, rig.D2), 1e-12);
+  EXPECT_LT(cv::norm(cv::Mat(back.R), cv::Mat(rig.R)), 1e-12);
+  EXPECT_LT(cv::norm(back.T - rig.T), 1e-12);
+  EXPECT_LT((back.X_WCl.matrix() - rig.X_WCl.matrix()).norm(), 1e-12);
+  const Eigen::Vector3d p(0.1, 0.2, 1.3);
+  EXPECT_LT(cv::norm(projectRight(back, p) - projectRight(rig, p)), 1e-9);
 }
 
 TEST(StereoRig, RejectsNonsenseOptions) {

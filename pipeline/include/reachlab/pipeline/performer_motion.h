@@ -47,6 +47,8 @@ class PerformerMotion {
   virtual double duration() const = 0;  // seconds
   // The motion's own sampling rate (BVH frame rate), 0 for procedural motions.
   virtual double nativeFrameRate() const { return 0.0; }
+  // Height of the performer the motion was made for (the model the poses are for), metres.
+  virtual double subjectHeight() const = 0;
   // Pose at time t (clamped to [0, duration]). No allocation, never throws.
   virtual void evaluate(double t_s, PerformerPose& pose) const = 0;
 };

@@ -29,6 +29,8 @@ class SyntheticSource final : public FrameSource {
  public:
   // Throws std::invalid_argument for bad options or an unknown motion, BvhError for a bad BVH.
   explicit SyntheticSource(const SyntheticSourceOptions& options);
+  // Plays `motion` on a performer of the motion's subject height.
+  // Plays `motion` on a performer of the motion's subject height.
   SyntheticSource(const SyntheticSourceOptions& options, std::unique_ptr<PerformerMotion> motion);
 
   // Renders the next pair with ground truth. Images are reused when nobody holds the previous
@@ -67,8 +69,13 @@ class SyntheticSource final : public FrameSource {
 GroundTruth groundTruthOf(const PerformerModel& model, const PerformerPose& pose,
                           const StereoCalibration& rig);
 
-// The motion an options' `motion` field names: a built-in one or a BVH file (see bvh.h).
-std::unique_ptr<PerformerMotion> makeMotion(const SyntheticSourceOptions& options,
-                                            const PerformerModel& model);
+// The motion an options' `motion` field names: a built-in one, or a BVH file (a name ending in
+// .bvh, played with options.skeleton_map) scaled to options.subject_height unless the map
+// gives the units. Throws std::invalid_argument (unknown name) or BvhError.
+std::unique_ptr<PerformerMotion> makeMotion(const SyntheticSourceOptions& options);
+
+// Registers the "synth:MOTION" kind with openFrameSource (MOTION: a built-in name or a .bvh
+// path; defaults otherwise). Call once at start-up from the application.
+void registerSyntheticFrameSource();
 
 }  // namespace reachlab::pipeline
