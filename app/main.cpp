@@ -1,115 +1,158 @@
-// reachlab: the workstation. Until the full main window lands this shows the default
-// skeleton in a 3D view and says plainly which parts are still coming.
+// reachlab: the workstation. Plain `reachlab` starts the synthetic performer's
+// imaginary-box demo; `--demo M --frames N --screenshot out.png` runs N frames, writes a PNG
+// of the main window and quits; `--headless` runs the same pipeline without any window and
+// prints its rate (the baseline the GUI's rate is compared with).
 #include <QVTKOpenGLNativeWidget.h>
-#include <vtkActor.h>
-#include <vtkCamera.h>
-#include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkLineSource.h>
-#include <vtkNew.h>
-#include <vtkPlaneSource.h>
-#include <vtkPolyDataMapper.h>
-#include <vtkProperty.h>
-#include <vtkRenderer.h>
-#include <vtkSphereSource.h>
-#include <QApplication>
-#include <QLabel>
-#include <QMainWindow>
-#include <QSurfaceFormat>
-#include <QTimer>
-#include <QVBoxLayout>
 
 #include <CLI/CLI.hpp>
+#include <QApplication>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <chrono>
+#include <cstdio>
 #include <iostream>
 
-#include "reachlab/ik/skeleton.h"
+#include "gui/main_window.h"
+#include "gui/metatypes.h"
+#include "gui/pipeline_factory.h"
+#include "reachlab/widgets/palette.h"
 
 namespace {
 
-void addActor(vtkRenderer& renderer, vtkAlgorithm& source, double r, double g, double b) {
-  vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetInputConnection(source.GetOutputPort());
-  vtkNew<vtkActor> actor;
-  actor->SetMapper(mapper);
-  actor->GetProperty()->SetColor(r, g, b);
-  renderer.AddActor(actor);
+using namespace reachlab;
+
+struct Arguments {
+  std::string demo = "imaginary-box";
+  std::string bvh;
+  std::int64_t frames = 0;
+  std::string screenshot;
+  int quit_after_ms = 0;
+  bool no_realtime = false;
+  bool headless = false;
+  bool side_by_side = false;
+  bool truth = false;
+  bool no_settings = false;
+  double max_display_fps = 30.0;
+};
+
+widgets::SourceRequest requestOf(const Arguments& args) {
+  widgets::SourceRequest request;
+  request.kind = args.bvh.empty() ? widgets::SourceKind::Synthetic : widgets::SourceKind::Bvh;
+  request.motion = args.demo;
+  request.path_a = args.bvh;
+  request.loop = true;
+  // A screenshot run and a rate measurement process frames as fast as the pipeline can.
+  request.real_time = !(args.no_realtime || !args.screenshot.empty());
+  return request;
 }
 
-void addSkeleton(vtkRenderer& renderer, const reachlab::ik::Skeleton& skeleton) {
-  using reachlab::ik::Joint;
-  const std::pair<Joint, Joint> bones[] = {{Joint::Foot, Joint::Back},
-                                           {Joint::Back, Joint::Thorax},
-                                           {Joint::Thorax, Joint::Neck},
-                                           {Joint::Neck, Joint::Head},
-                                           {Joint::ShoulderLeft, Joint::ShoulderRight},
-                                           {Joint::ShoulderLeft, Joint::ElbowLeft},
-                                           {Joint::ElbowLeft, Joint::WristLeft},
-                                           {Joint::ShoulderRight, Joint::ElbowRight},
-                                           {Joint::ElbowRight, Joint::WristRight}};
-  for (const auto& [a, b] : bones) {
-    vtkNew<vtkLineSource> line;
-    line->SetPoint1(skeleton.rest(a).data());
-    line->SetPoint2(skeleton.rest(b).data());
-    addActor(renderer, *line, 0.9, 0.9, 0.9);
+// The same pipeline as the window's, with no window at all: the headless rate baseline.
+int runHeadless(const Arguments& args) {
+  if (args.frames <= 0) {
+    std::cerr << "--headless needs --frames N (N > 0)\n";
+    return 2;
   }
-  for (const auto& p : skeleton.rest_W) {
-    vtkNew<vtkSphereSource> sphere;
-    sphere->SetCenter(p.data());
-    sphere->SetRadius(0.025);
-    addActor(renderer, *sphere, 0.95, 0.6, 0.2);
+  app::OpenedPipeline opened;
+  try {
+    opened = app::openPipeline(requestOf(args));
+  } catch (const std::exception& e) {
+    std::cerr << "cannot open the source: " << e.what() << '\n';
+    return 1;
   }
+  pipeline::Runner runner(std::move(opened.source), std::move(opened.processor),
+                          app::runnerOptionsFor(requestOf(args), args.frames));
+  using Clock = std::chrono::steady_clock;
+  std::int64_t published = 0;
+  Clock::time_point first, last;
+  runner.setFrameSink([&](const pipeline::Runner::ResultPtr&) {
+    last = Clock::now();
+    if (published++ == 0) first = last;
+  });
+  runner.start();
+  runner.waitUntilNotRunning(3600.0);
+  runner.stop();
+  const double span_s = std::chrono::duration<double>(last - first).count();
+  const double rate = published > 1 && span_s > 0 ? (published - 1) / span_s : 0.0;
+  std::printf("headless: %lld frames, %.1f frames/s (%s)\n", static_cast<long long>(published), rate,
+              runner.stats().last_message.c_str());
+  return published == args.frames ? 0 : 1;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App cli{"ReachLab workstation"};
-  std::string screenshot;
-  int quit_after_ms = 0;
+  Arguments args;
   cli.set_version_flag("--version", std::string("reachlab ") + REACHLAB_VERSION);
-  cli.add_option("--screenshot", screenshot, "Write a PNG of the main window, then quit");
-  cli.add_option("--quit-after-ms", quit_after_ms, "Quit after this many milliseconds (0: stay open)");
+  cli.add_option("--demo", args.demo, "Built-in motion of the synthetic performer (default imaginary-box)");
+  cli.add_option("--bvh", args.bvh, "Drive the synthetic performer with this BVH file instead");
+  cli.add_option("--frames", args.frames, "Process this many frames, then stop (0: run until closed)");
+  cli.add_option("--screenshot", args.screenshot,
+                 "After the frames, write a PNG of the main window and quit");
+  cli.add_option("--quit-after-ms", args.quit_after_ms, "Quit after this many milliseconds (0: stay open)");
+  cli.add_flag("--no-realtime", args.no_realtime,
+               "Process frames as fast as possible instead of at the clip's rate");
+  cli.add_flag("--headless", args.headless, "No window: run the pipeline for --frames N and print the rate");
+  cli.add_flag("--side-by-side", args.side_by_side,
+               "Start with the two solvers in two synchronised 3D views");
+  cli.add_flag("--truth", args.truth, "Show the ground-truth skeleton (synthetic performer)");
+  cli.add_flag("--no-settings", args.no_settings,
+               "Neither read nor write remembered window and settings state");
+  cli.add_option("--max-display-fps", args.max_display_fps, "Upper bound of the display rate (0: unbounded)");
   CLI11_PARSE(cli, argc, argv);
 
-  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
-  QApplication app(argc, argv);
-  QMainWindow window;
-  window.setWindowTitle("ReachLab");
-  auto* central = new QWidget;
-  auto* layout = new QVBoxLayout(central);
-  auto* banner = new QLabel(
-      "ReachLab foundation build: this view shows the default calibration skeleton only.\n"
-      "Coming next: synthetic performer, stereo views with overlays, analytic and numeric IK side by side.");
-  layout->addWidget(banner);
-  auto* view = new QVTKOpenGLNativeWidget;
-  vtkNew<vtkGenericOpenGLRenderWindow> render_window;
-  view->setRenderWindow(render_window);
-  vtkNew<vtkRenderer> renderer;
-  renderer->SetBackground(0.12, 0.13, 0.16);
-  render_window->AddRenderer(renderer);
-  vtkNew<vtkPlaneSource> floor;
-  floor->SetOrigin(-1, -1, 0);
-  floor->SetPoint1(1, -1, 0);
-  floor->SetPoint2(-1, 1, 0);
-  addActor(*renderer, *floor, 0.3, 0.32, 0.35);
-  addSkeleton(*renderer, reachlab::ik::defaultSkeleton());
-  // Look at the subject from the front-left, z up, as an engineer stands beside the cameras.
-  renderer->GetActiveCamera()->SetPosition(3.2, 1.8, 1.6);
-  renderer->GetActiveCamera()->SetFocalPoint(0.0, 0.0, 0.9);
-  renderer->GetActiveCamera()->SetViewUp(0.0, 0.0, 1.0);
-  renderer->ResetCameraClippingRange();
-  layout->addWidget(view, 1);
-  window.setCentralWidget(central);
-  window.resize(1200, 800);
-  window.show();
+  if (args.headless) return runHeadless(args);
+  if (!args.screenshot.empty() && args.frames <= 0) args.frames = 60;  // a screenshot run always ends
 
-  if (!screenshot.empty()) {
-    QTimer::singleShot(500, [&] {
-      const bool ok = window.grab().save(QString::fromStdString(screenshot));
-      std::cerr << (ok ? "wrote " : "could not write ") << screenshot << '\n';
-      app.exit(ok ? 0 : 1);
-    });
-  } else if (quit_after_ms > 0) {
-    QTimer::singleShot(quit_after_ms, &app, &QApplication::quit);
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication application(argc, argv);
+  QApplication::setOrganizationName("ReachLab");
+  QApplication::setApplicationName("workstation");
+  widgets::applyDarkTheme(application);
+  app::registerMetatypes();
+
+  app::MainWindowOptions options;
+  options.use_settings = !args.no_settings && args.screenshot.empty();
+  options.max_display_fps = args.max_display_fps;
+  app::MainWindow window(options);
+  if (args.side_by_side || args.truth) {
+    widgets::ViewOptions view = window.controlPanel().viewOptions();
+    view.side_by_side = view.side_by_side || args.side_by_side;
+    view.truth_3d = view.truth_3d || args.truth;
+    view.overlay.truth = view.overlay.truth || args.truth;
+    window.controlPanel().setViewOptions(view);
+    window.setViewOptions(view);
   }
-  return app.exec();
+  window.show();
+  const bool opened = window.openSource(requestOf(args), args.frames);
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point started = Clock::now();
+
+  if (!args.screenshot.empty()) {
+    // Wait until the frames are processed (or the source failed), then grab the window.
+    auto* poll = new QTimer(&window);
+    QObject::connect(poll, &QTimer::timeout, &window, [&, poll] {
+      const auto state = window.controller().stats().state;
+      const bool done = !opened || state == pipeline::RunnerState::Finished ||
+                        state == pipeline::RunnerState::Failed || state == pipeline::RunnerState::Stopped;
+      if (!done) return;
+      poll->stop();
+      window.controller().flush();
+      const double elapsed_s = std::chrono::duration<double>(Clock::now() - started).count();
+      std::printf("with GUI: %lld frames, %.1f frames/s, %lld shown, %lld dropped, %.2f s\n",
+                  static_cast<long long>(window.controller().framesPublished()),
+                  window.controller().publishedRate(),
+                  static_cast<long long>(window.controller().framesShown()),
+                  static_cast<long long>(window.controller().framesDropped()), elapsed_s);
+      QTimer::singleShot(300, &window, [&] {
+        const bool ok = window.grab().save(QString::fromStdString(args.screenshot));
+        std::cerr << (ok ? "wrote " : "could not write ") << args.screenshot << '\n';
+        application.exit(ok && opened ? 0 : 1);
+      });
+    });
+    poll->start(50);
+  } else if (args.quit_after_ms > 0) {
+    QTimer::singleShot(args.quit_after_ms, &window, &QWidget::close);
+  }
+  return application.exec();
 }

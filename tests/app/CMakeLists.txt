@@ -7,8 +7,13 @@ add_test(NAME app.cli_bad_usage_exit_2 COMMAND reachlab-cli no-such-command)
 set_tests_properties(app.cli_bad_usage_exit_2 PROPERTIES LABELS app WILL_FAIL TRUE)
 add_test(NAME app.cli_skeleton_json COMMAND reachlab-cli skeleton --height 1.8 --json)
 set_tests_properties(app.cli_skeleton_json PROPERTIES LABELS app PASS_REGULAR_EXPRESSION "\"subject_height_m\":1.8")
-add_test(NAME app.gui_screenshot COMMAND reachlab --screenshot ${CMAKE_CURRENT_BINARY_DIR}/foundation.png)
-set_tests_properties(app.gui_screenshot PROPERTIES LABELS "app;gui" PASS_REGULAR_EXPRESSION "wrote ")
+# The headless demo of the README: N frames of the synthetic performer, a PNG, exit 0.
+add_test(NAME app.gui_screenshot COMMAND reachlab --demo imaginary-box --frames 20 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/demo.png)
+set_tests_properties(app.gui_screenshot PROPERTIES LABELS "app;gui" PASS_REGULAR_EXPRESSION "with GUI: 20 frames.*wrote ")
+add_test(NAME app.gui_headless_rate COMMAND reachlab --headless --demo arm-flex --frames 20)
+set_tests_properties(app.gui_headless_rate PROPERTIES LABELS app PASS_REGULAR_EXPRESSION "headless: 20 frames")
+add_test(NAME app.gui_unknown_motion_fails COMMAND reachlab --headless --demo no-such-motion --frames 5)
+set_tests_properties(app.gui_unknown_motion_fails PROPERTIES LABELS app WILL_FAIL TRUE)
 
 # calibrate-stereo on OpenCV's real chessboard pairs (opencv-doc; 13 pairs, 9x6 inner corners).
 # Debian may ship the images gzip-compressed: then a fixture decompresses them first.

@@ -61,6 +61,8 @@ ControlPanel::ControlPanel(QWidget* parent)
       m_folder_right(new QLineEdit),
       m_camera_a(new QSpinBox),
       m_camera_b(new QSpinBox),
+      m_calibration_row(nullptr),
+      m_calibration(new QLineEdit),
       m_real_time(new QCheckBox("Real-time pacing")),
       m_loop(new QCheckBox("Loop")),
       m_open(new QPushButton("Open source")),
@@ -129,6 +131,18 @@ ControlPanel::ControlPanel(QWidget* parent)
     m_kind_pages->addWidget(cameras);
   }
   source_layout->addWidget(m_kind_pages);
+  {
+    auto* b = new QPushButton("…");
+    connect(b, &QPushButton::clicked, this,
+            [this] { browse(m_calibration, false, "Stereo calibration (*.yml *.yaml *.xml)"); });
+    m_calibration_row = new QWidget;
+    auto* f = new QFormLayout(m_calibration_row);
+    f->setContentsMargins(0, 0, 0, 0);
+    f->addRow("Calibration", pathRow(m_calibration, b));
+    m_calibration->setPlaceholderText("stereo calibration file (YAML)");
+    source_layout->addWidget(m_calibration_row);
+    m_calibration_row->hide();
+  }
   auto* pacing = new QHBoxLayout;
   pacing->addWidget(m_real_time);
   pacing->addWidget(m_loop);
@@ -139,7 +153,11 @@ ControlPanel::ControlPanel(QWidget* parent)
   source_layout->addWidget(m_open);
   layout->addWidget(source_box);
   connect(m_kind, QOverload<int>::of(&QComboBox::currentIndexChanged), this, [this](int i) {
-    if (i >= 0) m_kind_pages->setCurrentIndex(m_kind->itemData(i).toInt());
+    if (i < 0) return;
+    const auto kind = static_cast<SourceKind>(m_kind->itemData(i).toInt());
+    m_kind_pages->setCurrentIndex(static_cast<int>(kind));
+    // The synthetic performer brings its own rig; other sources need a calibration file.
+    m_calibration_row->setVisible(kind != SourceKind::Synthetic && kind != SourceKind::Bvh);
   });
   connect(m_open, &QPushButton::clicked, this, [this] { emit sourceRequested(sourceRequest()); });
 
@@ -148,14 +166,16 @@ ControlPanel::ControlPanel(QWidget* parent)
   auto* solver_form = new QFormLayout(solver_box);
   m_pik_steps->setRange(1, 500);
   m_pik_steps->setToolTip("Numeric prioritized IK: convergence steps per frame");
-  m_damping->setRange(0.001, 2.0);
+  m_damping->setRange(0.001, 0.5);
   m_damping->setDecimals(3);
   m_damping->setSingleStep(0.01);
-  m_damping->setToolTip("Numeric prioritized IK: damping factor of the damped least squares");
+  m_damping->setToolTip("Numeric prioritized IK: damping λ of the wrist tasks (metres)");
   m_trunk_weight->setRange(0.0, 1.0);
   m_trunk_weight->setDecimals(2);
   m_trunk_weight->setSingleStep(0.05);
-  m_trunk_weight->setToolTip("Analytic IK: how much of a reach the trunk takes (0: arms only)");
+  m_trunk_weight->setToolTip(
+      "Analytic IK: weight of the hands in the trunk's transversal axis (0: keep the body's own lateral "
+      "axis)");
   m_trunk_slider->setRange(0, 100);
   solver_form->addRow("PIK steps", m_pik_steps);
   solver_form->addRow("PIK damping", m_damping);
@@ -231,6 +251,7 @@ void ControlPanel::setSourceRequest(const SourceRequest& r) {
     m_folder_left->setText(QString::fromStdString(r.path_a));
     m_folder_right->setText(QString::fromStdString(r.path_b));
   }
+  m_calibration->setText(QString::fromStdString(r.calibration_path));
   m_camera_a->setValue(r.camera_a);
   m_camera_b->setValue(r.camera_b);
   m_real_time->setChecked(r.real_time);
@@ -257,6 +278,8 @@ SourceRequest ControlPanel::sourceRequest() const {
     default:
       break;
   }
+  if (r.kind != SourceKind::Synthetic && r.kind != SourceKind::Bvh)
+    r.calibration_path = m_calibration->text().toStdString();
   r.camera_a = m_camera_a->value();
   r.camera_b = m_camera_b->value();
   r.real_time = m_real_time->isChecked();

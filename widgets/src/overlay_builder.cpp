@@ -1,6 +1,7 @@
 #include "reachlab/widgets/overlay_builder.h"
 
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "reachlab/widgets/skeleton_bones.h"
 
@@ -36,11 +37,103 @@ void addGoal(const std::optional<Eigen::Vector3d>& goal_W, const pipeline::Stere
   if (finite(p)) out.markers.push_back({p, 7.0, MarkerShape::Diamond, colour});
 }
 
+Rgb effectorColour(int effector) {
+  switch (effector) {
+    case 0:
+      return colours::kHead;
+    case 1:
+      return colours::kLeft;
+    case 2:
+      return colours::kRight;
+    default:
+      return colours::kUnlabelled;
+  }
+}
+
+const char* effectorLabel(int effector) {
+  switch (effector) {
+    case 0:
+      return "head";
+    case 1:
+      return "left";
+    case 2:
+      return "right";
+    default:
+      return "";
+  }
+}
+
+// An ellipse as a closed polyline (OpenCV's RotatedRect: full axes, angle in degrees).
+void addEllipse(const cv::RotatedRect& e, Rgb colour, ImageOverlay& out) {
+  if (!(e.size.width > 0 && e.size.height > 0)) return;
+  ImageOverlay::Polyline line;
+  line.closed = true;
+  line.colour = colour;
+  const double a = e.size.width / 2.0, b = e.size.height / 2.0;
+  const double t = e.angle * 3.14159265358979323846 / 180.0;
+  constexpr int kSides = 32;
+  for (int i = 0; i < kSides; ++i) {
+    const double s = 2.0 * 3.14159265358979323846 * i / kSides;
+    const double x = a * std::cos(s), y = b * std::sin(s);
+    line.points_px.emplace_back(e.center.x + x * std::cos(t) - y * std::sin(t),
+                                e.center.y + x * std::sin(t) + y * std::cos(t));
+  }
+  out.polylines.push_back(std::move(line));
+}
+
+void addVision(const pipeline::VisionResult& vision, StereoSide side, ImageOverlay& out) {
+  const pipeline::ViewOverlay& view = vision.views[static_cast<std::size_t>(side)];
+  // Silhouette outline: the outer contours of the mask, simplified to ~1.5 px.
+  if (!view.silhouette.empty()) {
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(view.silhouette, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    for (const auto& contour : contours) {
+      if (contour.size() < 8) continue;
+      std::vector<cv::Point> simple;
+      cv::approxPolyDP(contour, simple, 1.5, true);
+      ImageOverlay::Polyline line;
+      line.closed = true;
+      line.colour = colours::kSilhouette;
+      for (const cv::Point& p : simple) line.points_px.emplace_back(p.x, p.y);
+      out.polylines.push_back(std::move(line));
+    }
+  }
+  for (const pipeline::SkinBlob& blob : view.blobs) {
+    const Rgb colour = effectorColour(blob.effector);
+    addEllipse(blob.ellipse, colour, out);
+    out.markers.push_back({blob.centroid, 3.0, MarkerShape::Cross, colour});
+    // Label every effector in the blob (a merged blob carries several).
+    std::string text;
+    for (int e = 0; e < 3; ++e)
+      if ((blob.labels >> e) & 1u) text += (text.empty() ? "" : "+") + std::string(effectorLabel(e));
+    if (text.empty() && blob.effector >= 0) text = effectorLabel(blob.effector);
+    if (!text.empty()) {
+      const double dy = blob.ellipse.size.height > 0
+                            ? std::max(blob.ellipse.size.width, blob.ellipse.size.height) / 2.0
+                            : 10.0;
+      out.labels.push_back({{blob.centroid.x + 6.0, blob.centroid.y - dy - 4.0}, text, colour});
+    }
+  }
+  for (int s = 0; s < 2; ++s)
+    if (view.wrist_found[static_cast<std::size_t>(s)])
+      out.markers.push_back({view.wrist_px[static_cast<std::size_t>(s)], 5.0, MarkerShape::Circle,
+                             s == 0 ? colours::kLeft : colours::kRight});
+  if (view.cog_found) out.markers.push_back({view.cog_px, 6.0, MarkerShape::Cross, colours::kCog});
+  // The 3D tracks back-projected: where the tracker believes each effector is.
+  for (std::size_t e = 0; e < pipeline::kEffectorCount; ++e) {
+    const pipeline::EffectorTrack& track = vision.effectors[e];
+    if (track.state == pipeline::TrackState::Lost) continue;
+    const cv::Point2d p = track.px[static_cast<std::size_t>(side)];
+    if (finite(p)) out.markers.push_back({p, 9.0, MarkerShape::Circle, effectorColour(static_cast<int>(e))});
+  }
+}
+
 }  // namespace
 
 void buildOverlay(const pipeline::FrameResult& result, const pipeline::StereoCalibration* calib,
                   StereoSide side, const OverlayOptions& options, ImageOverlay& out) {
   out.clear();
+  if (options.vision && result.vision.valid) addVision(result.vision, side, out);
   if (!calib) return;
   if (options.truth && result.truth) addSkeleton(result.truth->p_W, *calib, side, colours::kTruth, out);
   if (options.analytic_skeleton && result.analytic.valid)

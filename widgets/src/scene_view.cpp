@@ -260,8 +260,8 @@ void SceneView::shareCameraWith(SceneView& other) {
 
 void SceneView::resetCamera() {
   vtkCamera* camera = m_impl->renderer->GetActiveCamera();
-  camera->SetPosition(3.0, 2.6, 2.0);
-  camera->SetFocalPoint(0.35, 0.0, 0.85);
+  camera->SetPosition(2.6, 3.4, 2.1);
+  camera->SetFocalPoint(0.9, 0.0, 0.8);
   camera->SetViewUp(0.0, 0.0, 1.0);
   camera->SetViewAngle(35.0);
   m_impl->renderer->ResetCameraClippingRange();

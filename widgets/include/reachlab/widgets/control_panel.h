@@ -28,8 +28,9 @@ struct SourceRequest {
   std::string motion;          // Synthetic: built-in motion name
   std::string path_a, path_b;  // Bvh: path_a; VideoPair / ImageFolders: left, right
   int camera_a = 0, camera_b = 1;
-  bool real_time = true;  // pace to the source's timestamps
-  bool loop = true;       // restart at the end
+  std::string calibration_path;  // stereo calibration file for video, image and camera sources
+  bool real_time = true;         // pace to the source's timestamps
+  bool loop = true;              // restart at the end
 };
 
 struct SolverTuning {
@@ -88,6 +89,8 @@ class ControlPanel : public QWidget {
   QLineEdit* m_folder_right;
   QSpinBox* m_camera_a;
   QSpinBox* m_camera_b;
+  QWidget* m_calibration_row;
+  QLineEdit* m_calibration;
   QCheckBox* m_real_time;
   QCheckBox* m_loop;
   QPushButton* m_open;

@@ -1,0 +1,407 @@
+#include "gui/main_window.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDateTime>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QKeySequence>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QScrollArea>
+#include <QSettings>
+#include <QSplitter>
+#include <QTimer>
+#include <QToolBar>
+#include <QVBoxLayout>
+#include <vector>
+
+#include "gui/pipeline_factory.h"
+#include "reachlab/widgets/epipolar.h"
+#include "reachlab/widgets/error_banner.h"
+#include "reachlab/widgets/overlay_builder.h"
+#include "reachlab/widgets/pipeline_status_bar.h"
+#include "reachlab/widgets/scene_view.h"
+#include "reachlab/widgets/stereo_view.h"
+
+namespace reachlab::app {
+namespace {
+
+QString stateName(pipeline::RunnerState state) {
+  switch (state) {
+    case pipeline::RunnerState::Idle:
+      return "idle";
+    case pipeline::RunnerState::Running:
+      return "running";
+    case pipeline::RunnerState::Paused:
+      return "paused";
+    case pipeline::RunnerState::Finished:
+      return "finished";
+    case pipeline::RunnerState::Failed:
+      return "failed";
+    case pipeline::RunnerState::Stopped:
+      return "stopped";
+  }
+  return {};
+}
+
+}  // namespace
+
+MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
+    : QMainWindow(parent), m_options(options), m_controller(this) {
+  setWindowTitle("ReachLab");
+  setObjectName("MainWindow");
+  m_controller.setMinimumDisplayInterval(options.max_display_fps > 0 ? 1.0 / options.max_display_fps : 0.0);
+
+  // Centre: banner, the stereo pair on top, the 3D view(s) below.
+  auto* central = new QWidget(this);
+  auto* central_layout = new QVBoxLayout(central);
+  central_layout->setContentsMargins(4, 4, 4, 0);
+  central_layout->setSpacing(4);
+  m_banner = new widgets::ErrorBanner(central);
+  central_layout->addWidget(m_banner);
+  m_vertical = new QSplitter(Qt::Vertical, central);
+  m_stereo_split = new QSplitter(Qt::Horizontal, m_vertical);
+  m_stereo[0] = new widgets::StereoView("Left camera", m_stereo_split);
+  m_stereo[1] = new widgets::StereoView("Right camera", m_stereo_split);
+  m_scene_split = new QSplitter(Qt::Horizontal, m_vertical);
+  m_scene[0] = new widgets::SceneView("3D · analytic (orange) + numeric (cyan)", m_scene_split);
+  m_scene[1] = new widgets::SceneView("3D · numeric", m_scene_split);
+  m_scene[1]->shareCameraWith(*m_scene[0]);
+  m_vertical->setStretchFactor(0, 4);
+  m_vertical->setStretchFactor(1, 5);
+  central_layout->addWidget(m_vertical, 1);
+  setCentralWidget(central);
+
+  // Left dock: the control panel.
+  m_panel = new widgets::ControlPanel;
+  m_panel->setSourceKinds(availableSourceKinds(), builtinMotions());
+  m_panel->setTuningEnabled(false, false);  // enabled once a pipeline with solvers is open
+  auto* scroll = new QScrollArea;
+  scroll->setWidget(m_panel);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  auto* dock = new QDockWidget("Controls", this);
+  dock->setObjectName("ControlsDock");
+  dock->setWidget(scroll);
+  dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
+  addDockWidget(Qt::LeftDockWidgetArea, dock);
+  resizeDocks({dock}, {300}, Qt::Horizontal);
+
+  m_status = new widgets::PipelineStatusBar(this);
+  setStatusBar(m_status);
+
+  buildMenus();
+
+  connect(&m_controller, &PipelineController::frameReady, this, &MainWindow::showFrame);
+  connect(&m_controller, &PipelineController::runnerEvent, this, &MainWindow::onRunnerEvent);
+  connect(m_panel, &widgets::ControlPanel::sourceRequested, this,
+          [this](const widgets::SourceRequest& r) { openSource(r); });
+  connect(m_panel, &widgets::ControlPanel::tuningChanged, this, &MainWindow::onTuning);
+  connect(m_panel, &widgets::ControlPanel::viewOptionsChanged, this, &MainWindow::setViewOptions);
+  for (int side = 0; side < 2; ++side) {
+    connect(m_stereo[side], &widgets::StereoView::cursorMoved, this,
+            [this, side](double u, double v) { onCursor(side, u, v); });
+    connect(m_stereo[side], &widgets::StereoView::cursorLeft, this, &MainWindow::clearCursor);
+  }
+
+  m_status_timer = new QTimer(this);
+  m_status_timer->setInterval(250);
+  connect(m_status_timer, &QTimer::timeout, this, &MainWindow::updateStatus);
+  m_status_timer->start();
+
+  resize(1600, 1000);
+  if (m_options.use_settings) restoreSettings();
+  m_panel->setViewOptions(m_view);
+  applyLayout();
+}
+
+MainWindow::~MainWindow() {
+  // Shutdown order: join the worker before the views it feeds go away.
+  m_controller.close();
+}
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu("&File");
+  QAction* open = file->addAction("&Open source", this, [this] { openSource(m_panel->sourceRequest()); });
+  open->setShortcut(QKeySequence::Open);
+  open->setToolTip("Open the source chosen in the Controls panel");
+  QAction* shot = file->addAction("Save &screenshot…", this, &MainWindow::saveScreenshot);
+  shot->setShortcut(QKeySequence("Ctrl+Shift+S"));
+  file->addSeparator();
+  QAction* quit = file->addAction("&Quit", this, &QWidget::close);
+  quit->setShortcut(QKeySequence::Quit);
+
+  QMenu* run = menuBar()->addMenu("&Pipeline");
+  QAction* start = run->addAction("&Start", this, [this] {
+    // From a stopped or finished state, start the current source again from its beginning.
+    const auto state = m_controller.stats().state;
+    if (m_controller.isOpen() &&
+        (state == pipeline::RunnerState::Paused || state == pipeline::RunnerState::Running))
+      m_controller.resume();
+    else
+      openSource(m_request, m_max_frames);
+  });
+  start->setShortcut(QKeySequence(Qt::Key_F5));
+  m_pause_action = run->addAction("&Pause / resume", this, [this] { m_controller.togglePause(); });
+  m_pause_action->setShortcut(QKeySequence(Qt::Key_Space));
+  QAction* step = run->addAction("Step &one frame", this, [this] { m_controller.step(); });
+  step->setShortcut(QKeySequence(Qt::Key_Period));
+  QAction* stop = run->addAction("S&top", this, [this] { m_controller.stop(); });
+  stop->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_F5));
+
+  QMenu* view = menuBar()->addMenu("&View");
+  m_side_by_side_action = view->addAction("&Side-by-side comparison");
+  m_side_by_side_action->setCheckable(true);
+  m_side_by_side_action->setShortcut(QKeySequence("Ctrl+2"));
+  connect(m_side_by_side_action, &QAction::toggled, this, [this](bool on) {
+    if (on == m_view.side_by_side) return;
+    widgets::ViewOptions v = m_view;
+    v.side_by_side = on;
+    m_panel->setViewOptions(v);
+    setViewOptions(v);
+  });
+  QAction* reset = view->addAction("&Reset 3D camera", this, [this] {
+    m_scene[0]->resetCamera();
+    m_scene[0]->render();
+    m_scene[1]->render();
+  });
+  reset->setShortcut(QKeySequence("Ctrl+0"));
+  QAction* full =
+      view->addAction("&Full screen", this, [this] { isFullScreen() ? showNormal() : showFullScreen(); });
+  full->setShortcut(QKeySequence::FullScreen);
+  view->addSeparator();
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) view->addAction(dock->toggleViewAction());
+
+  QMenu* help = menuBar()->addMenu("&Help");
+  help->addAction("&About ReachLab", this, [this] {
+    QMessageBox::about(this, "About ReachLab",
+                       "ReachLab " REACHLAB_VERSION
+                       "\nStereo tracking, analytic and numeric IK side by side, collisions and reach.");
+  });
+
+  QToolBar* bar = addToolBar("Pipeline");
+  bar->setObjectName("PipelineToolBar");
+  bar->setMovable(false);
+  bar->addAction(start);
+  bar->addAction(m_pause_action);
+  bar->addAction(step);
+  bar->addAction(stop);
+  bar->addSeparator();
+  bar->addAction(m_side_by_side_action);
+  bar->addAction(reset);
+}
+
+bool MainWindow::openSource(const widgets::SourceRequest& request, std::int64_t max_frames) {
+  m_request = request;
+  m_max_frames = max_frames;
+  m_panel->setSourceRequest(request);
+  try {
+    OpenedPipeline opened = openPipeline(request, m_panel->tuning());
+    m_calibration = opened.calibration;
+    m_analytic_solver = opened.analytic;
+    m_numeric_solver = opened.numeric;
+    m_panel->setTuning(opened.tuning);
+    m_panel->setTuningEnabled(opened.analytic != nullptr, opened.numeric != nullptr);
+    if (m_calibration)
+      for (auto* scene : m_scene) scene->setCalibration(*m_calibration);
+    m_controller.open(std::move(opened.source), std::move(opened.processor),
+                      runnerOptionsFor(request, max_frames));
+    m_banner->hide();
+    m_status->clearError();
+    m_last_index = -1;
+    return true;
+  } catch (const std::exception& e) {
+    showError("Cannot open the source:", QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
+void MainWindow::showFrame(const PipelineController::ResultPtr& result) {
+  m_shown = result;
+  const pipeline::FrameResult& r = *result;
+  const pipeline::StereoCalibration* calib = m_calibration ? &*m_calibration : nullptr;
+  const cv::Mat* images[2] = {&r.left, &r.right};
+  for (int side = 0; side < 2; ++side) {
+    widgets::StereoView& view = *m_stereo[side];
+    view.setImage(*images[side]);
+    widgets::buildOverlay(r, calib, static_cast<widgets::StereoSide>(side), m_view.overlay, m_overlay);
+    view.setOverlay(m_overlay);
+    view.setCaption(QString("frame %1 · %2 s").arg(r.index).arg(r.t_s, 0, 'f', 2));
+    view.render();
+  }
+  // 3D: overlaid in one view, or each solver in its own view with a shared camera.
+  widgets::SceneView& a = *m_scene[0];
+  widgets::SceneView& b = *m_scene[1];
+  using widgets::SkeletonSlot;
+  if (r.analytic.valid)
+    a.setSkeleton(SkeletonSlot::Analytic, r.analytic.p_W);
+  else
+    a.setSkeletonVisible(SkeletonSlot::Analytic, false);
+  widgets::SceneView& numeric_view = m_view.side_by_side ? b : a;
+  if (r.numeric.valid) numeric_view.setSkeleton(SkeletonSlot::Numeric, r.numeric.p_W);
+  for (auto* scene : m_scene) {
+    if (m_view.truth_3d && r.truth) scene->setSkeleton(SkeletonSlot::Truth, r.truth->p_W);
+    scene->setGoals(r.goals);
+  }
+  a.setCaption(r.truth ? QString("frame %1").arg(r.index) : QString());
+  a.render();
+  if (m_view.side_by_side) b.render();
+  m_last_index = r.index;
+  emit frameShown(r.index);
+}
+
+void MainWindow::setViewOptions(const widgets::ViewOptions& options) {
+  m_view = options;
+  if (m_side_by_side_action->isChecked() != options.side_by_side) {
+    const bool was = m_side_by_side_action->blockSignals(true);
+    m_side_by_side_action->setChecked(options.side_by_side);
+    m_side_by_side_action->blockSignals(was);
+  }
+  applyLayout();
+  if (m_shown) showFrame(m_shown);  // redraw now, also while paused
+}
+
+void MainWindow::applyLayout() {
+  using widgets::SkeletonSlot;
+  const bool split = m_view.side_by_side;
+  m_scene[1]->setVisible(split);
+  m_scene[0]->setCaption({});
+  // Overlaid: both solvers in view 0. Side by side: analytic left, numeric right.
+  m_scene[0]->setSkeletonVisible(SkeletonSlot::Analytic, true);
+  m_scene[0]->setSkeletonVisible(SkeletonSlot::Numeric, !split);
+  m_scene[1]->setSkeletonVisible(SkeletonSlot::Analytic, false);
+  m_scene[1]->setSkeletonVisible(SkeletonSlot::Numeric, split);
+  for (auto* scene : m_scene) scene->setSkeletonVisible(SkeletonSlot::Truth, m_view.truth_3d);
+}
+
+void MainWindow::onRunnerEvent(const pipeline::RunnerEvent& event) {
+  using Kind = pipeline::RunnerEvent::Kind;
+  if (event.kind == Kind::SourceError) showError("Source error:", QString::fromStdString(event.message));
+  if (event.kind == Kind::ProcessingError)
+    showError("Processing error:", QString::fromStdString(event.message));
+  if (event.kind == Kind::EndOfStream) {
+    m_controller.flush();  // the last frame on screen, whatever the display rate
+    m_status->showMessage(QString::fromStdString(event.message), 5000);
+  }
+  updateStatus();
+}
+
+void MainWindow::onTuning(const widgets::SolverTuning& tuning) {
+  OpenedPipeline handles;
+  handles.analytic = m_analytic_solver;
+  handles.numeric = m_numeric_solver;
+  // Sent as a value; the worker applies it between frames. A rejected value comes back as
+  // an error in the window.
+  m_controller.post(tuningCommand(handles, tuning, [this](const std::string& message) {
+    QMetaObject::invokeMethod(
+        this, [this, message] { showError("Solver setting rejected:", QString::fromStdString(message)); },
+        Qt::QueuedConnection);
+  }));
+}
+
+void MainWindow::onCursor(int side, double u_px, double v_px) {
+  if (!m_calibration) return;
+  const int other = 1 - side;
+  std::vector<cv::Point2d> curve;
+  widgets::epipolarCurve(*m_calibration, static_cast<widgets::StereoSide>(side), {u_px, v_px}, curve);
+  m_stereo[side]->setEpipolarCurve({});
+  m_stereo[side]->setCursorMarker(true, {u_px, v_px});
+  m_stereo[other]->setEpipolarCurve(curve);
+  m_stereo[other]->setCursorMarker(false);
+  m_stereo[side]->render();
+  m_stereo[other]->render();
+}
+
+void MainWindow::clearCursor() {
+  for (auto* view : m_stereo) {
+    view->setEpipolarCurve({});
+    view->setCursorMarker(false);
+    view->render();
+  }
+}
+
+void MainWindow::updateStatus() {
+  const pipeline::RunnerStats stats = m_controller.stats();
+  const qint64 now = QDateTime::currentMSecsSinceEpoch();
+  const double dt = m_prev_tick_ms > 0 ? (now - m_prev_tick_ms) / 1000.0 : 0.0;
+  if (dt > 0.0) {
+    m_pipeline_fps = (stats.frames_processed - m_prev_processed) / dt;
+    m_display_fps = (m_controller.framesShown() - m_prev_shown) / dt;
+  }
+  m_prev_tick_ms = now;
+  m_prev_processed = stats.frames_processed;
+  m_prev_shown = m_controller.framesShown();
+  widgets::PipelineStatus s;
+  s.state = m_controller.isOpen() ? stateName(stats.state) : QString("no source");
+  s.source = QString::fromStdString(
+      m_request.kind == widgets::SourceKind::Synthetic ? "synthetic: " + m_request.motion : m_request.path_a);
+  // While running: the rate over the last status tick. Afterwards: the average of the run.
+  const bool live = stats.state == pipeline::RunnerState::Running;
+  s.pipeline_fps = live ? m_pipeline_fps : m_controller.publishedRate();
+  s.display_fps = live ? m_display_fps : 0.0;
+  s.frames_processed = stats.frames_processed;
+  s.frames_dropped = m_controller.framesDropped();
+  if (m_shown) s.timings = m_shown->timings;
+  m_status->showStatus(s);
+}
+
+void MainWindow::showError(const QString& title, const QString& detail) {
+  m_banner->showMessage(title, detail);
+  m_status->showError(title + " " + detail);
+}
+
+void MainWindow::saveScreenshot() {
+  const QString path =
+      QFileDialog::getSaveFileName(this, "Save screenshot", "reachlab.png", "PNG image (*.png)");
+  if (path.isEmpty()) return;
+  if (!grab().save(path)) showError("Cannot write the screenshot:", path);
+}
+
+void MainWindow::restoreSettings() {
+  QSettings s;
+  restoreGeometry(s.value("window/geometry").toByteArray());
+  restoreState(s.value("window/state").toByteArray());
+  m_vertical->restoreState(s.value("window/vertical").toByteArray());
+  m_stereo_split->restoreState(s.value("window/stereo").toByteArray());
+  m_view.side_by_side = s.value("view/side_by_side", false).toBool();
+  m_view.truth_3d = s.value("view/truth_3d", false).toBool();
+  m_view.overlay.vision = s.value("view/overlay_vision", true).toBool();
+  m_view.overlay.goals = s.value("view/overlay_goals", true).toBool();
+  m_view.overlay.analytic_skeleton = s.value("view/overlay_analytic", true).toBool();
+  m_view.overlay.numeric_skeleton = s.value("view/overlay_numeric", true).toBool();
+  m_view.overlay.truth = s.value("view/overlay_truth", false).toBool();
+  widgets::SolverTuning t = m_panel->tuning();
+  t.pik_steps = s.value("solvers/pik_steps", t.pik_steps).toInt();
+  t.pik_damping = s.value("solvers/pik_damping", t.pik_damping).toDouble();
+  t.trunk_weight = s.value("solvers/trunk_weight", t.trunk_weight).toDouble();
+  m_panel->setTuning(t);
+}
+
+void MainWindow::saveSettings() const {
+  QSettings s;
+  s.setValue("window/geometry", saveGeometry());
+  s.setValue("window/state", saveState());
+  s.setValue("window/vertical", m_vertical->saveState());
+  s.setValue("window/stereo", m_stereo_split->saveState());
+  s.setValue("view/side_by_side", m_view.side_by_side);
+  s.setValue("view/truth_3d", m_view.truth_3d);
+  s.setValue("view/overlay_vision", m_view.overlay.vision);
+  s.setValue("view/overlay_goals", m_view.overlay.goals);
+  s.setValue("view/overlay_analytic", m_view.overlay.analytic_skeleton);
+  s.setValue("view/overlay_numeric", m_view.overlay.numeric_skeleton);
+  s.setValue("view/overlay_truth", m_view.overlay.truth);
+  const widgets::SolverTuning t = m_panel->tuning();
+  s.setValue("solvers/pik_steps", t.pik_steps);
+  s.setValue("solvers/pik_damping", t.pik_damping);
+  s.setValue("solvers/trunk_weight", t.trunk_weight);
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (m_options.use_settings) saveSettings();
+  m_controller.close();  // join the worker before the window goes away
+  QMainWindow::closeEvent(event);
+}
+
+}  // namespace reachlab::app

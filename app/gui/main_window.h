@@ -1,0 +1,103 @@
+// The workstation's main window: wires the views and panels of reachlab::widgets to the
+// PipelineController. Layout, menus, shortcuts and remembered state live here; drawing
+// lives in the widgets, the per-frame work on the worker.
+#pragma once
+
+#include <QMainWindow>
+#include <cstdint>
+#include <optional>
+
+#include "gui/pipeline_controller.h"
+#include "reachlab/pipeline/stereo_calibration.h"
+#include "reachlab/widgets/control_panel.h"
+#include "reachlab/widgets/image_overlay.h"
+
+class QAction;
+class QSplitter;
+class QTimer;
+
+namespace reachlab::widgets {
+class ErrorBanner;
+class PipelineStatusBar;
+class SceneView;
+class StereoView;
+}  // namespace reachlab::widgets
+
+namespace reachlab::app {
+
+class RetunableSolver;
+
+struct MainWindowOptions {
+  bool use_settings = true;  // read and write QSettings (off for tests and screenshots)
+  double max_display_fps = 30.0;
+};
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(const MainWindowOptions& options = {}, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  // Opens the source and starts it; errors go to the banner and the status bar (false).
+  bool openSource(const widgets::SourceRequest& request, std::int64_t max_frames = 0);
+  void setViewOptions(const widgets::ViewOptions& options);
+
+  PipelineController& controller() { return m_controller; }
+  widgets::ControlPanel& controlPanel() { return *m_panel; }
+  widgets::StereoView& stereoView(int side) { return *m_stereo[side]; }
+  widgets::SceneView& sceneView(int index) { return *m_scene[index]; }
+  widgets::PipelineStatusBar& pipelineStatusBar() { return *m_status; }
+  widgets::ErrorBanner& errorBanner() { return *m_banner; }
+  std::int64_t lastShownIndex() const { return m_last_index; }
+
+ signals:
+  void frameShown(std::int64_t index);
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void buildMenus();
+  void showFrame(const PipelineController::ResultPtr& result);
+  void onRunnerEvent(const pipeline::RunnerEvent& event);
+  void onTuning(const widgets::SolverTuning& tuning);
+  void onCursor(int side, double u_px, double v_px);
+  void clearCursor();
+  void updateStatus();
+  void applyLayout();
+  void showError(const QString& title, const QString& detail);
+  void saveScreenshot();
+  void restoreSettings();
+  void saveSettings() const;
+
+  MainWindowOptions m_options;
+  PipelineController m_controller;
+  widgets::SourceRequest m_request;
+  std::int64_t m_max_frames = 0;
+  std::optional<pipeline::StereoCalibration> m_calibration;
+  // Worker-owned solvers of the open pipeline, only ever touched inside Runner commands.
+  RetunableSolver* m_analytic_solver = nullptr;
+  RetunableSolver* m_numeric_solver = nullptr;
+  widgets::ViewOptions m_view;
+  PipelineController::ResultPtr m_shown;
+
+  widgets::StereoView* m_stereo[2] = {nullptr, nullptr};
+  widgets::SceneView* m_scene[2] = {nullptr, nullptr};
+  widgets::ControlPanel* m_panel = nullptr;
+  widgets::PipelineStatusBar* m_status = nullptr;
+  widgets::ErrorBanner* m_banner = nullptr;
+  QSplitter* m_vertical = nullptr;
+  QSplitter* m_stereo_split = nullptr;
+  QSplitter* m_scene_split = nullptr;
+  QAction* m_pause_action = nullptr;
+  QAction* m_side_by_side_action = nullptr;
+  QTimer* m_status_timer = nullptr;
+  widgets::ImageOverlay m_overlay;  // reused per frame
+  std::int64_t m_last_index = -1;
+  // For the rates in the status bar: counts at the previous status tick.
+  std::int64_t m_prev_processed = 0, m_prev_shown = 0;
+  double m_pipeline_fps = 0.0, m_display_fps = 0.0;
+  qint64 m_prev_tick_ms = 0;
+};
+
+}  // namespace reachlab::app

@@ -1,0 +1,155 @@
+#include "gui/pipeline_controller.h"
+
+#include <QMetaObject>
+#include <QTimer>
+
+#include "gui/metatypes.h"
+
+namespace reachlab::app {
+namespace {
+std::int64_t nowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
+PipelineController::PipelineController(QObject* parent) : QObject(parent) {
+  registerMetatypes();
+}
+
+PipelineController::~PipelineController() {
+  close();
+}
+
+void PipelineController::open(std::unique_ptr<pipeline::FrameSource> source,
+                              std::unique_ptr<pipeline::FrameProcessor> processor,
+                              pipeline::RunnerOptions options, bool start_now) {
+  close();
+  auto runner = std::make_unique<pipeline::Runner>(std::move(source), std::move(processor), options);
+  const int generation = ++m_generation;
+  m_published = 0;
+  m_first_publish_ns = 0;
+  m_last_publish_ns = 0;
+  m_shown = 0;
+  m_last_shown_index = -1;
+  m_last_shown.reset();
+  m_pending = false;
+  m_paused = !start_now;
+  // Worker thread: count, and post one delivery unless one is already pending.
+  runner->setFrameSink([this](const ResultPtr&) { onPublished(); });
+  // Events are rare: each one is queued to the GUI thread as a value.
+  runner->setEventSink([this, generation](const pipeline::RunnerEvent& event) {
+    QMetaObject::invokeMethod(
+        this,
+        [this, generation, event] {
+          if (generation == m_generation) emit runnerEvent(event);
+        },
+        Qt::QueuedConnection);
+  });
+  m_runner = std::move(runner);
+  if (!start_now) m_runner->pause();
+  m_runner->start();
+}
+
+void PipelineController::close() {
+  if (!m_runner) return;
+  m_runner->stop();  // joins: no sink call runs after this line
+  m_runner.reset();
+  ++m_generation;
+  m_last_shown.reset();
+}
+
+void PipelineController::onPublished() {
+  const std::int64_t t = nowNs();
+  if (m_published.fetch_add(1) == 0) m_first_publish_ns = t;
+  m_last_publish_ns = t;
+  if (!m_pending.exchange(true))
+    QMetaObject::invokeMethod(
+        this, [this] { deliver(); }, Qt::QueuedConnection);
+}
+
+void PipelineController::deliver() {
+  if (!m_runner) {
+    m_pending = false;
+    return;
+  }
+  if (m_min_display_interval_s > 0.0 && m_since_display.isValid()) {
+    const double elapsed_s = m_since_display.nsecsElapsed() * 1e-9;
+    if (elapsed_s < m_min_display_interval_s) {
+      // Too soon: keep the flag set (the worker posts nothing more) and come back later.
+      const int wait_ms = static_cast<int>((m_min_display_interval_s - elapsed_s) * 1000.0) + 1;
+      QTimer::singleShot(wait_ms, this, [this] { deliver(); });
+      return;
+    }
+  }
+  // Clear the flag before reading, so a result published after the read posts again.
+  m_pending = false;
+  ResultPtr result = m_runner->latest();
+  if (!result || result == m_last_shown) return;  // nothing new: a stale call
+  m_last_shown = result;
+  m_last_shown_index = result->index;
+  ++m_shown;
+  m_since_display.start();
+  emit frameReady(result);
+}
+
+void PipelineController::flush() {
+  if (!m_runner) return;
+  ResultPtr result = m_runner->latest();
+  if (!result || result == m_last_shown) return;
+  m_last_shown = result;
+  m_last_shown_index = result->index;
+  ++m_shown;
+  m_since_display.start();
+  emit frameReady(result);
+}
+
+void PipelineController::start() {
+  if (!m_runner) return;
+  m_runner->start();
+  m_runner->resume();
+  m_paused = false;
+}
+void PipelineController::pause() {
+  if (!m_runner) return;
+  m_runner->pause();
+  m_paused = true;
+}
+void PipelineController::resume() {
+  if (!m_runner) return;
+  m_runner->resume();
+  m_paused = false;
+}
+void PipelineController::togglePause() {
+  m_paused ? resume() : pause();
+}
+void PipelineController::step() {
+  if (!m_runner) return;
+  m_runner->step();
+  m_paused = true;
+}
+void PipelineController::stop() {
+  if (m_runner) m_runner->stop();
+}
+bool PipelineController::paused() const {
+  return m_paused;
+}
+
+bool PipelineController::post(pipeline::Runner::Command command) {
+  if (!m_runner) return false;
+  m_runner->post(std::move(command));
+  return true;
+}
+
+pipeline::RunnerStats PipelineController::stats() const {
+  return m_runner ? m_runner->stats() : pipeline::RunnerStats{};
+}
+
+double PipelineController::publishedRate() const {
+  const std::int64_t n = m_published.load();
+  const double span_s = (m_last_publish_ns.load() - m_first_publish_ns.load()) * 1e-9;
+  return n > 1 && span_s > 0.0 ? (n - 1) / span_s : 0.0;
+}
+
+}  // namespace reachlab::app

@@ -1,0 +1,122 @@
+#include "gui/pipeline_factory.h"
+
+#include <stdexcept>
+
+#include "gui/retunable_solver.h"
+#include "reachlab/pipeline/frame_pipeline.h"
+#include "reachlab/pipeline/frame_source_spec.h"
+#include "reachlab/pipeline/performer_motion.h"
+#include "reachlab/pipeline/synthetic_source.h"
+
+namespace reachlab::app {
+namespace {
+
+// Sources with no calibration of their own still get images on screen; without a rig there
+// is nothing to triangulate, so the chain after the source stays empty.
+class ImagesOnlyProcessor final : public pipeline::FrameProcessor {
+ public:
+  void process(const pipeline::StereoFrame&, pipeline::FrameResult&) override {}
+};
+
+std::string specOf(const widgets::SourceRequest& r) {
+  switch (r.kind) {
+    case widgets::SourceKind::VideoPair:
+      return "video:" + r.path_a + "," + r.path_b;
+    case widgets::SourceKind::ImageFolders:
+      return "images:" + r.path_a + "," + r.path_b;
+    case widgets::SourceKind::Cameras:
+      return "camera:" + std::to_string(r.camera_a) + "," + std::to_string(r.camera_b);
+    default:
+      return {};
+  }
+}
+
+}  // namespace
+
+std::vector<widgets::SourceKind> availableSourceKinds() {
+  return {widgets::SourceKind::Synthetic, widgets::SourceKind::Bvh, widgets::SourceKind::VideoPair,
+          widgets::SourceKind::ImageFolders, widgets::SourceKind::Cameras};
+}
+
+std::vector<std::string> builtinMotions() {
+  std::vector<std::string> names = pipeline::builtinMotionNames();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == "imaginary-box") std::swap(names[0], names[i]);  // the default demo first
+  return names;
+}
+
+OpenedPipeline openPipeline(const widgets::SourceRequest& request,
+                            const std::optional<widgets::SolverTuning>& tuning) {
+  OpenedPipeline opened;
+  ik::Skeleton skeleton = ik::defaultSkeleton();
+  if (request.kind == widgets::SourceKind::Synthetic || request.kind == widgets::SourceKind::Bvh) {
+    pipeline::SyntheticSourceOptions options;
+    options.motion = request.kind == widgets::SourceKind::Bvh ? request.path_a : request.motion;
+    if (options.motion.empty())
+      throw std::invalid_argument(request.kind == widgets::SourceKind::Bvh ? "no BVH file chosen"
+                                                                           : "no motion chosen");
+    options.loop = false;  // the Runner loops (RunnerOptions::loop) and resets tracking at the seam
+    auto source = std::make_unique<pipeline::SyntheticSource>(options);
+    // The performer's own proportions: what a calibration of this subject would give.
+    skeleton = source->trueSkeleton();
+    opened.calibration = source->calibration();
+    opened.source = std::move(source);
+  } else {
+    if ((request.kind == widgets::SourceKind::VideoPair ||
+         request.kind == widgets::SourceKind::ImageFolders) &&
+        (request.path_a.empty() || request.path_b.empty()))
+      throw std::invalid_argument("choose both the left and the right input");
+    opened.source = pipeline::openFrameSource(specOf(request));
+    opened.calibration = opened.source->calibration();
+    if (!request.calibration_path.empty())
+      opened.calibration = pipeline::loadStereoCalibration(request.calibration_path);
+  }
+  opened.description = opened.source->describe();
+  if (!opened.calibration) {
+    opened.processor = std::make_unique<ImagesOnlyProcessor>();
+    return opened;
+  }
+  ik::AnalyticSettings analytic_settings;
+  ik::PikSettings pik_settings;
+  if (tuning) {
+    analytic_settings.trunk_hand_weight = tuning->trunk_weight;
+    pik_settings.steps = tuning->pik_steps;
+    pik_settings.wrist.damping = tuning->pik_damping;
+  }
+  auto analytic = std::make_unique<RetunableSolver>(skeleton, analytic_settings);
+  auto numeric = std::make_unique<RetunableSolver>(skeleton, pik_settings);
+  opened.analytic = analytic.get();
+  opened.numeric = numeric.get();
+  opened.tuning = {numeric->pikSettings().steps, numeric->pikSettings().wrist.damping,
+                   analytic->analyticSettings().trunk_hand_weight};
+  opened.processor = std::make_unique<pipeline::FramePipeline>(
+      *opened.calibration, skeleton, pipeline::PipelineSettings{}, std::move(analytic), std::move(numeric));
+  return opened;
+}
+
+pipeline::Runner::Command tuningCommand(const OpenedPipeline& opened, const widgets::SolverTuning& tuning,
+                                        std::function<void(const std::string&)> on_error) {
+  RetunableSolver* analytic = opened.analytic;
+  RetunableSolver* numeric = opened.numeric;
+  return [analytic, numeric, tuning, on_error](pipeline::FrameSource&, pipeline::FrameProcessor&) {
+    try {
+      if (numeric) {
+        numeric->setPikSteps(tuning.pik_steps);
+        numeric->setPikWristDamping(tuning.pik_damping);
+      }
+      if (analytic) analytic->setTrunkHandWeight(tuning.trunk_weight);
+    } catch (const std::exception& e) {
+      if (on_error) on_error(e.what());
+    }
+  };
+}
+
+pipeline::RunnerOptions runnerOptionsFor(const widgets::SourceRequest& request, std::int64_t max_frames) {
+  pipeline::RunnerOptions options;
+  options.real_time = request.real_time;
+  options.loop = request.loop;
+  options.max_frames = max_frames;
+  return options;
+}
+
+}  // namespace reachlab::app

@@ -1,0 +1,52 @@
+// Builds a frame source and the per-frame processor from what the user chose in the panel
+// (or on the command line), the same way for the window and for the headless rate run, so
+// both measure the same clip through the same stages.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "reachlab/pipeline/runner.h"
+#include "reachlab/pipeline/stereo_calibration.h"
+#include "reachlab/widgets/control_panel.h"
+
+namespace reachlab::app {
+class RetunableSolver;
+}
+
+namespace reachlab::app {
+
+struct OpenedPipeline {
+  std::unique_ptr<pipeline::FrameSource> source;
+  std::unique_ptr<pipeline::FrameProcessor> processor;
+  std::optional<pipeline::StereoCalibration> calibration;  // for overlays and the 3D frusta
+  std::string description;                                 // the source's describe()
+  // The solvers inside `processor`, owned by it: touch them only from Runner commands (they
+  // live on the worker). Null when that solver is not in the chain.
+  RetunableSolver* analytic = nullptr;
+  RetunableSolver* numeric = nullptr;
+  widgets::SolverTuning tuning;  // the values the solvers started with
+};
+
+// Source kinds this build can open, and the built-in motion names (default first).
+std::vector<widgets::SourceKind> availableSourceKinds();
+std::vector<std::string> builtinMotions();
+
+// Throws std::exception (invalid_argument, BvhError, ...) whose message names the problem:
+// an unknown motion, a missing or malformed file, a camera that cannot be opened.
+// The solvers start with `tuning`, when given.
+OpenedPipeline openPipeline(const widgets::SourceRequest& request,
+                            const std::optional<widgets::SolverTuning>& tuning = std::nullopt);
+
+// Runner commands applying a tuning change to the solvers of an opened pipeline. They run on
+// the worker; a value a solver rejects is reported through `on_error` (worker thread).
+pipeline::Runner::Command tuningCommand(const OpenedPipeline& opened, const widgets::SolverTuning& tuning,
+                                        std::function<void(const std::string&)> on_error);
+
+// real_time and loop from the request; max_frames as given (0: no limit).
+pipeline::RunnerOptions runnerOptionsFor(const widgets::SourceRequest& request, std::int64_t max_frames);
+
+}  // namespace reachlab::app

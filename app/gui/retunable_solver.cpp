@@ -1,0 +1,45 @@
+#include "gui/retunable_solver.h"
+
+namespace reachlab::app {
+
+RetunableSolver::RetunableSolver(const ik::Skeleton& skeleton, const ik::AnalyticSettings& settings)
+    : m_kind(ik::SolverKind::Analytic),
+      m_skeleton(skeleton),
+      m_analytic_settings(settings),
+      m_solver(std::make_unique<ik::AnalyticSolver>(skeleton, settings)) {}
+
+RetunableSolver::RetunableSolver(const ik::Skeleton& skeleton, const ik::PikSettings& settings)
+    : m_kind(ik::SolverKind::Numeric),
+      m_skeleton(skeleton),
+      m_pik_settings(settings),
+      m_solver(std::make_unique<ik::PikSolver>(skeleton, settings)) {}
+
+void RetunableSolver::setPikSteps(int steps) {
+  if (m_kind != ik::SolverKind::Numeric) return;
+  if (steps < 1) throw std::invalid_argument("PIK steps must be at least 1");
+  m_pik_settings.steps = steps;
+  static_cast<ik::PikSolver&>(*m_solver).setSteps(steps);
+}
+
+void RetunableSolver::setPikWristDamping(double damping_m) {
+  if (m_kind != ik::SolverKind::Numeric || damping_m == m_pik_settings.wrist.damping) return;
+  ik::PikSettings settings = m_pik_settings;
+  settings.wrist.damping = damping_m;
+  auto next = std::make_unique<ik::PikSolver>(m_skeleton, settings);  // throws for a bad value
+  // Continue from where the old solver was, so the posture does not jump back to rest.
+  next->setJointAngles(static_cast<const ik::PikSolver&>(*m_solver).jointAngles());
+  m_pik_settings = settings;
+  m_solver = std::move(next);
+}
+
+void RetunableSolver::setTrunkHandWeight(double weight) {
+  if (m_kind != ik::SolverKind::Analytic || weight == m_analytic_settings.trunk_hand_weight) return;
+  ik::AnalyticSettings settings = m_analytic_settings;
+  settings.trunk_hand_weight = weight;
+  const std::string problem = ik::validateAnalyticSettings(settings);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  m_solver = std::make_unique<ik::AnalyticSolver>(m_skeleton, settings);
+  m_analytic_settings = settings;
+}
+
+}  // namespace reachlab::app
