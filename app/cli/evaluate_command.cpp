@@ -26,6 +26,8 @@ struct EvaluateArgs {
   double seconds = 0.0;
   double fps = 30.0;
   double noise = 2.0;
+  bool analytic_no_cog = false;
+  bool pik_head_task = false;
 };
 
 std::string builtinList() {
@@ -53,6 +55,7 @@ json evaluationJson(const pipeline::EvaluationResult& r) {
   j["image_size"] = {r.image_width, r.image_height};
   j["seed"] = r.seed;
   j["skeleton"] = r.skeleton_source;
+  j["variant"] = {{"analytic_use_cog", r.analytic_use_cog}, {"pik_head_task", r.pik_head_task}};
   j["vision"] = {
       {"head_mm", errorJson(r.vision_head)},
       {"wrist_left_mm", errorJson(r.vision_wrist[0])},
@@ -192,6 +195,8 @@ void runEvaluate(const EvaluateArgs& a, const GlobalOptions& global) {
   o.source.rig.image_size = parseResolution(a.resolution);
   o.source.appearance.seed = a.seed;
   o.source.appearance.noise_sigma = a.noise;
+  o.analytic.use_cog = !a.analytic_no_cog;
+  o.pik_head_task = a.pik_head_task;
   if (!pipeline::isBuiltinMotion(a.motion) && !std::filesystem::is_regular_file(a.motion))
     throw InputError(
         "evaluate: '" + a.motion +
@@ -230,6 +235,10 @@ const CommandRegistration registration(61, [](CLI::App& root, const GlobalOption
   cmd->add_option("--noise", a->noise, "Sensor noise sigma, grey levels")
       ->check(CLI::Range(0.0, 50.0))
       ->capture_default_str();
+  cmd->add_flag(
+      "--analytic-no-cog", a->analytic_no_cog,
+      "Diagnosis: analytic trunk without the silhouette CoG (paper's hand-attraction-only variant)");
+  cmd->add_flag("--pik-head-task", a->pik_head_task, "Diagnosis: PIK also follows the vision head goal");
   cmd->callback([a, &options] { runEvaluate(*a, options); });
 });
 

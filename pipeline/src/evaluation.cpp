@@ -86,9 +86,12 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
   const ik::Skeleton skeleton = source.trueSkeleton();
   PipelineSettings settings = options.settings;
   settings.solvers.mode = SolverMode::Both;
-  ik::PikSettings live_settings;
+  ik::PikSettings pik_settings;
+  if (options.pik_head_task) pik_settings.extra_tasks.push_back(ik::PikExtraTask{});
+  ik::PikSettings live_settings = pik_settings;
   live_settings.steps = options.live_pik_steps;
-  FramePipeline pipeline(source.rig(), skeleton, settings, std::make_unique<ik::AnalyticSolver>(skeleton),
+  FramePipeline pipeline(source.rig(), skeleton, settings,
+                         std::make_unique<ik::AnalyticSolver>(skeleton, options.analytic),
                          std::make_unique<ik::PikSolver>(skeleton, live_settings));
   // The other PIK budgets run beside the pipeline on the same vision goals.
   std::vector<std::unique_ptr<ik::PikSolver>> side_by_side;
@@ -97,7 +100,7 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
       side_by_side.push_back(nullptr);
       continue;
     }
-    ik::PikSettings s;
+    ik::PikSettings s = pik_settings;
     s.steps = steps;
     side_by_side.push_back(std::make_unique<ik::PikSolver>(skeleton, s));
   }
@@ -107,6 +110,8 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
   r.image_width = options.source.rig.image_size.width;
   r.image_height = options.source.rig.image_size.height;
   r.seed = options.source.appearance.seed;
+  r.analytic_use_cog = options.analytic.use_cog;
+  r.pik_head_task = options.pik_head_task;
   r.skeleton_source =
       "true calibration joints of the performer (exact clicks of shoulders, elbows, wrists, back, head "
       "centre and height) through ik::buildSkeleton";

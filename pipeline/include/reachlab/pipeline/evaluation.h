@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "reachlab/ik/analytic_solver.h"
 #include "reachlab/ik/comparison_metrics.h"
 #include "reachlab/ik/posture.h"
 #include "reachlab/ik/reach.h"
@@ -25,6 +26,11 @@ struct EvaluationOptions {
   std::vector<int> pik_steps = {1, 5, 10, 20};  // PIK step budgets run side by side
   int live_pik_steps = 5;          // the budget of the PIK inside the FramePipeline (one of pik_steps)
   std::optional<ik::Scene> scene;  // collision precision/recall and reach tags when given
+  // Solver variants for diagnosis (defaults: the live configuration). analytic.use_cog false is
+  // the paper's "hand attraction only" trunk; pik_head_task adds PikExtraTask Joint::Head (the
+  // vision head goal at the wrists' level) to every PIK.
+  ik::AnalyticSettings analytic;
+  bool pik_head_task = false;
   ik::ReachSettings reach;
 };
 
@@ -56,7 +62,8 @@ struct EvaluationResult {
   std::int64_t frames = 0;
   int image_width = 0, image_height = 0;
   std::uint64_t seed = 0;
-  std::string skeleton_source;  // how the solvers' skeleton was obtained
+  std::string skeleton_source;                          // how the solvers' skeleton was obtained
+  bool analytic_use_cog = true, pik_head_task = false;  // the solver variant evaluated
   // Vision goals against the true head centre and wrist joint centres, metres.
   ik::ErrorStatistics vision_head;
   std::array<ik::ErrorStatistics, 2> vision_wrist;
