@@ -28,6 +28,7 @@ struct EvaluateArgs {
   double noise = 2.0;
   bool analytic_no_cog = false;
   bool pik_head_task = false;
+  bool truth_goals = false;
 };
 
 std::string builtinList() {
@@ -55,7 +56,9 @@ json evaluationJson(const pipeline::EvaluationResult& r) {
   j["image_size"] = {r.image_width, r.image_height};
   j["seed"] = r.seed;
   j["skeleton"] = r.skeleton_source;
-  j["variant"] = {{"analytic_use_cog", r.analytic_use_cog}, {"pik_head_task", r.pik_head_task}};
+  j["variant"] = {{"analytic_use_cog", r.analytic_use_cog},
+                  {"pik_head_task", r.pik_head_task},
+                  {"goals_from_truth", r.goals_from_truth}};
   j["vision"] = {
       {"head_mm", errorJson(r.vision_head)},
       {"wrist_left_mm", errorJson(r.vision_wrist[0])},
@@ -132,7 +135,10 @@ void printText(const pipeline::EvaluationResult& r) {
   std::printf("evaluate '%s': %lld frames at %dx%d, seed %llu\n", r.motion.c_str(),
               static_cast<long long>(r.frames), r.image_width, r.image_height,
               static_cast<unsigned long long>(r.seed));
-  std::printf("solvers' skeleton: %s\n\n", r.skeleton_source.c_str());
+  std::printf("solvers' skeleton: %s\n", r.skeleton_source.c_str());
+  std::printf("variant: analytic %s CoG, PIK %s head task, solver goals from %s\n\n",
+              r.analytic_use_cog ? "with" : "without", r.pik_head_task ? "with" : "without",
+              r.goals_from_truth ? "GROUND TRUTH (diagnosis)" : "vision");
   std::printf(
       "(a) Table 2 layout: wrist error to the vision goal, mm (ours: mean = the paper's \"RMSE\" column)\n");
   std::printf("  %-26s %8s %8s %8s %9s | %12s %8s\n", "case", "mean", "rmse", "std", "reach.rmse",
@@ -197,6 +203,7 @@ void runEvaluate(const EvaluateArgs& a, const GlobalOptions& global) {
   o.source.appearance.noise_sigma = a.noise;
   o.analytic.use_cog = !a.analytic_no_cog;
   o.pik_head_task = a.pik_head_task;
+  o.goals_from_truth = a.truth_goals;
   if (!pipeline::isBuiltinMotion(a.motion) && !std::filesystem::is_regular_file(a.motion))
     throw InputError(
         "evaluate: '" + a.motion +
@@ -239,6 +246,8 @@ const CommandRegistration registration(61, [](CLI::App& root, const GlobalOption
       "--analytic-no-cog", a->analytic_no_cog,
       "Diagnosis: analytic trunk without the silhouette CoG (paper's hand-attraction-only variant)");
   cmd->add_flag("--pik-head-task", a->pik_head_task, "Diagnosis: PIK also follows the vision head goal");
+  cmd->add_flag("--truth-goals", a->truth_goals,
+                "Diagnosis: solvers get the true head, wrists and CoM instead of the vision goals");
   cmd->callback([a, &options] { runEvaluate(*a, options); });
 });
 

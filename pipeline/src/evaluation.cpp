@@ -96,7 +96,7 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
   // The other PIK budgets run beside the pipeline on the same vision goals.
   std::vector<std::unique_ptr<ik::PikSolver>> side_by_side;
   for (int steps : options.pik_steps) {
-    if (steps == options.live_pik_steps) {
+    if (steps == options.live_pik_steps && !options.goals_from_truth) {
       side_by_side.push_back(nullptr);
       continue;
     }
@@ -112,6 +112,9 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
   r.seed = options.source.appearance.seed;
   r.analytic_use_cog = options.analytic.use_cog;
   r.pik_head_task = options.pik_head_task;
+  r.goals_from_truth = options.goals_from_truth;
+  std::optional<ik::AnalyticSolver> truth_analytic;
+  if (options.goals_from_truth) truth_analytic.emplace(skeleton, options.analytic);
   r.skeleton_source =
       "true calibration joints of the performer (exact clicks of shoulders, elbows, wrists, back, head "
       "centre and height) through ik::buildSkeleton";
@@ -149,7 +152,15 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
     ++r.frames;
 
     const GroundTruth& truth = *frame.truth;
-    const ik::EffectorGoals& goals = result.goals;
+    ik::EffectorGoals truth_goals;
+    if (options.goals_from_truth) {
+      truth_goals.head_W = truth.p_W[ik::index(ik::Joint::Head)];
+      truth_goals.wrist_left_W = truth.p_W[ik::index(ik::Joint::WristLeft)];
+      truth_goals.wrist_right_W = truth.p_W[ik::index(ik::Joint::WristRight)];
+      truth_goals.cog_W = truth.com_W;
+    }
+    const ik::EffectorGoals& vision_goals = result.goals;
+    const ik::EffectorGoals& goals = options.goals_from_truth ? truth_goals : result.goals;
     ik::ReferenceJoints reference;
     reference.p_W = truth.p_W;
     reference.com_W = truth.com_W;
@@ -157,8 +168,8 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
     // Vision against the truth.
     const std::array<ik::Joint, 2> wrist_joint = {ik::Joint::WristLeft, ik::Joint::WristRight};
     bool lost = false;
-    if (goals.head_W)
-      r.vision_head.add((*goals.head_W - truth.p_W[ik::index(ik::Joint::Head)]).norm());
+    if (vision_goals.head_W)
+      r.vision_head.add((*vision_goals.head_W - truth.p_W[ik::index(ik::Joint::Head)]).norm());
     else {
       ++r.lost_frames[0];
       lost = true;
@@ -168,7 +179,7 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
     bool swapped = false;
     for (ik::Side side : {ik::Side::Left, ik::Side::Right}) {
       const auto s = static_cast<std::size_t>(side);
-      const std::optional<Eigen::Vector3d>& goal = wristGoal(goals, side);
+      const std::optional<Eigen::Vector3d>& goal = wristGoal(vision_goals, side);
       if (!goal) {
         ++r.lost_frames[1 + s];
         lost = true;
@@ -195,8 +206,9 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
       return &solver_report;
     };
 
-    accumulate(r.solvers[0], result.analytic, goals, reference, check(result.analytic), truth_colliding,
-               options.reach, result.index);
+    const ik::Posture& analytic = truth_analytic ? truth_analytic->solve(goals) : result.analytic;
+    accumulate(r.solvers[0], analytic, goals, reference, check(analytic), truth_colliding, options.reach,
+               result.index);
     for (std::size_t k = 0; k < options.pik_steps.size(); ++k) {
       const ik::Posture& posture = side_by_side[k] ? side_by_side[k]->solve(goals) : result.numeric;
       accumulate(r.solvers[1 + k], posture, goals, reference, check(posture), truth_colliding, options.reach,

@@ -31,6 +31,10 @@ struct EvaluationOptions {
   // vision head goal at the wrists' level) to every PIK.
   ik::AnalyticSettings analytic;
   bool pik_head_task = false;
+  // Diagnosis: the evaluated solvers get the true head, wrists and CoM (as the CoG) instead of
+  // the vision goals, separating IK error from vision error. Vision still runs (with its own
+  // analytic elbow feedback) and is scored as usual.
+  bool goals_from_truth = false;
   ik::ReachSettings reach;
 };
 
@@ -64,6 +68,7 @@ struct EvaluationResult {
   std::uint64_t seed = 0;
   std::string skeleton_source;                          // how the solvers' skeleton was obtained
   bool analytic_use_cog = true, pik_head_task = false;  // the solver variant evaluated
+  bool goals_from_truth = false;
   // Vision goals against the true head centre and wrist joint centres, metres.
   ik::ErrorStatistics vision_head;
   std::array<ik::ErrorStatistics, 2> vision_wrist;
