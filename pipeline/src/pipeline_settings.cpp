@@ -78,6 +78,7 @@ void read(const json& j, PipelineSettings& s) {
     r.boolean("enabled", s.wrists.enabled);
     r.boolean("use_major_axis", s.wrists.use_major_axis);
     r.number("min_elongation", s.wrists.min_elongation, 1.0, 100.0);
+    r.number("joint_inset_m", s.wrists.joint_inset_m, 0.0, 0.2);
     r.finish();
   }
   if (const json* o = root.object("cog")) {
@@ -122,7 +123,8 @@ json write(const PipelineSettings& s) {
       {"lost_after_frames", t.lost_after_frames},     {"reacquire_radius_m", t.reacquire_radius_m}};
   j["wrists"] = {{"enabled", s.wrists.enabled},
                  {"use_major_axis", s.wrists.use_major_axis},
-                 {"min_elongation", s.wrists.min_elongation}};
+                 {"min_elongation", s.wrists.min_elongation},
+                 {"joint_inset_m", s.wrists.joint_inset_m}};
   j["cog"] = {{"enabled", s.cog.enabled}};
   j["solvers"] = {{"mode", kSolverModeNames[static_cast<std::size_t>(s.solvers.mode)]}};
   return j;

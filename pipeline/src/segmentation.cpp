@@ -79,7 +79,9 @@ ModelFitResult trainSkinModel(const cv::Mat& bgr, const cv::Mat& selection, Skin
     result.error = "skin training: the selection must be an 8-bit mask of the image's size";
     return result;
   }
-  double sr = 0, sg = 0, srr = 0, srg = 0, sgg = 0;
+  // Samples darker than this carry no usable chromaticity.
+  constexpr int kMinTrainingIntensity = 15;
+  double sr = 0, sg = 0, srr = 0, srg = 0, sgg = 0, si = 0;
   int n = 0;
   for (int y = 0; y < bgr.rows; ++y) {
     const cv::Vec3b* p = bgr.ptr<cv::Vec3b>(y);
@@ -87,7 +89,8 @@ ModelFitResult trainSkinModel(const cv::Mat& bgr, const cv::Mat& selection, Skin
     for (int x = 0; x < bgr.cols; ++x) {
       if (!m[x]) continue;
       const double sum = double(p[x][0]) + p[x][1] + p[x][2];
-      if (sum < 3.0 * skin.min_intensity) continue;
+      if (sum < 3.0 * kMinTrainingIntensity) continue;
+      si += sum / 3.0;
       const double r = p[x][2] / sum, g = p[x][1] / sum;
       sr += r;
       sg += g;
@@ -108,6 +111,8 @@ ModelFitResult trainSkinModel(const cv::Mat& bgr, const cv::Mat& selection, Skin
   constexpr double kFloor = 0.0002;
   skin.mean_rg = {mr, mg};
   skin.cov_rg = {srr / n - mr * mr + kFloor, srg / n - mr * mg, sgg / n - mg * mg + kFloor};
+  // Dark skin lowers the intensity floor (to 60 % of the samples' mean, so shadows still count).
+  skin.min_intensity = std::min(skin.min_intensity, std::max(kMinTrainingIntensity, static_cast<int>(0.6 * si / n)));
   result.ok = true;
   return result;
 }
@@ -174,6 +179,8 @@ void ImageSegmenter::classify(const cv::Mat& bgr, const ColourClassifier& classi
   m_raw.create(bgr.size(), CV_8UC1);
   m_skin.create(bgr.size(), CV_8UC1);
   const unsigned char* lut = classifier.table();
+  // With the background model the key bit means nothing: skin is the colour alone.
+  const unsigned char skin_needs = m_use_mog2 ? 0 : ColourClassifier::kSubjectBit;
   for (int y = 0; y < bgr.rows; ++y) {
     const unsigned char* p = bgr.ptr<unsigned char>(y);
     unsigned char* subject = m_raw.ptr<unsigned char>(y);
@@ -181,7 +188,7 @@ void ImageSegmenter::classify(const cv::Mat& bgr, const ColourClassifier& classi
     for (int x = 0; x < bgr.cols; ++x, p += 3) {
       const unsigned char c = lut[((p[0] >> 3) << 10) | ((p[1] >> 3) << 5) | (p[2] >> 3)];
       subject[x] = static_cast<unsigned char>(-(c & 1));          // 255 when the subject bit is set
-      skin[x] = static_cast<unsigned char>(-((c >> 1) & c & 1));  // skin and not key colour
+      skin[x] = static_cast<unsigned char>(-((c >> 1) & ((c & skin_needs) == skin_needs)));
     }
   }
   if (m_use_mog2) {

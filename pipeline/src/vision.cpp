@@ -61,6 +61,7 @@ void Vision::reset() {
   m_elbow_W[0] = m_skeleton.rest(ik::Joint::ElbowLeft);
   m_elbow_W[1] = m_skeleton.rest(ik::Joint::ElbowRight);
   m_wrist_offset_valid = {false, false};
+  m_edge_distance = {0.0, 0.0};
   for (auto& s : m_segmenters) s.reset();
   m_have_time = false;
 }
@@ -195,7 +196,29 @@ void Vision::acquire() {
   }
 }
 
+// How many probe pixels just beyond `end` (along `axis`, across the blob's width) are
+// silhouette but not skin, i.e. sleeve: the wrist end of a hand continues into the sleeve.
+int Vision::sleeveScore(int view, const SkinBlob& blob, const cv::Point2d& axis, double sign) const {
+  const cv::Mat& silhouette = m_segmenters[view].silhouette();
+  const cv::Mat& skin = m_segmenters[view].skin();
+  const cv::Rect box = m_segmenters[view].silhouetteBox();
+  const double a = 0.5 * blob.ellipse.size.width, b = 0.5 * blob.ellipse.size.height;
+  const cv::Point2d c(blob.ellipse.center.x, blob.ellipse.center.y);
+  const cv::Point2d across(-axis.y, axis.x);
+  int score = 0;
+  for (double reach : {1.15, 1.35, 1.6})
+    for (double side : {-0.5, 0.0, 0.5}) {
+      const cv::Point2d p = c + sign * (a * reach + 2.0) * axis + side * b * across;
+      const cv::Point q(cvRound(p.x), cvRound(p.y));
+      if (!box.contains(q)) continue;
+      if (silhouette.at<unsigned char>(q) && !skin.at<unsigned char>(q)) ++score;
+    }
+  return score;
+}
+
 void Vision::locateWrists(VisionResult& out) {
+  constexpr double kMaxEdgeDistance = 0.15;  // hand centre to skin edge, metres: beyond is a mismatch
+  constexpr double kWellShaped = 1.6;        // elongation at which the edge distance is trusted
   for (int s = 0; s < 2; ++s) {
     const std::size_t e = s == 0 ? index(Effector::HandLeft) : index(Effector::HandRight);
     const Track& t = m_tracks[e];
@@ -204,29 +227,41 @@ void Vision::locateWrists(VisionResult& out) {
     if (!t.active) continue;
     std::array<cv::Point2d, 2> wrist_px;
     bool measured = t.state == TrackState::Tracked && t.measured_left >= 0 && t.measured_right >= 0;
+    bool well_shaped = true;
+    const Eigen::Vector3d hand_W =
+        measured ? m_candidates[static_cast<std::size_t>(t.measured_candidate)].p_W : t.kalman.position();
+    // Where the wrist is expected: last frame's wrist moved with the hand (the offset changes
+    // slowly), else the elbow hint, which is stale until IK feeds it back.
+    const Eigen::Vector3d reference_W =
+        m_wrist_offset_valid[s] ? Eigen::Vector3d(hand_W + m_wrist_offset_W[s]) : m_elbow_W[s];
     for (int v = 0; v < 2 && measured; ++v) {
-      const SkinBlob& blob =
-          m_blobs[v][static_cast<std::size_t>(v == 0 ? t.measured_left : t.measured_right)];
-      const cv::Point2d elbow = project(v, m_elbow_W[s]);
-      out.views[v].elbow_px[s] = elbow;
-      if (!finite(elbow)) {
-        measured = false;
-        break;
-      }
+      const SkinBlob& blob = m_blobs[v][static_cast<std::size_t>(v == 0 ? t.measured_left : t.measured_right)];
+      out.views[v].elbow_px[s] = project(v, m_elbow_W[s]);
+      const cv::Point2d reference = project(v, reference_W);
       const cv::Point2d c(blob.ellipse.center.x, blob.ellipse.center.y);
-      cv::Point2d u = elbow - c;
+      cv::Point2d u = reference - c;
       const double len = cv::norm(u);
-      if (len < 1e-6) {
-        measured = false;
-        break;
-      }
-      u *= 1.0 / len;
+      const bool reference_usable = finite(reference) && len > 1e-6;
+      if (reference_usable) u *= 1.0 / len;
       const double major = blob.ellipse.size.width, minor = std::max(1e-3f, blob.ellipse.size.height);
+      if (major / minor < kWellShaped) well_shaped = false;
       if (m_settings.wrists.use_major_axis && major / minor >= m_settings.wrists.min_elongation) {
         const double th = blob.ellipse.angle * 3.14159265358979323846 / 180.0;
         cv::Point2d axis(std::cos(th), std::sin(th));
-        if (axis.dot(u) < 0.0) axis = -axis;
+        // The sleeve decides when it is clear (not when the hand lies over the shirt).
+        const int plus = sleeveScore(v, blob, axis, 1.0), minus = sleeveScore(v, blob, axis, -1.0);
+        if (std::abs(plus - minus) >= 4) {
+          if (minus > plus) axis = -axis;
+        } else if (reference_usable) {
+          if (axis.dot(u) < 0.0) axis = -axis;
+        } else {
+          measured = false;
+          break;
+        }
         u = axis;
+      } else if (!reference_usable) {
+        measured = false;
+        break;
       }
       wrist_px[v] = ellipseExit(blob.ellipse, u);
       out.views[v].wrist_px[s] = wrist_px[v];
@@ -234,12 +269,17 @@ void Vision::locateWrists(VisionResult& out) {
     }
     if (measured) {
       const Triangulation tri = triangulate(m_calib, wrist_px[0], wrist_px[1]);
-      if (tri.valid && tri.ray_gap <= 2.0 * m_settings.tracking3d.max_ray_gap_m) {
-        const Triangulation hand =
-            triangulate(m_calib, m_blobs[0][t.measured_left].centroid, m_blobs[1][t.measured_right].centroid);
-        // The wrist moves rigidly with the hand: apply the measured offset to the filtered
-        // hand so the wrist shares the filter's smoothing.
-        m_wrist_offset_W[s] = tri.p_W - hand.p_W;
+      const Eigen::Vector3d edge_offset = tri.p_W - hand_W;
+      const double n = edge_offset.norm();
+      if (tri.valid && tri.ray_gap <= 2.0 * m_settings.tracking3d.max_ray_gap_m && n > 1e-3 &&
+          n < kMaxEdgeDistance) {
+        // The edge distance is a constant of the hand: learn it from well-shaped views and
+        // use it when foreshortening shortens the ellipses.
+        if (well_shaped) m_edge_distance[s] = m_edge_distance[s] > 0.0 ? 0.9 * m_edge_distance[s] + 0.1 * n : n;
+        const double length = (m_edge_distance[s] > 0.0 ? m_edge_distance[s] : n) + m_settings.wrists.joint_inset_m;
+        // The wrist moves rigidly with the hand: keep the offset and apply it to the filtered
+        // hand, so the wrist shares the filter's smoothing.
+        m_wrist_offset_W[s] = edge_offset * (length / n);
         m_wrist_offset_valid[s] = true;
       }
     }

@@ -31,10 +31,12 @@ struct SegmentationSettings {
 // Skin model: a Gaussian in normalised rg chromaticity (r = R/(R+G+B), g = G/(R+G+B)),
 // which brightness does not move; pixels within the Mahalanobis radius are skin.
 struct SkinSettings {
-  std::array<double, 2> mean_rg = {0.46, 0.31};              // default: typical skin tones
-  std::array<double, 3> cov_rg = {0.0016, -0.0004, 0.0006};  // rr, rg, gg
+  std::array<double, 2> mean_rg = {0.44, 0.315};             // default: light to medium skin tones
+  std::array<double, 3> cov_rg = {0.0012, -0.0002, 0.0004};  // rr, rg, gg
   double max_mahalanobis = 3.0;
-  int min_intensity = 40;  // R+G+B below 3x this: chromaticity too noisy, not skin
+  // R+G+B below 3x this is not skin: dark hair has the chromaticity of dark skin, and dark
+  // pixels' chromaticity is noise. Very dark skin needs training (which lowers it).
+  int min_intensity = 65;
 };
 
 struct BlobSettings {
@@ -59,12 +61,15 @@ struct Tracking3DSettings {
 };
 
 // Wrist on the hand ellipse: the line from the elbow hint through the hand centre meets the
-// ellipse at the wrist (paper §4). With use_major_axis the ellipse axis (oriented by the elbow)
-// replaces that line when the blob is elongated, which is less sensitive to a stale elbow.
+// ellipse at the wrist (paper §4). With use_major_axis the ellipse's major axis replaces that
+// line when the blob is elongated, its wrist end being the one that continues into the
+// sleeve (non-skin silhouette), so a stale elbow cannot flip it. The sleeve hides the wrist
+// joint centre: the triangulated skin edge is moved this far further along the forearm.
 struct WristSettings {
   bool enabled = true;
   bool use_major_axis = true;
   double min_elongation = 1.3;  // major/minor ratio above which the axis is used
+  double joint_inset_m = 0.02;  // visible skin edge to wrist joint centre, metres
 };
 
 struct CogSettings {

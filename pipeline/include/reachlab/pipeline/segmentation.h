@@ -66,6 +66,7 @@ class ImageSegmenter {
   void reset();  // forgets the background model
 
   const cv::Mat& silhouette() const { return m_silhouette; }  // CV_8U, 255 = subject
+  const cv::Mat& skin() const { return m_skin; }  // CV_8U, 255 = skin inside the silhouette box
   cv::Rect silhouetteBox() const { return m_box; }
   const SilhouetteMoments& moments() const { return m_moments; }
 

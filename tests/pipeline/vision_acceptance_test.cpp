@@ -1,0 +1,64 @@
+// Acceptance of vision on the synthetic performer (issue 6): every built-in motion at 640x480
+// with default noise; 3D error of the goals against the true head centre and wrist joint
+// centres, the frames where hands cross or near the face reported apart, and no swaps.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "reachlab/pipeline/frame_pipeline.h"
+#include "reachlab/pipeline/synthetic_source.h"
+#include "reachlab/pipeline/tracking_evaluation.h"
+
+namespace reachlab::pipeline {
+namespace {
+
+TrackingEvaluation::Report runClip(const std::string& motion) {
+  SyntheticSourceOptions options;
+  options.motion = motion;
+  SyntheticSource source(options);
+  FramePipeline pipeline(source.rig(), source.trueSkeleton());
+  TrackingEvaluation evaluation;
+  StereoFrame frame;
+  while (source.next(frame).state == SourceState::Ok) {
+    FrameResult result;
+    result.index = frame.index;
+    result.truth = frame.truth;
+    pipeline.process(frame, result);
+    evaluation.add(result);
+  }
+  return evaluation.report();
+}
+
+class VisionAcceptance : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(VisionAcceptance, ErrorAgainstGroundTruthWithinTarget) {
+  const TrackingEvaluation::Report r = runClip(GetParam());
+  const char* names[3] = {"head", "wrist_left", "wrist_right"};
+  std::printf("%-18s frames %d (close %d)\n", GetParam().c_str(), r.frames, r.close_frames);
+  for (int k = 0; k < 3; ++k)
+    std::printf("  %-11s rmse %5.1f  median %5.1f  p95 %5.1f  max %6.1f mm [%d] | clear rmse %5.1f [%d] | close rmse %5.1f [%d] | no goal %d\n",
+                names[k], r.all[k].rmse * 1e3, r.all[k].median * 1e3, r.all[k].p95 * 1e3, r.all[k].max * 1e3,
+                r.all[k].count, r.clear[k].rmse * 1e3, r.clear[k].count, r.close[k].rmse * 1e3, r.close[k].count,
+                r.missing_goal[k]);
+  std::printf("  swaps %d/%d  lost frames head %d hand_l %d hand_r %d\n", r.swap_frames[0], r.swap_frames[1],
+              r.state_frames[0][3], r.state_frames[1][3], r.state_frames[2][3]);
+  EXPECT_LE(r.all[0].rmse, 0.020);
+  EXPECT_LE(r.all[1].rmse, 0.025);
+  EXPECT_LE(r.all[2].rmse, 0.025);
+  EXPECT_EQ(r.swap_frames[0], 0);
+  EXPECT_EQ(r.swap_frames[1], 0);
+  for (int k = 0; k < 3; ++k) EXPECT_LT(r.missing_goal[k], r.frames / 20) << names[k];  // goals present >95 %
+}
+
+INSTANTIATE_TEST_SUITE_P(BuiltinMotions, VisionAcceptance,
+                         ::testing::Values("imaginary-box", "arm-flex", "lateral-reach", "far-lateral-reach",
+                                           "forward-reach", "elbow-sweep"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace reachlab::pipeline
