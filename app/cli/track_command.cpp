@@ -28,8 +28,8 @@ struct TrackOptions {
 };
 
 nlohmann::json summaryJson(const ErrorSummary& s) {
-  return {{"count", s.count}, {"rmse_m", s.rmse},  {"mean_m", s.mean},
-          {"median_m", s.median}, {"p95_m", s.p95}, {"max_m", s.max}};
+  return {{"count", s.count},     {"rmse_m", s.rmse}, {"mean_m", s.mean},
+          {"median_m", s.median}, {"p95_m", s.p95},   {"max_m", s.max}};
 }
 
 std::string mm(double m) {
@@ -60,8 +60,9 @@ void printText(const std::string& source, const TrackingEvaluation::Report& r) {
     std::cout << "\n";
   }
   if (r.frames_with_truth == 0) return;
-  std::cout << "3D error vs truth (mm): rmse / median / p95 / max  [n]; close = hands crossing or near the face ("
-            << r.close_frames << " frames)\n";
+  std::cout
+      << "3D error vs truth (mm): rmse / median / p95 / max  [n]; close = hands crossing or near the face ("
+      << r.close_frames << " frames)\n";
   const char* names[3] = {"head        ", "wrist_left  ", "wrist_right "};
   for (int k = 0; k < 3; ++k) {
     auto line = [](const ErrorSummary& s) {
@@ -117,7 +118,7 @@ void runTrack(const TrackOptions& o, const GlobalOptions& global) {
     }
   }
   const std::string description = source->describe();
-  auto pipeline = std::make_unique<FramePipeline>(calib, skeleton, settings);
+  auto pipeline = makeFramePipeline(calib, skeleton, settings);
   RunnerOptions options;
   options.real_time = false;
   options.max_frames = o.frames;
@@ -144,7 +145,8 @@ void runTrack(const TrackOptions& o, const GlobalOptions& global) {
     out["vision_us_median"] = r.vision_us_median;
     for (std::size_t e = 0; e < kEffectorCount; ++e) {
       nlohmann::json states;
-      for (int s = 0; s < 4; ++s) states[std::string(trackStateName(static_cast<TrackState>(s)))] = r.state_frames[e][s];
+      for (int s = 0; s < 4; ++s)
+        states[std::string(trackStateName(static_cast<TrackState>(s)))] = r.state_frames[e][s];
       out["states"][std::string(effectorName(static_cast<Effector>(e)))] = states;
     }
     if (r.frames_with_truth > 0) {
@@ -165,17 +167,17 @@ void runTrack(const TrackOptions& o, const GlobalOptions& global) {
 }
 
 const CommandRegistration registration(30, [](CLI::App& root, const GlobalOptions& options) {
-  auto* cmd = root.add_subcommand("track", "Run vision (and IK) headless on a source; per-effector summary and "
-                                           "3D error on synthetic clips");
+  auto* cmd = root.add_subcommand("track",
+                                  "Run vision (and IK) headless on a source; per-effector summary and "
+                                  "3D error on synthetic clips");
   auto o = std::make_shared<TrackOptions>();
   cmd->add_option("--source", o->source, "synth:NAME | video:L,R | images:L,R | camera:I,J")->required();
   cmd->add_option("--calib", o->calib, "Stereo calibration YAML (not needed for synth:)");
-  cmd->add_option("--frames", o->frames, "Stop after this many frames (0: the whole source)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--frames", o->frames, "Stop after this many frames (0: the whole source)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--settings", o->settings, "Pipeline settings JSON (fields absent keep their defaults)");
   cmd->add_option("--height", o->height, "Subject height, metres")->check(CLI::Range(1.0, 2.5));
-  cmd->callback([&options, o] {
-    runTrack(*o, options);
-  });
+  cmd->callback([&options, o] { runTrack(*o, options); });
 });
 
 }  // namespace

@@ -45,7 +45,8 @@ bool isSkin(const SkinSettings& skin, double b, double g, double r) {
 
 cv::Mat diskKernel(int radius) {
   if (radius <= 0) return {};
-  return cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+  // Square: OpenCV runs rectangular kernels separably, several times faster than a disc.
+  return cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * radius + 1, 2 * radius + 1));
 }
 
 }  // namespace
@@ -112,7 +113,8 @@ ModelFitResult trainSkinModel(const cv::Mat& bgr, const cv::Mat& selection, Skin
   skin.mean_rg = {mr, mg};
   skin.cov_rg = {srr / n - mr * mr + kFloor, srg / n - mr * mg, sgg / n - mg * mg + kFloor};
   // Dark skin lowers the intensity floor (to 60 % of the samples' mean, so shadows still count).
-  skin.min_intensity = std::min(skin.min_intensity, std::max(kMinTrainingIntensity, static_cast<int>(0.6 * si / n)));
+  skin.min_intensity =
+      std::min(skin.min_intensity, std::max(kMinTrainingIntensity, static_cast<int>(0.6 * si / n)));
   result.ok = true;
   return result;
 }
@@ -187,7 +189,7 @@ void ImageSegmenter::classify(const cv::Mat& bgr, const ColourClassifier& classi
     unsigned char* skin = m_skin.ptr<unsigned char>(y);
     for (int x = 0; x < bgr.cols; ++x, p += 3) {
       const unsigned char c = lut[((p[0] >> 3) << 10) | ((p[1] >> 3) << 5) | (p[2] >> 3)];
-      subject[x] = static_cast<unsigned char>(-(c & 1));          // 255 when the subject bit is set
+      subject[x] = static_cast<unsigned char>(-(c & 1));  // 255 when the subject bit is set
       skin[x] = static_cast<unsigned char>(-((c >> 1) & ((c & skin_needs) == skin_needs)));
     }
   }
@@ -195,48 +197,58 @@ void ImageSegmenter::classify(const cv::Mat& bgr, const ColourClassifier& classi
     m_mog2->apply(bgr, m_tmp, m_seg.mog2_learning_rate);
     cv::threshold(m_tmp, m_raw, 200, 255, cv::THRESH_BINARY);  // drops MOG2's shadow label (127)
   }
+  // Everything after classification works inside the subject's bounding box (padded for
+  // the morphology): the chroma-key background around it is empty by construction.
+  const int pad = std::max(m_seg.open_radius_px, m_seg.close_radius_px) + 1;
+  m_work = (cv::boundingRect(m_raw) + cv::Size(2 * pad, 2 * pad)) - cv::Point(pad, pad);
+  m_work &= cv::Rect(0, 0, m_raw.cols, m_raw.rows);
+  if (m_work.empty()) return;
+  m_tmp.create(m_raw.size(), CV_8UC1);
   if (!m_open_kernel.empty()) {
-    cv::morphologyEx(m_raw, m_tmp, cv::MORPH_OPEN, m_open_kernel);
-    std::swap(m_raw, m_tmp);
+    cv::Mat src = m_raw(m_work), dst = m_tmp(m_work);
+    cv::morphologyEx(src, dst, cv::MORPH_OPEN, m_open_kernel);
+    dst.copyTo(src);
   }
   if (!m_close_kernel.empty()) {
-    cv::morphologyEx(m_raw, m_tmp, cv::MORPH_CLOSE, m_close_kernel);
-    std::swap(m_raw, m_tmp);
+    cv::Mat src = m_raw(m_work), dst = m_tmp(m_work);
+    cv::morphologyEx(src, dst, cv::MORPH_CLOSE, m_close_kernel);
+    dst.copyTo(src);
   }
 }
 
 // The subject is the largest component (and parts nearly as large); skin-coloured things
 // elsewhere in the room do not belong to it.
 void ImageSegmenter::keepSubjectComponents() {
-  const int count = cv::connectedComponentsWithStats(m_raw, m_labels, m_stats, m_centroids, 8, CV_32S);
   m_moments = {};
   m_box = {};
+  m_silhouette = m_raw;  // shares the buffer; callers copy when they publish
+  if (m_work.empty()) return;
+  const cv::Mat work = m_raw(m_work);
+  const int count = cv::connectedComponentsWithStats(work, m_labels, m_stats, m_centroids, 8, CV_32S);
   int largest = 0;
   for (int i = 1; i < count; ++i) largest = std::max(largest, m_stats.at<int>(i, cv::CC_STAT_AREA));
-  const double min_area =
-      std::max(m_seg.min_part_fraction * largest, m_blob.min_area_fraction * m_raw.total());
+  const double min_area = std::max(m_seg.min_part_fraction * largest, m_blob.min_area_fraction * m_raw.total());
   for (int i = 1; i < count; ++i) {
     const int* st = m_stats.ptr<int>(i);
-    const cv::Rect box(st[cv::CC_STAT_LEFT], st[cv::CC_STAT_TOP], st[cv::CC_STAT_WIDTH],
-                       st[cv::CC_STAT_HEIGHT]);
+    const cv::Rect box(st[cv::CC_STAT_LEFT], st[cv::CC_STAT_TOP], st[cv::CC_STAT_WIDTH], st[cv::CC_STAT_HEIGHT]);
     const int area = st[cv::CC_STAT_AREA];
     if (area >= min_area && area > 0) {
       const double* c = m_centroids.ptr<double>(i);
       m_moments.m00 += area;
-      m_moments.m10 += area * c[0];
-      m_moments.m01 += area * c[1];
-      m_box = m_box.empty() ? box : (m_box | box);
+      m_moments.m10 += area * (c[0] + m_work.x);
+      m_moments.m01 += area * (c[1] + m_work.y);
+      const cv::Rect image_box = box + m_work.tl();
+      m_box = m_box.empty() ? image_box : (m_box | image_box);
       continue;
     }
     // Erase a rejected component inside its own box only: rejected parts are small.
     for (int y = box.y; y < box.y + box.height; ++y) {
       const int* l = m_labels.ptr<int>(y);
-      unsigned char* m = m_raw.ptr<unsigned char>(y);
+      unsigned char* m = m_raw.ptr<unsigned char>(y + m_work.y) + m_work.x;
       for (int x = box.x; x < box.x + box.width; ++x)
         if (l[x] == i) m[x] = 0;
     }
   }
-  m_silhouette = m_raw;  // shares the buffer; callers copy when they publish
 }
 
 void ImageSegmenter::findBlobs(std::vector<SkinBlob>& blobs) {

@@ -48,6 +48,7 @@ void Vision::applySettings(const PipelineSettings& settings) {
 void Vision::setElbows(const std::array<Eigen::Vector3d, 2>& elbow_W) {
   for (int s = 0; s < 2; ++s)
     if (elbow_W[s].allFinite()) m_elbow_W[s] = elbow_W[s];
+  m_elbow_from_ik = true;
 }
 
 void Vision::reset() {
@@ -62,6 +63,7 @@ void Vision::reset() {
   m_elbow_W[1] = m_skeleton.rest(ik::Joint::ElbowRight);
   m_wrist_offset_valid = {false, false};
   m_edge_distance = {0.0, 0.0};
+  m_elbow_from_ik = false;
   for (auto& s : m_segmenters) s.reset();
   m_have_time = false;
 }
@@ -219,6 +221,7 @@ int Vision::sleeveScore(int view, const SkinBlob& blob, const cv::Point2d& axis,
 void Vision::locateWrists(VisionResult& out) {
   constexpr double kMaxEdgeDistance = 0.15;  // hand centre to skin edge, metres: beyond is a mismatch
   constexpr double kWellShaped = 1.6;        // elongation at which the edge distance is trusted
+  const double kMaxAxisDisagreement = std::cos(40.0 * 3.14159265358979323846 / 180.0);
   for (int s = 0; s < 2; ++s) {
     const std::size_t e = s == 0 ? index(Effector::HandLeft) : index(Effector::HandRight);
     const Track& t = m_tracks[e];
@@ -232,10 +235,13 @@ void Vision::locateWrists(VisionResult& out) {
         measured ? m_candidates[static_cast<std::size_t>(t.measured_candidate)].p_W : t.kalman.position();
     // Where the wrist is expected: last frame's wrist moved with the hand (the offset changes
     // slowly), else the elbow hint, which is stale until IK feeds it back.
-    const Eigen::Vector3d reference_W =
-        m_wrist_offset_valid[s] ? Eigen::Vector3d(hand_W + m_wrist_offset_W[s]) : m_elbow_W[s];
+    // With IK in the loop its elbow is the reference (paper §4); without, the last wrist.
+    const Eigen::Vector3d reference_W = m_elbow_from_ik || !m_wrist_offset_valid[s]
+                                            ? m_elbow_W[s]
+                                            : Eigen::Vector3d(hand_W + m_wrist_offset_W[s]);
     for (int v = 0; v < 2 && measured; ++v) {
-      const SkinBlob& blob = m_blobs[v][static_cast<std::size_t>(v == 0 ? t.measured_left : t.measured_right)];
+      const SkinBlob& blob =
+          m_blobs[v][static_cast<std::size_t>(v == 0 ? t.measured_left : t.measured_right)];
       out.views[v].elbow_px[s] = project(v, m_elbow_W[s]);
       const cv::Point2d reference = project(v, reference_W);
       const cv::Point2d c(blob.ellipse.center.x, blob.ellipse.center.y);
@@ -250,7 +256,7 @@ void Vision::locateWrists(VisionResult& out) {
         cv::Point2d axis(std::cos(th), std::sin(th));
         // The sleeve decides when it is clear (not when the hand lies over the shirt).
         const int plus = sleeveScore(v, blob, axis, 1.0), minus = sleeveScore(v, blob, axis, -1.0);
-        if (std::abs(plus - minus) >= 4) {
+        if (std::abs(plus - minus) >= 4 && !m_elbow_from_ik) {
           if (minus > plus) axis = -axis;
         } else if (reference_usable) {
           if (axis.dot(u) < 0.0) axis = -axis;
@@ -275,12 +281,28 @@ void Vision::locateWrists(VisionResult& out) {
           n < kMaxEdgeDistance) {
         // The edge distance is a constant of the hand: learn it from well-shaped views and
         // use it when foreshortening shortens the ellipses.
-        if (well_shaped) m_edge_distance[s] = m_edge_distance[s] > 0.0 ? 0.9 * m_edge_distance[s] + 0.1 * n : n;
-        const double length = (m_edge_distance[s] > 0.0 ? m_edge_distance[s] : n) + m_settings.wrists.joint_inset_m;
+        if (well_shaped)
+          m_edge_distance[s] = m_edge_distance[s] > 0.0 ? 0.9 * m_edge_distance[s] + 0.1 * n : n;
+        const double length =
+            (m_edge_distance[s] > 0.0 ? m_edge_distance[s] : n) + m_settings.wrists.joint_inset_m;
         // The wrist moves rigidly with the hand: keep the offset and apply it to the filtered
         // hand, so the wrist shares the filter's smoothing.
         m_wrist_offset_W[s] = edge_offset * (length / n);
         m_wrist_offset_valid[s] = true;
+      }
+    }
+    // With an IK elbow, a wrist off the forearm line (the ellipse axis of a foreshortened or
+    // rotated hand) is replaced by the point on the line elbow-hand (paper §4, in 3D).
+    if (m_elbow_from_ik && m_edge_distance[s] > 0.0) {
+      const Eigen::Vector3d to_elbow = m_elbow_W[s] - hand_W;
+      const double d = to_elbow.norm();
+      if (d > 1e-3) {
+        const Eigen::Vector3d dir = to_elbow / d;
+        const double length = std::min(d, m_edge_distance[s] + m_settings.wrists.joint_inset_m);
+        if (!m_wrist_offset_valid[s] || m_wrist_offset_W[s].normalized().dot(dir) < kMaxAxisDisagreement) {
+          m_wrist_offset_W[s] = dir * length;
+          m_wrist_offset_valid[s] = true;
+        }
       }
     }
     if (!m_wrist_offset_valid[s]) continue;

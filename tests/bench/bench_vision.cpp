@@ -16,7 +16,8 @@ void BM_VisionStereoPair(benchmark::State& state) {
   cv::setNumThreads(1);
   SyntheticSourceOptions options;
   options.motion = "imaginary-box";
-  options.rig.image_size = cv::Size(static_cast<int>(state.range(0)), static_cast<int>(state.range(0)) * 3 / 4);
+  options.rig.image_size =
+      cv::Size(static_cast<int>(state.range(0)), static_cast<int>(state.range(0)) * 3 / 4);
   SyntheticSource source(options);
   // A second of frames rendered up front, so only vision is timed; played forward and back so
   // the tracks never jump.

@@ -54,6 +54,12 @@ class FramePipeline : public FrameProcessor {
   std::vector<std::unique_ptr<PostureStage>> m_stages;
 };
 
+// The pipeline with both of ReachLab's solvers (ik::AnalyticSolver, ik::PikSolver, default
+// settings) on `skeleton`; settings.solvers.mode picks which run. Throws SettingsError.
+std::unique_ptr<FramePipeline> makeFramePipeline(const StereoCalibration& calibration,
+                                                 const ik::Skeleton& skeleton,
+                                                 const PipelineSettings& settings = {});
+
 // A Runner command that applies `settings` to the runner's FramePipeline at the next frame
 // boundary. Validates here, on the caller's thread: throws SettingsError when out of range,
 // so nothing can fail on the worker.

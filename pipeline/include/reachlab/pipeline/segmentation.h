@@ -66,7 +66,7 @@ class ImageSegmenter {
   void reset();  // forgets the background model
 
   const cv::Mat& silhouette() const { return m_silhouette; }  // CV_8U, 255 = subject
-  const cv::Mat& skin() const { return m_skin; }  // CV_8U, 255 = skin inside the silhouette box
+  const cv::Mat& skin() const { return m_skin; }              // CV_8U, 255 = skin inside the silhouette box
   cv::Rect silhouetteBox() const { return m_box; }
   const SilhouetteMoments& moments() const { return m_moments; }
 
@@ -83,6 +83,7 @@ class ImageSegmenter {
   cv::Mat m_skin_labels, m_skin_stats, m_skin_centroids;
   cv::Mat m_open_kernel, m_close_kernel;
   cv::Rect m_box;
+  cv::Rect m_work;  // padded bounding box of the raw subject mask
   SilhouetteMoments m_moments;
   struct Candidate {
     int label;

@@ -32,11 +32,11 @@ class TrackingEvaluation {
   };
   struct Report {
     int frames = 0, frames_with_truth = 0, close_frames = 0;
-    std::array<ErrorSummary, 3> all{}, clear{}, close{};  // head, wrist left, wrist right
+    std::array<ErrorSummary, 3> all{}, clear{}, close{};            // head, wrist left, wrist right
     std::array<std::array<int, 4>, kEffectorCount> state_frames{};  // [effector][TrackState]
-    std::array<int, 2> swap_frames{};     // wrist goal nearer the other side's true wrist
-    std::array<int, 3> missing_goal{};    // frames with truth but no goal (head, wrist l, wrist r)
-    ErrorSummary cog_to_com;              // silhouette CoG vs true whole-body CoM (informative)
+    std::array<int, 2> swap_frames{};   // wrist goal nearer the other side's true wrist
+    std::array<int, 3> missing_goal{};  // frames with truth but no goal (head, wrist l, wrist r)
+    ErrorSummary cog_to_com;            // silhouette CoG vs true whole-body CoM (informative)
     double vision_us_median = 0.0;
   };
   Report report() const;

@@ -83,6 +83,7 @@ class Vision {
   std::array<Eigen::Vector3d, 2> m_elbow_W;
   std::array<Eigen::Vector3d, 2> m_wrist_offset_W;  // wrist - hand centre, last measured
   std::array<bool, 2> m_wrist_offset_valid{};
+  bool m_elbow_from_ik = false;             // setElbows called since the last reset
   std::array<double, 2> m_edge_distance{};  // hand centre to skin edge, learned, metres
   std::vector<Candidate> m_candidates;
   double m_last_t = 0.0;
