@@ -68,3 +68,7 @@ set_tests_properties(app.cli_synth_bad_bvh_exit_3 PROPERTIES LABELS app)
 add_test(NAME app.cli_synth_unknown_motion_exit_3
          COMMAND sh -c "$<TARGET_FILE:reachlab-cli> synth --motion moonwalk --out '${CMAKE_CURRENT_BINARY_DIR}/synth_unknown'; test $? -eq 3")
 set_tests_properties(app.cli_synth_unknown_motion_exit_3 PROPERTIES LABELS app)
+# A malformed BVH file exits with status 3 and names the file and line.
+add_test(NAME app.cli_evaluate_bad_bvh_exit_3
+         COMMAND sh -c "f='${CMAKE_CURRENT_BINARY_DIR}/bad_motion.bvh' && printf 'HIERARCHY\\nnonsense\\n' > \"$f\" && $<TARGET_FILE:reachlab-cli> evaluate --motion \"$f\" 2>&1 | grep -q 'bad_motion.bvh:2' && $<TARGET_FILE:reachlab-cli> evaluate --motion \"$f\"; test $? -eq 3")
+set_tests_properties(app.cli_evaluate_bad_bvh_exit_3 PROPERTIES LABELS app)
