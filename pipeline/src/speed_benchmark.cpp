@@ -330,9 +330,9 @@ SpeedBenchmarkResult runSpeedBenchmark(const SpeedBenchmarkOptions& options,
   say("whole frame 640x480");
   {
     SyntheticSource source(sourceOptions(options.motion, {640, 480}));
-    FramePipeline pipeline(source.rig(), skeleton, PipelineSettings{},
-                           std::make_unique<ik::AnalyticSolver>(skeleton),
-                           std::make_unique<ik::PikSolver>(skeleton));
+    // The live pipeline exactly as the application builds it, plus collision and reach.
+    const std::unique_ptr<FramePipeline> live = makeFramePipeline(source.rig(), skeleton);
+    FramePipeline& pipeline = *live;
     pipeline.addPostureStage(std::make_unique<SceneCollisionStage>(scene, skeleton));
     pipeline.addPostureStage(std::make_unique<ReachTagStage>());
     StereoFrame frame;
