@@ -263,38 +263,22 @@ AnalyticSolver::ArmFrame AnalyticSolver::armFrame(Side side, const Eigen::Vector
 
 namespace {
 
+// The swivel cost's constants. The penalty starts `kPenaltyMargin` inside each limit: a
+// candidate on the 0.01 rad grid that the penalty lets pass slightly beyond its start then
+// still lies inside the true limit, so a reachable goal is not moved by the final clamp.
 struct CostModel {
-  std::array<double, 3> mid, half, inv_half;
+  std::array<double, 3> mid, penalty_half, inv_half;
   double penalty;
-
-  double operator()(const std::array<double, kEntries>& K, const std::array<double, kEntries>& P,
-                    const std::array<double, kEntries>& Q, double c, double s) const {
-    const double r02 = K[k02] + c * P[k02] + s * Q[k02];
-    const double r22 = K[k22] + c * P[k22] + s * Q[k22];
-    const double r12 = K[k12] + c * P[k12] + s * Q[k12];
-    const double r10 = K[k10] + c * P[k10] + s * Q[k10];
-    const double r11 = K[k11] + c * P[k11] + s * Q[k11];
-    const std::array<double, 3> e = eulerFromEntries(r02, r22, r12, r10, r11);
-    double cost = 0.0;
-    for (int k = 0; k < 3; ++k) {
-      // Measured on the circle from mid-range, so the atan2 branch cut falls opposite the
-      // mid-range, where both sides violate the limits equally: the cost stays continuous.
-      const double from_mid = wrapAngle(e[k] - mid[k]);
-      const double x = from_mid * inv_half[k];
-      const double over = std::fabs(from_mid) - half[k];
-      const double y = (over > 0.0 ? over : 0.0) * inv_half[k];
-      cost += x * x + penalty * y * y;
-    }
-    return cost;
-  }
 };
+constexpr double kPenaltyMargin = 1e-3;  // radians
 
 CostModel costModel(const AnalyticSettings& settings) {
   CostModel m;
   for (int k = 0; k < 3; ++k) {
     m.mid[k] = 0.5 * (settings.shoulder_limits.min[k] + settings.shoulder_limits.max[k]);
-    m.half[k] = 0.5 * (settings.shoulder_limits.max[k] - settings.shoulder_limits.min[k]);
-    m.inv_half[k] = 1.0 / m.half[k];
+    const double half = 0.5 * (settings.shoulder_limits.max[k] - settings.shoulder_limits.min[k]);
+    m.penalty_half[k] = half - std::min(kPenaltyMargin, 0.1 * half);
+    m.inv_half[k] = 1.0 / half;
   }
   m.penalty = settings.limit_penalty;
   return m;
@@ -316,7 +300,7 @@ void swivelCosts(const CostModel& m, const std::array<double, kEntries>& K,
   const double P02 = P[k02], P22 = P[k22], P12 = P[k12], P10 = P[k10], P11 = P[k11];
   const double Q02 = Q[k02], Q22 = Q[k22], Q12 = Q[k12], Q10 = Q[k10], Q11 = Q[k11];
   const double m0 = m.mid[0], m1 = m.mid[1], m2 = m.mid[2];
-  const double h0 = m.half[0], h1 = m.half[1], h2 = m.half[2];
+  const double h0 = m.penalty_half[0], h1 = m.penalty_half[1], h2 = m.penalty_half[2];
   const double i0 = m.inv_half[0], i1 = m.inv_half[1], i2 = m.inv_half[2];
   const double penalty = m.penalty;
   for (std::size_t i = 0; i < n; ++i) {
@@ -341,7 +325,10 @@ void swivelCosts(const CostModel& m, const std::array<double, kEntries>& K,
 
 double AnalyticSolver::swivelCost(Side side, const Eigen::Vector3d& goal_T, double psi) const {
   const ArmFrame fr = armFrame(side, goal_T);
-  return costModel(m_settings)(fr.K, fr.P, fr.Q, std::cos(psi), std::sin(psi));
+  const double c = std::cos(psi), s = std::sin(psi);
+  double cost = 0.0;
+  swivelCosts(costModel(m_settings), fr.K, fr.P, fr.Q, &c, &s, &cost, 1);  // the search's own kernel
+  return cost;
 }
 
 double AnalyticSolver::searchSwivel(Side side, const Eigen::Vector3d& goal_T) const {
