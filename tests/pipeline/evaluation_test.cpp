@@ -1,0 +1,93 @@
+// The statistics behind `reachlab-cli bench` and `evaluate`: timing order statistics, collision
+// precision/recall, and one short evaluation whose errors must match their definitions.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "reachlab/pipeline/evaluation.h"
+#include "reachlab/pipeline/speed_benchmark.h"
+
+namespace {
+
+using namespace reachlab;
+
+TEST(SpeedBenchmark, SummaryOfOneToHundredInAnyOrder) {
+  std::vector<double> v(100);
+  std::iota(v.begin(), v.end(), 1.0);
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::shuffle(v.begin(), v.end(), rng);
+    const pipeline::TimingSummary s = pipeline::summarizeTimings(v);
+    EXPECT_EQ(s.samples, 100u);
+    EXPECT_DOUBLE_EQ(s.median, 50.5);
+    EXPECT_DOUBLE_EQ(s.p95, 95.0);  // nearest rank: ceil(0.95 * 100) = 95th value
+    EXPECT_DOUBLE_EQ(s.mean, 50.5);
+    EXPECT_DOUBLE_EQ(s.min, 1.0);
+    EXPECT_DOUBLE_EQ(s.max, 100.0);
+  }
+}
+
+TEST(SpeedBenchmark, PercentilesAreSampleValuesBetweenMinAndMax) {
+  std::mt19937 rng(11);
+  std::lognormal_distribution<double> time(2.0, 0.8);
+  for (int n = 1; n < 60; ++n) {
+    std::vector<double> v(static_cast<std::size_t>(n));
+    for (double& x : v) x = time(rng);
+    const pipeline::TimingSummary s = pipeline::summarizeTimings(v, v);
+    EXPECT_LE(s.min, s.median);
+    EXPECT_LE(s.median, s.p95);
+    EXPECT_LE(s.p95, s.max);
+    EXPECT_NE(std::find(v.begin(), v.end(), s.p95), v.end());
+    EXPECT_DOUBLE_EQ(s.cpu_median, s.median);
+    EXPECT_DOUBLE_EQ(s.cpu_p95, s.p95);
+  }
+  const pipeline::TimingSummary empty = pipeline::summarizeTimings({});
+  EXPECT_EQ(empty.samples, 0u);
+  EXPECT_EQ(empty.median, 0.0);
+}
+
+TEST(Evaluation, CollisionPrecisionAndRecall) {
+  pipeline::CollisionConfusion c;
+  EXPECT_FALSE(c.precision());
+  EXPECT_FALSE(c.recall());
+  c.true_positive = 3;
+  c.false_positive = 1;
+  c.false_negative = 2;
+  c.true_negative = 10;
+  EXPECT_DOUBLE_EQ(*c.precision(), 0.75);
+  EXPECT_DOUBLE_EQ(*c.recall(), 0.6);
+  EXPECT_EQ(c.predicted_colliding(), 4u);
+}
+
+// Solvers fed the true goals reach them: the analytic wrists sit on the true wrists, and every
+// PIK budget's goal error equals its truth error for the wrists (the goals are the truth).
+TEST(Evaluation, TruthGoalsMakeGoalAndTruthWristErrorsAgree) {
+  pipeline::EvaluationOptions o;
+  o.source.motion = "arm-flex";
+  o.source.seconds = 0.3;
+  o.source.rig.image_size = {320, 240};
+  o.goals_from_truth = true;
+  const pipeline::EvaluationResult r = pipeline::runEvaluation(o);
+  ASSERT_EQ(r.solvers.size(), 5u);
+  EXPECT_GE(r.frames, 9);
+  for (const pipeline::SolverEvaluation& s : r.solvers) {
+    for (int side = 0; side < 2; ++side) {
+      const auto point = side == 0 ? ik::ComparedPoint::WristLeft : ik::ComparedPoint::WristRight;
+      ASSERT_EQ(s.goal[side].count(), static_cast<std::size_t>(r.frames)) << s.name;
+      EXPECT_NEAR(s.goal[side].rmse(), s.truth.of(point).rmse(), 1e-9) << s.name;
+    }
+  }
+  EXPECT_DOUBLE_EQ(r.solvers.front().truth.of(ik::ComparedPoint::Head).rmse(), 0.0);
+  EXPECT_THROW(pipeline::runEvaluation([] {
+                 pipeline::EvaluationOptions bad;
+                 bad.live_pik_steps = 7;
+                 return bad;
+               }()),
+               std::invalid_argument);
+}
+
+}  // namespace
