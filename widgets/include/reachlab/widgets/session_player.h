@@ -1,0 +1,85 @@
+// Playback of a recorded session: a timeline (play, pause, step, seek) over the recording,
+// the stereo views showing the stored frame with the overlays and the 3D view the postures at
+// that time, for the recording itself or any stored reanalysis.
+#pragma once
+
+#include <QWidget>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "reachlab/ik/posture.h"
+#include "reachlab/pipeline/frame_result.h"
+#include "reachlab/sessions/session_reader.h"
+
+class QComboBox;
+class QLabel;
+class QPushButton;
+class QSlider;
+class QTimer;
+
+namespace reachlab::widgets {
+
+class SceneView;
+class StereoView;
+
+class SessionPlayer : public QWidget {
+  Q_OBJECT
+ public:
+  explicit SessionPlayer(QWidget* parent = nullptr);
+  ~SessionPlayer() override;
+
+  // Opens and validates the file (SessionReader); false with the reader's message shown.
+  bool open(const QString& path);
+  void close();
+  bool isOpen() const { return m_reader != nullptr; }
+  const sessions::SessionReader* reader() const { return m_reader.get(); }
+
+  int frameCount() const;
+  int currentFrame() const { return m_frame; }
+  void seek(int frame);  // clamped to the recording
+  void step(int delta);
+  void play();
+  void pause();
+  bool playing() const;
+
+  // "recorded" or the name of a stored analysis; false when the name is unknown.
+  bool showAnalysis(const QString& name);
+  QString analysisShown() const;
+  QStringList analyses() const;  // "recorded" first, then the stored analyses
+  // Re-reads the list of analyses (after a reanalysis added one).
+  void reloadAnalyses();
+
+  // What the views show now (for tests): the postures drawn and the frame's time.
+  const ik::Posture& shownPosture(ik::SolverKind kind) const;
+  double shownTime() const { return m_result.t_s; }
+  bool shownImages() const { return m_has_images; }
+  QString statusText() const;
+
+ signals:
+  void frameShown(int frame);
+  void opened(const QString& path);
+
+ private:
+  void showFrame();
+  void refreshAnalysisList();
+
+  std::unique_ptr<sessions::SessionReader> m_reader;
+  std::optional<sessions::Analysis> m_analysis;  // empty: the recording's postures
+  int m_frame = 0;
+  pipeline::FrameResult m_result;  // the frame on screen, rebuilt from the session's columns
+  bool m_has_images = false;
+  QString m_error;
+
+  StereoView* m_left;
+  StereoView* m_right;
+  SceneView* m_scene;
+  QSlider* m_slider;
+  QPushButton* m_play;
+  QComboBox* m_analysis_box;
+  QLabel* m_status;
+  QTimer* m_timer;
+  bool m_quiet = false;
+};
+
+}  // namespace reachlab::widgets
