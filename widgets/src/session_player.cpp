@@ -99,6 +99,7 @@ bool SessionPlayer::open(const QString& path) {
     return false;
   }
   m_error.clear();
+  m_path = path;
   m_analysis.reset();
   if (m_reader->metadata().calibration) m_scene->setCalibration(*m_reader->metadata().calibration);
   m_quiet = true;
@@ -115,6 +116,7 @@ bool SessionPlayer::open(const QString& path) {
 void SessionPlayer::close() {
   pause();
   m_reader.reset();
+  m_path.clear();
   m_analysis.reset();
   m_result = pipeline::FrameResult{};
   m_status->setText("No session open.");
@@ -169,14 +171,21 @@ void SessionPlayer::refreshAnalysisList() {
   m_quiet = false;
 }
 
-void SessionPlayer::reloadAnalyses() {
+void SessionPlayer::releaseFile() {
+  pause();
   if (!m_reader) return;
+  m_released_analysis = analysisShown();
+  m_reader.reset();
+  m_status->setText("Session closed while an analysis is written into it…");
+}
+
+void SessionPlayer::reloadAnalyses() {
+  if (m_path.isEmpty()) return;
   // The reader loaded the file when opened: reopen to see analyses written since.
-  const QString path = QString::fromStdString(m_reader->path());
-  const QString shown = analysisShown();
+  const QString shown = m_reader ? analysisShown() : m_released_analysis;
   const int frame = m_frame;
-  if (!open(path)) return;
-  showAnalysis(shown);
+  if (!open(m_path)) return;
+  if (shown != kRecorded) showAnalysis(shown);
   seek(frame);
 }
 

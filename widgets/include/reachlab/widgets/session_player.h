@@ -47,7 +47,11 @@ class SessionPlayer : public QWidget {
   bool showAnalysis(const QString& name);
   QString analysisShown() const;
   QStringList analyses() const;  // "recorded" first, then the stored analyses
-  // Re-reads the list of analyses (after a reanalysis added one).
+  // Closes the file but remembers it, the frame and the analysis shown (HDF5 cannot write an
+  // analysis into a file this program has open); reloadAnalyses() reopens it.
+  void releaseFile();
+  // Reopens the file (after releaseFile or a reanalysis) to see analyses written since,
+  // keeping the frame and analysis shown.
   void reloadAnalyses();
 
   // What the views show now (for tests): the postures drawn and the frame's time.
@@ -65,6 +69,8 @@ class SessionPlayer : public QWidget {
   void refreshAnalysisList();
 
   std::unique_ptr<sessions::SessionReader> m_reader;
+  QString m_path;  // the file open (or released)
+  QString m_released_analysis;
   std::optional<sessions::Analysis> m_analysis;  // empty: the recording's postures
   int m_frame = 0;
   pipeline::FrameResult m_result;  // the frame on screen, rebuilt from the session's columns
