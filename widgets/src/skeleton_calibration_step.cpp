@@ -161,6 +161,7 @@ SkeletonCalibrationStep::SkeletonCalibrationStep(QWidget* parent) : QWidget(pare
   confirm_layout->addWidget(m_lengths);
   m_confirm_error = new QLabel;
   m_confirm_error->setWordWrap(true);
+  m_confirm_error->setMinimumHeight(2 * m_confirm_error->fontMetrics().lineSpacing() + 4);
   m_confirm_error->setStyleSheet("color: #ff7070;");
   confirm_layout->addWidget(m_confirm_error);
   m_accept = new QPushButton("Accept skeleton — initialise both solvers");
@@ -482,7 +483,7 @@ void SkeletonCalibrationStep::refreshConfirmation() {
     m_confirm_error->setText("");
     m_confirm_error->setStyleSheet("color: #8fe0a0;");
     m_confirm_error->setText(
-        QString("Plausible: upper arms differ by %1, forearms by %2. Accept if the lengths look right.")
+        QString("Plausible: the arms differ by %1 (upper), %2 (forearm). Accept if they look right.")
             .arg(cm(std::abs(s.upper_arm_difference())))
             .arg(cm(std::abs(s.forearm_difference()))));
   } else {
