@@ -186,7 +186,8 @@ TEST(ReanalysisPanel, ACancelledRunLeavesTheFileUnchangedAndACompletedOneIsCompa
   ASSERT_TRUE(panel.start()) << panel.messageText().toStdString();
   EXPECT_TRUE(panel.running());
   EXPECT_FALSE(panel.start()) << "one at a time";
-  QTest::qWait(50);
+  // Clicked before the event loop runs again: the worker's end cannot be handled first, so the
+  // outcome does not depend on how fast this machine solves (the long test cancels mid-run).
   auto* cancel_button = panel.progressDialog()->findChild<QPushButton*>();
   ASSERT_NE(cancel_button, nullptr);
   QTest::mouseClick(cancel_button, Qt::LeftButton);

@@ -215,7 +215,9 @@ void ReanalysisPanel::computed() {
   m_worker->deleteLater();
   m_worker = nullptr;
   Shared& s = *m_shared;
-  // A cancel that arrives after the last progress call still leaves the file untouched.
+  // A cancel that arrives after the last progress call (the button, or the dialog's cancel()
+  // slot the poll has not seen yet) still leaves the file untouched.
+  if (m_dialog->wasCanceled()) cancel();
   if (!s.error.empty() || s.result.cancelled || s.cancel.load()) {
     done();
     return;
