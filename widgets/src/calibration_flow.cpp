@@ -185,7 +185,8 @@ bool CalibrationFlow::apply() {
     return false;
   }
   CalibrationOutcome outcome{*m_calib, m_settings, *m_joints, *m_skeleton};
-  m_message = "Applied: both solvers use this skeleton from the next frame.";
+  m_message =
+      "Applied: calibration, vision settings and skeleton handed to the workstation for both solvers.";
   refreshSummary();
   emit calibrationApplied(outcome);
   return true;

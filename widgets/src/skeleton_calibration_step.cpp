@@ -238,7 +238,7 @@ bool SkeletonCalibrationStep::accept() {
     m_confirm_error->setText("Not accepted: " + QString::fromStdString(r.error));
     return false;
   }
-  showMessage(QString("Skeleton accepted (height %1 m): both solvers use it from the next frame.")
+  showMessage(QString("Skeleton accepted (height %1 m): handed on to initialise both solvers.")
                   .arg(r.skeleton->subject_height, 0, 'f', 3),
               false);
   emit skeletonAccepted(*joints, *r.skeleton);
