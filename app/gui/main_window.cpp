@@ -15,6 +15,7 @@
 #include <QTimer>
 #include <QToolBar>
 #include <QVBoxLayout>
+#include <limits>
 #include <vector>
 
 #include "gui/pipeline_factory.h"
@@ -22,7 +23,10 @@
 #include "reachlab/widgets/error_banner.h"
 #include "reachlab/widgets/overlay_builder.h"
 #include "reachlab/widgets/pipeline_status_bar.h"
+#include "reachlab/widgets/posture_comparison.h"
+#include "reachlab/widgets/rolling_chart.h"
 #include "reachlab/widgets/scene_view.h"
+#include "reachlab/widgets/solver_stats_panel.h"
 #include "reachlab/widgets/stereo_view.h"
 
 namespace reachlab::app {
@@ -88,6 +92,27 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
   addDockWidget(Qt::LeftDockWidgetArea, dock);
   resizeDocks({dock}, {300}, Qt::Horizontal);
+
+  // Right dock: the side-by-side comparison numbers.
+  auto* comparison = new QWidget;
+  auto* comparison_layout = new QVBoxLayout(comparison);
+  comparison_layout->setContentsMargins(2, 2, 2, 2);
+  const std::vector<widgets::ChartSeries> series = {{"analytic", widgets::colours::kAnalytic},
+                                                    {"numeric", widgets::colours::kNumeric}};
+  m_error_chart =
+      new widgets::RollingChart("Wrist error (worse hand)", "frame", "mm", series, 300, comparison);
+  m_time_chart = new widgets::RollingChart("Solve time per frame", "frame", "µs", series, 300, comparison);
+  m_stats = new widgets::SolverStatsPanel(comparison);
+  comparison_layout->addWidget(m_error_chart, 1);
+  comparison_layout->addWidget(m_time_chart, 1);
+  comparison_layout->addWidget(m_stats);
+  auto* comparison_dock = new QDockWidget("Comparison", this);
+  comparison_dock->setObjectName("ComparisonDock");
+  comparison_dock->setWidget(comparison);
+  comparison_dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable |
+                               QDockWidget::DockWidgetClosable);
+  addDockWidget(Qt::RightDockWidgetArea, comparison_dock);
+  resizeDocks({comparison_dock}, {380}, Qt::Horizontal);
 
   m_status = new widgets::PipelineStatusBar(this);
   setStatusBar(m_status);
@@ -248,6 +273,20 @@ void MainWindow::showFrame(const PipelineController::ResultPtr& result) {
   a.setCaption(r.truth ? QString("frame %1").arg(r.index) : QString());
   a.render();
   if (m_view.side_by_side) b.render();
+
+  // Comparison: errors to the truth when the source has it, else to the goals.
+  const auto analytic_error = widgets::wristError(r.analytic, r.goals, r.truth);
+  const auto numeric_error = widgets::wristError(r.numeric, r.goals, r.truth);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  m_error_chart->append(static_cast<double>(r.index), {analytic_error ? *analytic_error * 1000.0 : nan,
+                                                       numeric_error ? *numeric_error * 1000.0 : nan});
+  m_time_chart->append(static_cast<double>(r.index), {r.analytic.valid ? r.timings.analytic_us : nan,
+                                                      r.numeric.valid ? r.timings.numeric_us : nan});
+  m_stats->showPostures(r.analytic, r.numeric, analytic_error, numeric_error);
+  if (m_error_chart->isVisible()) {
+    m_error_chart->render();
+    m_time_chart->render();
+  }
   m_last_index = r.index;
   emit frameShown(r.index);
 }

@@ -18,6 +18,8 @@ class QTimer;
 
 namespace reachlab::widgets {
 class ErrorBanner;
+class RollingChart;
+class SolverStatsPanel;
 class PipelineStatusBar;
 class SceneView;
 class StereoView;
@@ -48,7 +50,12 @@ class MainWindow : public QMainWindow {
   widgets::SceneView& sceneView(int index) { return *m_scene[index]; }
   widgets::PipelineStatusBar& pipelineStatusBar() { return *m_status; }
   widgets::ErrorBanner& errorBanner() { return *m_banner; }
+  widgets::RollingChart& errorChart() { return *m_error_chart; }
+  widgets::SolverStatsPanel& statsPanel() { return *m_stats; }
   std::int64_t lastShownIndex() const { return m_last_index; }
+  // The open pipeline's solvers. They live on the worker: read or change them only inside
+  // a Runner command (controller().post). Null when not in the chain.
+  RetunableSolver* workerSolver(bool numeric) const { return numeric ? m_numeric_solver : m_analytic_solver; }
 
  signals:
   void frameShown(std::int64_t index);
@@ -86,6 +93,9 @@ class MainWindow : public QMainWindow {
   widgets::ControlPanel* m_panel = nullptr;
   widgets::PipelineStatusBar* m_status = nullptr;
   widgets::ErrorBanner* m_banner = nullptr;
+  widgets::RollingChart* m_error_chart = nullptr;
+  widgets::RollingChart* m_time_chart = nullptr;
+  widgets::SolverStatsPanel* m_stats = nullptr;
   QSplitter* m_vertical = nullptr;
   QSplitter* m_stereo_split = nullptr;
   QSplitter* m_scene_split = nullptr;

@@ -72,3 +72,16 @@ set_tests_properties(app.cli_synth_unknown_motion_exit_3 PROPERTIES LABELS app)
 add_test(NAME app.cli_evaluate_bad_bvh_exit_3
          COMMAND sh -c "f='${CMAKE_CURRENT_BINARY_DIR}/bad_motion.bvh' && printf 'HIERARCHY\\nnonsense\\n' > \"$f\" && $<TARGET_FILE:reachlab-cli> evaluate --motion \"$f\" 2>&1 | grep -q 'bad_motion.bvh:2' && $<TARGET_FILE:reachlab-cli> evaluate --motion \"$f\"; test $? -eq 3")
 set_tests_properties(app.cli_evaluate_bad_bvh_exit_3 PROPERTIES LABELS app)
+
+# QTest-driven tests of the workstation (MainWindow, PipelineController) under xvfb-run.
+file(GLOB app_gui_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(app_gui_tests)
+  add_executable(reachlab_app_gui_tests ${app_gui_tests} ${CMAKE_CURRENT_SOURCE_DIR}/../widgets/gui_main.cpp)
+  target_link_libraries(reachlab_app_gui_tests PRIVATE reachlab_app_gui Qt5::Test GTest::gtest)
+  reachlab_target_defaults(reachlab_app_gui_tests)
+  if(NOT REACHLAB_TESTS_GUI)
+    target_compile_definitions(reachlab_app_gui_tests PRIVATE REACHLAB_GUI_TESTS_DISABLED=1)
+  endif()
+  gtest_discover_tests(reachlab_app_gui_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST
+                       PROPERTIES LABELS "app;gui" TIMEOUT 120)
+endif()

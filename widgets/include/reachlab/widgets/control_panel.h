@@ -33,10 +33,11 @@ struct SourceRequest {
   bool loop = true;              // restart at the end
 };
 
+// Defaults are the solvers' own (ik::PikSettings, ik::AnalyticSettings).
 struct SolverTuning {
-  int pik_steps = 30;         // numeric IK convergence steps per frame
-  double pik_damping = 0.05;  // damped least squares factor
-  double trunk_weight = 0.5;  // analytic IK: share of the reach taken by the trunk, [0, 1]
+  int pik_steps = 5;          // numeric IK convergence steps per frame
+  double pik_damping = 0.01;  // damping of the wrist tasks' damped least squares, metres
+  double trunk_weight = 0.5;  // analytic IK: weight of the hands in the trunk's transversal axis, [0, 1]
   bool operator==(const SolverTuning& o) const {
     return pik_steps == o.pik_steps && pik_damping == o.pik_damping && trunk_weight == o.trunk_weight;
   }

@@ -1,0 +1,149 @@
+// The workstation end to end under xvfb: the real MainWindow on the synthetic performer.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QDoubleSpinBox>
+#include <QSpinBox>
+#include <QTest>
+#include <future>
+
+#include "gui/main_window.h"
+#include "gui/retunable_solver.h"
+#include "reachlab/widgets/error_banner.h"
+#include "reachlab/widgets/pipeline_status_bar.h"
+#include "reachlab/widgets/rolling_chart.h"
+#include "reachlab/widgets/scene_view.h"
+#include "reachlab/widgets/solver_stats_panel.h"
+#include "reachlab/widgets/stereo_view.h"
+
+namespace reachlab::app {
+namespace {
+
+using namespace std::chrono_literals;
+
+widgets::SourceRequest demo(const std::string& motion, bool real_time) {
+  widgets::SourceRequest r;
+  r.kind = widgets::SourceKind::Synthetic;
+  r.motion = motion;
+  r.real_time = real_time;
+  r.loop = true;
+  return r;
+}
+
+MainWindowOptions testOptions() {
+  MainWindowOptions o;
+  o.use_settings = false;
+  return o;
+}
+
+TEST(Workstation, TheDemoProcessesFramesAndTheViewsUpdate) {
+  MainWindow window(testOptions());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(window.openSource(demo("arm-flex", false), 40));
+  QTRY_VERIFY_WITH_TIMEOUT(window.controller().stats().state == pipeline::RunnerState::Finished, 60000);
+  window.controller().flush();
+  QTRY_VERIFY_WITH_TIMEOUT(window.lastShownIndex() == 39, 5000);
+  EXPECT_EQ(window.controller().framesPublished(), 40);
+  EXPECT_EQ(window.controller().framesShown() + window.controller().framesDropped(), 40);
+  for (int side = 0; side < 2; ++side) {
+    EXPECT_EQ(window.stereoView(side).imageSize(), cv::Size(640, 480));
+    EXPECT_GT(window.stereoView(side).overlayLineCount(), 50);  // silhouette, blobs, two skeletons
+    EXPECT_GE(window.stereoView(side).labelCount(), 1);         // at least the head label
+  }
+  EXPECT_TRUE(window.sceneView(0).skeletonVisible(widgets::SkeletonSlot::Analytic));
+  EXPECT_TRUE(window.sceneView(0).skeletonVisible(widgets::SkeletonSlot::Numeric));
+  EXPECT_EQ(window.sceneView(0).cameraFrustumCount(), 2);
+  EXPECT_GT(window.errorChart().sampleCount(), 0);
+  EXPECT_NE(window.statsPanel().cellText("status", 0), "–");
+  EXPECT_NE(window.statsPanel().cellText("iterations", 1), "–");
+  EXPECT_TRUE(window.pipelineStatusBar().errorText().isEmpty());
+}
+
+TEST(Workstation, SideBySidePutsEachSolverInItsOwnView) {
+  MainWindow window(testOptions());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  widgets::ViewOptions view = window.controlPanel().viewOptions();
+  view.side_by_side = true;
+  window.setViewOptions(view);
+  ASSERT_TRUE(window.openSource(demo("imaginary-box", false), 10));
+  QTRY_VERIFY_WITH_TIMEOUT(window.controller().stats().state == pipeline::RunnerState::Finished, 60000);
+  window.controller().flush();
+  QTRY_VERIFY_WITH_TIMEOUT(window.lastShownIndex() == 9, 5000);
+  EXPECT_TRUE(window.sceneView(1).isVisible());
+  EXPECT_TRUE(window.sceneView(0).skeletonVisible(widgets::SkeletonSlot::Analytic));
+  EXPECT_FALSE(window.sceneView(0).skeletonVisible(widgets::SkeletonSlot::Numeric));
+  EXPECT_TRUE(window.sceneView(1).skeletonVisible(widgets::SkeletonSlot::Numeric));
+  EXPECT_FALSE(window.sceneView(1).skeletonVisible(widgets::SkeletonSlot::Analytic));
+}
+
+// Reads the numeric and analytic solvers' settings on the worker, where they live.
+std::pair<ik::PikSettings, ik::AnalyticSettings> solverSettingsOnWorker(MainWindow& window) {
+  auto promise = std::make_shared<std::promise<std::pair<ik::PikSettings, ik::AnalyticSettings>>>();
+  auto future = promise->get_future();
+  RetunableSolver* numeric = window.workerSolver(true);
+  RetunableSolver* analytic = window.workerSolver(false);
+  window.controller().post([promise, numeric, analytic](pipeline::FrameSource&, pipeline::FrameProcessor&) {
+    promise->set_value({numeric->pikSettings(), analytic->analyticSettings()});
+  });
+  EXPECT_EQ(future.wait_for(20s), std::future_status::ready);
+  return future.get();
+}
+
+TEST(Workstation, ASettingChangedInThePanelReachesTheWorker) {
+  MainWindow window(testOptions());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(window.openSource(demo("lateral-reach", true)));
+  QTRY_VERIFY_WITH_TIMEOUT(window.lastShownIndex() >= 0, 30000);
+  ASSERT_NE(window.workerSolver(true), nullptr);
+  const auto before = solverSettingsOnWorker(window);
+  EXPECT_EQ(before.first.steps, 5);
+  window.controlPanel().pikStepsBox()->setValue(1);
+  window.controlPanel().dampingBox()->setValue(0.042);
+  window.controlPanel().trunkWeightBox()->setValue(0.8);
+  const auto after = solverSettingsOnWorker(window);
+  EXPECT_EQ(after.first.steps, 1);
+  EXPECT_DOUBLE_EQ(after.first.wrist.damping, 0.042);
+  EXPECT_DOUBLE_EQ(after.second.trunk_hand_weight, 0.8);
+  // And the numeric solver now runs at most one step per frame.
+  const std::int64_t seen = window.lastShownIndex();
+  QTRY_VERIFY_WITH_TIMEOUT(window.lastShownIndex() > seen + 2, 30000);
+  EXPECT_LE(window.statsPanel().cellText("iterations", 1).toInt(), 1);
+  EXPECT_TRUE(window.pipelineStatusBar().errorText().isEmpty());
+}
+
+TEST(Workstation, ClosingTheWindowStopsTheWorkerCleanly) {
+  auto window = std::make_unique<MainWindow>(testOptions());
+  window->show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
+  ASSERT_TRUE(window->openSource(demo("imaginary-box", true)));
+  QTRY_VERIFY_WITH_TIMEOUT(window->lastShownIndex() >= 0, 30000);
+  EXPECT_EQ(window->controller().stats().state, pipeline::RunnerState::Running);
+  const auto started = std::chrono::steady_clock::now();
+  window->close();
+  EXPECT_LT(std::chrono::steady_clock::now() - started, 5s);  // joined, not hung
+  EXPECT_FALSE(window->controller().isOpen());
+  const std::int64_t shown = window->controller().framesShown();
+  QTest::qWait(200);  // queued deliveries of the stopped worker are dropped
+  EXPECT_EQ(window->controller().framesShown(), shown);
+  window.reset();
+  QApplication::processEvents();
+}
+
+TEST(Workstation, ABadFileIsShownInTheWindow) {
+  MainWindow window(testOptions());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  widgets::SourceRequest r;
+  r.kind = widgets::SourceKind::Bvh;
+  r.path_a = "/nonexistent/clip.bvh";
+  EXPECT_FALSE(window.openSource(r));
+  EXPECT_TRUE(window.errorBanner().isVisible());
+  EXPECT_TRUE(window.errorBanner().text().contains("clip.bvh")) << window.errorBanner().text().toStdString();
+  EXPECT_TRUE(window.pipelineStatusBar().errorText().contains("clip.bvh"));
+}
+
+}  // namespace
+}  // namespace reachlab::app
