@@ -33,6 +33,8 @@ struct Arguments {
   bool truth = false;
   bool no_settings = false;
   double max_display_fps = 30.0;
+  std::vector<std::vector<double>> boxes;    // x y z sx sy sz
+  std::vector<std::vector<double>> targets;  // x y z
 };
 
 widgets::SourceRequest requestOf(const Arguments& args) {
@@ -99,6 +101,12 @@ int main(int argc, char** argv) {
   cli.add_flag("--no-settings", args.no_settings,
                "Neither read nor write remembered window and settings state");
   cli.add_option("--max-display-fps", args.max_display_fps, "Upper bound of the display rate (0: unbounded)");
+  cli.add_option("--box", args.boxes, "Add a box obstacle: X,Y,Z,SX,SY,SZ (centre and edge lengths, metres)")
+      ->delimiter(',')
+      ->expected(6);
+  cli.add_option("--target", args.targets, "Add a product target: X,Y,Z (metres)")
+      ->delimiter(',')
+      ->expected(3);
   CLI11_PARSE(cli, argc, argv);
 
   if (args.headless) return runHeadless(args);
@@ -123,6 +131,18 @@ int main(int argc, char** argv) {
     window.controlPanel().setViewOptions(view);
     window.setViewOptions(view);
   }
+  ik::Scene scene;
+  for (const auto& b : args.boxes) {
+    ik::Obstacle o;
+    o.name = "box " + std::to_string(scene.obstacles.size() + 1);
+    o.position_W = Eigen::Vector3d(b[0], b[1], b[2]);
+    o.size = Eigen::Vector3d(b[3], b[4], b[5]);
+    scene.obstacles.push_back(o);
+  }
+  for (const auto& t : args.targets)
+    scene.targets.push_back(
+        {"target " + std::to_string(scene.targets.size() + 1), Eigen::Vector3d(t[0], t[1], t[2]), 0.03});
+  window.setScene(scene);
   window.show();
   const bool opened = window.openSource(requestOf(args), args.frames);
   using Clock = std::chrono::steady_clock;

@@ -12,6 +12,7 @@
 #include <QScrollArea>
 #include <QSettings>
 #include <QSplitter>
+#include <QTabWidget>
 #include <QTimer>
 #include <QToolBar>
 #include <QVBoxLayout>
@@ -19,13 +20,18 @@
 #include <vector>
 
 #include "gui/pipeline_factory.h"
+#include "gui/scene_stage.h"
+#include "reachlab/sessions/session_exports.h"
 #include "reachlab/widgets/epipolar.h"
 #include "reachlab/widgets/error_banner.h"
+#include "reachlab/widgets/obstacle_panel.h"
 #include "reachlab/widgets/overlay_builder.h"
 #include "reachlab/widgets/pipeline_status_bar.h"
 #include "reachlab/widgets/posture_comparison.h"
+#include "reachlab/widgets/reach_panel.h"
 #include "reachlab/widgets/rolling_chart.h"
 #include "reachlab/widgets/scene_view.h"
+#include "reachlab/widgets/skeleton_bones.h"
 #include "reachlab/widgets/solver_stats_panel.h"
 #include "reachlab/widgets/stereo_view.h"
 
@@ -86,9 +92,15 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   scroll->setWidget(m_panel);
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
+  m_obstacles = new widgets::ObstaclePanel;
+  m_reach = new widgets::ReachPanel;
+  auto* tabs = new QTabWidget;
+  tabs->addTab(scroll, "Pipeline");
+  tabs->addTab(m_obstacles, "Scene");
+  tabs->addTab(m_reach, "Reach");
   auto* dock = new QDockWidget("Controls", this);
   dock->setObjectName("ControlsDock");
-  dock->setWidget(scroll);
+  dock->setWidget(tabs);
   dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
   addDockWidget(Qt::LeftDockWidgetArea, dock);
   resizeDocks({dock}, {300}, Qt::Horizontal);
@@ -131,9 +143,44 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
     connect(m_stereo[side], &widgets::StereoView::cursorLeft, this, &MainWindow::clearCursor);
   }
 
+  connect(m_obstacles, &widgets::ObstaclePanel::sceneEdited, this, &MainWindow::onSceneEdited);
+  connect(m_obstacles, &widgets::ObstaclePanel::selectionChanged, this, [this](int index) {
+    m_scene[0]->setEditedObstacle(index);
+    m_scene[0]->render();
+  });
+  connect(m_scene[0], &widgets::SceneView::obstacleEdited, m_obstacles,
+          &widgets::ObstaclePanel::updateObstacle);
+  auto unavailable = [this] {
+    showError("Scene files:",
+              "reading and writing scene and mesh files comes with the collision module's scene IO, "
+              "which is not in this build");
+  };
+  connect(m_obstacles, &widgets::ObstaclePanel::loadSceneRequested, this, unavailable);
+  connect(m_obstacles, &widgets::ObstaclePanel::saveSceneRequested, this, unavailable);
+  connect(m_obstacles, &widgets::ObstaclePanel::loadMeshRequested, this, unavailable);
+  connect(m_reach, &widgets::ReachPanel::displayChanged, this, &MainWindow::showReach);
+  connect(m_reach, &widgets::ReachPanel::clearRequested, this, [this] {
+    ++m_cloud_generation;
+    for (auto& cloud : m_clouds) cloud->clear();
+    if (SceneStage* stage = m_scene_stage)
+      m_controller.post([stage](pipeline::FrameSource&, pipeline::FrameProcessor&) { stage->clearClouds(); });
+    showReach();
+  });
+  connect(m_reach, &widgets::ReachPanel::exportRequested, this, [this](const QString& path) {
+    try {
+      sessions::writeReachCloud(path.toStdString(),
+                                m_clouds[static_cast<int>(m_reach->shownSolver())]->samples());
+      m_status->showMessage("wrote " + path, 5000);
+    } catch (const std::exception& e) {
+      showError("Cannot export the reach cloud:", QString::fromStdString(e.what()));
+    }
+  });
+  for (auto& cloud : m_clouds) cloud = std::make_unique<ik::ReachCloud>();
+
   m_status_timer = new QTimer(this);
   m_status_timer->setInterval(250);
   connect(m_status_timer, &QTimer::timeout, this, &MainWindow::updateStatus);
+  connect(m_status_timer, &QTimer::timeout, this, &MainWindow::pullReachCloud);
   m_status_timer->start();
 
   resize(1600, 1000);
@@ -223,10 +270,14 @@ bool MainWindow::openSource(const widgets::SourceRequest& request, std::int64_t 
   m_max_frames = max_frames;
   m_panel->setSourceRequest(request);
   try {
-    OpenedPipeline opened = openPipeline(request, m_panel->tuning());
+    OpenedPipeline opened = openPipeline(request, m_panel->tuning(), m_world_scene);
     m_calibration = opened.calibration;
     m_analytic_solver = opened.analytic;
     m_numeric_solver = opened.numeric;
+    m_scene_stage = opened.scene_stage;
+    ++m_cloud_generation;
+    for (auto& cloud : m_clouds) cloud->clear();
+    m_scene[0]->clearReachCloud();
     m_panel->setTuning(opened.tuning);
     m_panel->setTuningEnabled(opened.analytic != nullptr, opened.numeric != nullptr);
     if (m_calibration)
@@ -270,6 +321,14 @@ void MainWindow::showFrame(const PipelineController::ResultPtr& result) {
     if (m_view.truth_3d && r.truth) scene->setSkeleton(SkeletonSlot::Truth, r.truth->p_W);
     scene->setGoals(r.goals);
   }
+  // Collisions of this frame: the obstacle and the body segment turn red.
+  std::vector<bool> colliding(m_world_scene.obstacles.size(), false);
+  for (std::size_t i = 0; i < colliding.size(); ++i)
+    colliding[i] = r.collision_analytic.obstacleColliding(i) || r.collision_numeric.obstacleColliding(i);
+  a.setObstaclesColliding(colliding);
+  m_obstacles->setColliding(colliding);
+  a.setSkeletonHighlight(SkeletonSlot::Analytic, widgets::collidingBones(r.collision_analytic));
+  numeric_view.setSkeletonHighlight(SkeletonSlot::Numeric, widgets::collidingBones(r.collision_numeric));
   a.setCaption(r.truth ? QString("frame %1").arg(r.index) : QString());
   a.render();
   if (m_view.side_by_side) b.render();
@@ -384,6 +443,83 @@ void MainWindow::updateStatus() {
   s.frames_dropped = m_controller.framesDropped();
   if (m_shown) s.timings = m_shown->timings;
   m_status->showStatus(s);
+}
+
+void MainWindow::setScene(const ik::Scene& scene) {
+  m_obstacles->setScene(scene);
+  onSceneEdited(scene);
+}
+
+void MainWindow::onSceneEdited(const ik::Scene& scene) {
+  m_world_scene = scene;
+  const int edited = m_scene[0]->editedObstacle();
+  m_scene[0]->setObstacles(scene.obstacles);
+  m_scene[0]->setEditedObstacle(edited < static_cast<int>(scene.obstacles.size()) ? edited : -1);
+  m_scene[0]->setTargets(scene.targets);
+  if (m_view.side_by_side) m_scene[1]->setObstacles(scene.obstacles);
+  m_scene[0]->render();
+  // The whole scene goes to the worker as one value; it swaps it in between frames.
+  if (SceneStage* stage = m_scene_stage) {
+    m_controller.post([this, stage, scene](pipeline::FrameSource&, pipeline::FrameProcessor&) {
+      try {
+        stage->setScene(scene);
+      } catch (const std::exception& e) {
+        const QString message = QString::fromStdString(e.what());
+        QMetaObject::invokeMethod(
+            this, [this, message] { showError("Obstacle rejected:", message); }, Qt::QueuedConnection);
+      }
+    });
+  }
+}
+
+void MainWindow::pullReachCloud() {
+  SceneStage* stage = m_scene_stage;
+  if (!stage || !m_controller.isOpen()) return;
+  const std::size_t have_a = m_clouds[0]->samples().size(), have_n = m_clouds[1]->samples().size();
+  const int generation = m_cloud_generation;
+  // Copies only the samples the GUI does not have yet, on the worker, between frames.
+  m_controller.post(
+      [this, stage, have_a, have_n, generation](pipeline::FrameSource&, pipeline::FrameProcessor&) {
+        const auto& a = stage->cloud(ik::SolverKind::Analytic).samples();
+        const auto& n = stage->cloud(ik::SolverKind::Numeric).samples();
+        std::vector<ik::ReachSample> new_a(
+            a.begin() + static_cast<std::ptrdiff_t>(std::min(have_a, a.size())), a.end());
+        std::vector<ik::ReachSample> new_n(
+            n.begin() + static_cast<std::ptrdiff_t>(std::min(have_n, n.size())), n.end());
+        QMetaObject::invokeMethod(
+            this,
+            [this, generation, new_a = std::move(new_a), new_n = std::move(new_n)] {
+              addReachSamples(generation, new_a, new_n);
+            },
+            Qt::QueuedConnection);
+      });
+}
+
+void MainWindow::addReachSamples(int generation, const std::vector<ik::ReachSample>& analytic,
+                                 const std::vector<ik::ReachSample>& numeric) {
+  if (generation != m_cloud_generation || (analytic.empty() && numeric.empty())) return;
+  for (const auto& s : analytic) m_clouds[0]->add(s);
+  for (const auto& s : numeric) m_clouds[1]->add(s);
+  const auto& shown = m_reach->shownSolver() == ik::SolverKind::Analytic ? analytic : numeric;
+  m_scene[0]->addReachSamples(shown);
+  const ik::ReachCloud& cloud = *m_clouds[static_cast<int>(m_reach->shownSolver())];
+  m_scene[0]->setEnvelope(cloud.envelope());
+  m_reach->showSummary(ik::summarizeReach(cloud, m_world_scene.targets));
+  std::vector<bool> reached;
+  for (const auto& t : ik::summarizeReach(cloud, m_world_scene.targets).targets) reached.push_back(t.reached);
+  m_scene[0]->setTargetsReached(reached);
+  m_scene[0]->render();
+}
+
+void MainWindow::showReach() {
+  const ik::ReachCloud& cloud = *m_clouds[static_cast<int>(m_reach->shownSolver())];
+  m_scene[0]->clearReachCloud();
+  m_scene[0]->addReachSamples(cloud.samples());
+  m_scene[0]->setEnvelope(cloud.envelope());
+  m_scene[0]->setReachCloudVisible(m_reach->cloudVisible());
+  m_scene[0]->setEnvelopeVisible(m_reach->envelopeVisible());
+  m_reach->showSummary(ik::summarizeReach(cloud, m_world_scene.targets));
+  m_scene[0]->render();
 }
 
 void MainWindow::showError(const QString& title, const QString& detail) {

@@ -4,8 +4,14 @@
 #pragma once
 
 #include <QMainWindow>
+#include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
+#include <vector>
+
+#include "reachlab/ik/reach.h"
+#include "reachlab/ik/scene.h"
 
 #include "gui/pipeline_controller.h"
 #include "reachlab/pipeline/stereo_calibration.h"
@@ -18,6 +24,8 @@ class QTimer;
 
 namespace reachlab::widgets {
 class ErrorBanner;
+class ObstaclePanel;
+class ReachPanel;
 class RollingChart;
 class SolverStatsPanel;
 class PipelineStatusBar;
@@ -28,6 +36,7 @@ class StereoView;
 namespace reachlab::app {
 
 class RetunableSolver;
+class SceneStage;
 
 struct MainWindowOptions {
   bool use_settings = true;  // read and write QSettings (off for tests and screenshots)
@@ -43,6 +52,13 @@ class MainWindow : public QMainWindow {
   // Opens the source and starts it; errors go to the banner and the status bar (false).
   bool openSource(const widgets::SourceRequest& request, std::int64_t max_frames = 0);
   void setViewOptions(const widgets::ViewOptions& options);
+  // The obstacles and targets: shown, listed, and sent to the worker as one value.
+  void setScene(const ik::Scene& scene);
+  const ik::Scene& scene() const { return m_world_scene; }
+  widgets::ObstaclePanel& obstaclePanel() { return *m_obstacles; }
+  widgets::ReachPanel& reachPanel() { return *m_reach; }
+  // Asks the worker for the reach samples added since the last call (also on a timer).
+  void pullReachCloud();
 
   PipelineController& controller() { return m_controller; }
   widgets::ControlPanel& controlPanel() { return *m_panel; }
@@ -73,6 +89,10 @@ class MainWindow : public QMainWindow {
   void updateStatus();
   void applyLayout();
   void showError(const QString& title, const QString& detail);
+  void onSceneEdited(const ik::Scene& scene);
+  void addReachSamples(int generation, const std::vector<ik::ReachSample>& analytic,
+                       const std::vector<ik::ReachSample>& numeric);
+  void showReach();
   void saveScreenshot();
   void restoreSettings();
   void saveSettings() const;
@@ -85,6 +105,10 @@ class MainWindow : public QMainWindow {
   // Worker-owned solvers of the open pipeline, only ever touched inside Runner commands.
   RetunableSolver* m_analytic_solver = nullptr;
   RetunableSolver* m_numeric_solver = nullptr;
+  SceneStage* m_scene_stage = nullptr;
+  ik::Scene m_world_scene;
+  std::array<std::unique_ptr<ik::ReachCloud>, 2> m_clouds;  // GUI copies, per SolverKind
+  int m_cloud_generation = 0;  // bumps when the clouds are cleared or the pipeline changes
   widgets::ViewOptions m_view;
   PipelineController::ResultPtr m_shown;
 
@@ -96,6 +120,8 @@ class MainWindow : public QMainWindow {
   widgets::RollingChart* m_error_chart = nullptr;
   widgets::RollingChart* m_time_chart = nullptr;
   widgets::SolverStatsPanel* m_stats = nullptr;
+  widgets::ObstaclePanel* m_obstacles = nullptr;
+  widgets::ReachPanel* m_reach = nullptr;
   QSplitter* m_vertical = nullptr;
   QSplitter* m_stereo_split = nullptr;
   QSplitter* m_scene_split = nullptr;

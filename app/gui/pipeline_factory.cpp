@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "gui/retunable_solver.h"
+#include "gui/scene_stage.h"
 #include "reachlab/pipeline/frame_pipeline.h"
 #include "reachlab/pipeline/frame_source_spec.h"
 #include "reachlab/pipeline/performer_motion.h"
@@ -46,7 +47,7 @@ std::vector<std::string> builtinMotions() {
 }
 
 OpenedPipeline openPipeline(const widgets::SourceRequest& request,
-                            const std::optional<widgets::SolverTuning>& tuning) {
+                            const std::optional<widgets::SolverTuning>& tuning, const ik::Scene& scene) {
   OpenedPipeline opened;
   ik::Skeleton skeleton = ik::defaultSkeleton();
   if (request.kind == widgets::SourceKind::Synthetic || request.kind == widgets::SourceKind::Bvh) {
@@ -89,8 +90,12 @@ OpenedPipeline openPipeline(const widgets::SourceRequest& request,
   opened.numeric = numeric.get();
   opened.tuning = {numeric->pikSettings().steps, numeric->pikSettings().wrist.damping,
                    analytic->analyticSettings().trunk_hand_weight};
-  opened.processor = std::make_unique<pipeline::FramePipeline>(
+  auto chain = std::make_unique<pipeline::FramePipeline>(
       *opened.calibration, skeleton, pipeline::PipelineSettings{}, std::move(analytic), std::move(numeric));
+  auto stage = std::make_unique<SceneStage>(scene, skeleton);
+  opened.scene_stage = stage.get();
+  chain->addPostureStage(std::move(stage));
+  opened.processor = std::move(chain);
   return opened;
 }
 

@@ -9,13 +9,15 @@
 #include <string>
 #include <vector>
 
+#include "reachlab/ik/scene.h"
 #include "reachlab/pipeline/runner.h"
 #include "reachlab/pipeline/stereo_calibration.h"
 #include "reachlab/widgets/control_panel.h"
 
 namespace reachlab::app {
 class RetunableSolver;
-}
+class SceneStage;
+}  // namespace reachlab::app
 
 namespace reachlab::app {
 
@@ -28,7 +30,8 @@ struct OpenedPipeline {
   // live on the worker). Null when that solver is not in the chain.
   RetunableSolver* analytic = nullptr;
   RetunableSolver* numeric = nullptr;
-  widgets::SolverTuning tuning;  // the values the solvers started with
+  SceneStage* scene_stage = nullptr;  // collision + reach, same rule as the solvers
+  widgets::SolverTuning tuning;       // the values the solvers started with
 };
 
 // Source kinds this build can open, and the built-in motion names (default first).
@@ -39,7 +42,8 @@ std::vector<std::string> builtinMotions();
 // an unknown motion, a missing or malformed file, a camera that cannot be opened.
 // The solvers start with `tuning`, when given.
 OpenedPipeline openPipeline(const widgets::SourceRequest& request,
-                            const std::optional<widgets::SolverTuning>& tuning = std::nullopt);
+                            const std::optional<widgets::SolverTuning>& tuning = std::nullopt,
+                            const ik::Scene& scene = {});
 
 // Runner commands applying a tuning change to the solvers of an opened pipeline. They run on
 // the worker; a value a solver rejects is reported through `on_error` (worker thread).

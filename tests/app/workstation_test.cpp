@@ -10,6 +10,7 @@
 #include "gui/main_window.h"
 #include "gui/retunable_solver.h"
 #include "reachlab/widgets/error_banner.h"
+#include "reachlab/widgets/obstacle_panel.h"
 #include "reachlab/widgets/pipeline_status_bar.h"
 #include "reachlab/widgets/rolling_chart.h"
 #include "reachlab/widgets/scene_view.h"
@@ -143,6 +144,45 @@ TEST(Workstation, ABadFileIsShownInTheWindow) {
   EXPECT_TRUE(window.errorBanner().isVisible());
   EXPECT_TRUE(window.errorBanner().text().contains("clip.bvh")) << window.errorBanner().text().toStdString();
   EXPECT_TRUE(window.pipelineStatusBar().errorText().contains("clip.bvh"));
+}
+
+}  // namespace
+}  // namespace reachlab::app
+
+namespace reachlab::app {
+namespace {
+
+TEST(Workstation, ObstacleEditsChangeTheCollisionResults) {
+  MainWindow window(testOptions());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  // A box around the chest: every posture touches it.
+  ik::Scene scene;
+  ik::Obstacle box;
+  box.name = "chest box";
+  box.position_W = Eigen::Vector3d(0.0, 0.0, 1.25);
+  box.size = Eigen::Vector3d(0.3, 0.3, 0.3);
+  scene.obstacles.push_back(box);
+  scene.targets.push_back({"shelf", Eigen::Vector3d(0.45, -0.2, 1.2), 0.05});
+  window.setScene(scene);
+  ASSERT_TRUE(window.openSource(demo("imaginary-box", true)));
+  QTRY_VERIFY_WITH_TIMEOUT(window.sceneView(0).collidingObstacleCount() == 1, 30000);
+  EXPECT_GT(window.sceneView(0).highlightedBoneCount(widgets::SkeletonSlot::Analytic) +
+                window.sceneView(0).highlightedBoneCount(widgets::SkeletonSlot::Numeric),
+            0);
+  // Move it 2 m behind the subject, as the box widget or the panel would.
+  box.position_W = Eigen::Vector3d(-2.0, 0.0, 1.25);
+  window.obstaclePanel().updateObstacle(0, box);
+  EXPECT_EQ(window.scene().obstacles[0].position_W.x(), -2.0);
+  // The worker swaps the scene in at a frame boundary: a few frames later nothing collides.
+  // The worker may be ahead of the display: wait for frames it processes after the edit.
+  const std::int64_t edited_at = window.controller().stats().frames_processed;
+  QTRY_VERIFY_WITH_TIMEOUT(window.lastShownIndex() > edited_at + 3, 30000);
+  EXPECT_EQ(window.sceneView(0).collidingObstacleCount(), 0);
+  EXPECT_EQ(window.sceneView(0).highlightedBoneCount(widgets::SkeletonSlot::Analytic), 0);
+  EXPECT_EQ(window.sceneView(0).highlightedBoneCount(widgets::SkeletonSlot::Numeric), 0);
+  // The reach cloud arrives from the worker on the status timer.
+  QTRY_VERIFY_WITH_TIMEOUT(window.sceneView(0).reachPointCount() > 0, 30000);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <utility>
 
+#include "reachlab/ik/collision.h"
 #include "reachlab/ik/joints.h"
 
 namespace reachlab::widgets {
@@ -28,5 +29,28 @@ inline constexpr std::array<Bone, kBoneCount> kBones = {{
     {ik::Joint::ElbowLeft, ik::Joint::WristLeft},
     {ik::Joint::ElbowRight, ik::Joint::WristRight},
 }};
+
+// The bones drawn for each body part of the collision geometry (ik::BodyPart order).
+inline constexpr std::array<std::array<int, 2>, ik::kBodyPartCount> kBonesOfPart = {{
+    {3, -1},  // head: neck → head
+    {1, 2},   // trunk: back → thorax → neck
+    {4, 5},   // shoulders
+    {0, -1},  // lower body: foot → back
+    {6, -1},  // upper arm left
+    {7, -1},  // upper arm right
+    {8, -1},  // forearm left
+    {9, -1},  // forearm right
+    {8, -1},  // hand left: drawn on the forearm
+    {9, -1},  // hand right
+}};
+
+// Bones touching an obstacle in `report` (all false when it was not evaluated).
+inline std::array<bool, kBoneCount> collidingBones(const ik::CollisionReport& report) {
+  std::array<bool, kBoneCount> bones{};
+  for (std::int32_t i = 0; i < report.contact_count; ++i)
+    for (int bone : kBonesOfPart[ik::index(report.contacts[static_cast<std::size_t>(i)].part)])
+      if (bone >= 0) bones[static_cast<std::size_t>(bone)] = true;
+  return bones;
+}
 
 }  // namespace reachlab::widgets
