@@ -1,5 +1,6 @@
 #include "reachlab/pipeline/vision.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -48,7 +49,6 @@ void Vision::applySettings(const PipelineSettings& settings) {
 void Vision::setElbows(const std::array<Eigen::Vector3d, 2>& elbow_W) {
   for (int s = 0; s < 2; ++s)
     if (elbow_W[s].allFinite()) m_elbow_W[s] = elbow_W[s];
-  m_elbow_from_ik = true;
 }
 
 void Vision::reset() {
@@ -62,8 +62,7 @@ void Vision::reset() {
   m_elbow_W[0] = m_skeleton.rest(ik::Joint::ElbowLeft);
   m_elbow_W[1] = m_skeleton.rest(ik::Joint::ElbowRight);
   m_wrist_offset_valid = {false, false};
-  m_edge_distance = {0.0, 0.0};
-  m_elbow_from_ik = false;
+  m_hand_length = {0.0, 0.0};
   for (auto& s : m_segmenters) s.reset();
   m_have_time = false;
 }
@@ -198,112 +197,103 @@ void Vision::acquire() {
   }
 }
 
-// How many probe pixels just beyond `end` (along `axis`, across the blob's width) are
-// silhouette but not skin, i.e. sleeve: the wrist end of a hand continues into the sleeve.
-int Vision::sleeveScore(int view, const SkinBlob& blob, const cv::Point2d& axis, double sign) const {
-  const cv::Mat& silhouette = m_segmenters[view].silhouette();
-  const cv::Mat& skin = m_segmenters[view].skin();
-  const cv::Rect box = m_segmenters[view].silhouetteBox();
-  const double a = 0.5 * blob.ellipse.size.width, b = 0.5 * blob.ellipse.size.height;
-  const cv::Point2d c(blob.ellipse.center.x, blob.ellipse.center.y);
-  const cv::Point2d across(-axis.y, axis.x);
-  int score = 0;
-  for (double reach : {1.15, 1.35, 1.6})
-    for (double side : {-0.5, 0.0, 0.5}) {
-      const cv::Point2d p = c + sign * (a * reach + 2.0) * axis + side * b * across;
-      const cv::Point q(cvRound(p.x), cvRound(p.y));
-      if (!box.contains(q)) continue;
-      if (silhouette.at<unsigned char>(q) && !skin.at<unsigned char>(q)) ++score;
-    }
-  return score;
+// Normal of the plane through view `view`'s camera centre that holds the image line through
+// the projection of `p_W` along the unit image direction `axis`: the 3D directions at p_W whose
+// image is along `axis` are those orthogonal to J^T m (J the projection's Jacobian at p_W, m
+// the line's image normal). Zero when the projection is not finite.
+Eigen::Vector3d Vision::axisPlaneNormal(int view, const Eigen::Vector3d& p_W, const cv::Point2d& axis) const {
+  constexpr double kStep = 0.01;  // metres: small against the hand's distance, large against noise
+  const cv::Point2d c = project(view, p_W);
+  const cv::Point2d m(-axis.y, axis.x);
+  Eigen::Vector3d n;
+  for (int i = 0; i < 3; ++i) {
+    const cv::Point2d q = project(view, p_W + kStep * Eigen::Vector3d::Unit(i));
+    n[i] = m.dot(q - c) / kStep;
+  }
+  const double len = n.norm();
+  return std::isfinite(len) && len > 1e-9 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
 }
 
+// The wrist from the hand (paper §4, made 3D): the hand is rigid with the forearm and longest
+// along it, so the wrist lies on the hand's long axis, half the hand's length plus the joint
+// inset from the hand centre. The axis direction d minimises, by linear least squares,
+//   sum_views w_plane (n_v . d)^2 + w_ray |(I - r_v r_v^T) d|^2 + w_prev |d - d_prev|^2 + w_elbow |d - e|^2
+// where n_v is the normal of the plane a view's ellipse major axis spans with its camera,
+// r_v the viewing ray of a view that sees the hand end-on (its major axis no longer than the
+// palm is wide), d_prev the last direction and e the direction to the IK elbow. The planes
+// fix what they see, end-on views pin the axis to the ray, and the priors fill in the rest
+// (the depth of an axis near the epipolar plane, round blobs) and give the sign. The IK elbow
+// alone is not enough: its swivel is free and was seen 0.3 m off (elbow-sweep), while the
+// priors alone freeze a stale direction.
 void Vision::locateWrists(VisionResult& out) {
-  constexpr double kMaxEdgeDistance = 0.15;  // hand centre to skin edge, metres: beyond is a mismatch
-  constexpr double kWellShaped = 1.6;        // elongation at which the edge distance is trusted
-  const double kMaxAxisDisagreement = std::cos(40.0 * 3.14159265358979323846 / 180.0);
+  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kPreviousWeight = 1.0;  // prior on the last direction
+  constexpr double kElbowWeight = 1.0;     // prior on the direction to the IK elbow
+  constexpr double kPlaneWeight = 400.0;   // per plane, times (elongation - 1)^2: sharper ellipses count more
+  constexpr double kRayWeight = 50.0;      // per end-on view
+  // Major axis over the hand's length: at or above kEndOn + kBand the axis is the hand's
+  // length (a plane), at or below kEndOn - kBand the palm's width (a ray), blended between.
+  constexpr double kEndOn = 0.8, kBand = 0.1;
+  constexpr double kMaxHandLength = 0.20;  // metres: a longer blob is not one hand
   for (int s = 0; s < 2; ++s) {
     const std::size_t e = s == 0 ? index(Effector::HandLeft) : index(Effector::HandRight);
     const Track& t = m_tracks[e];
     out.wrist_found[s] = false;
     for (auto& v : out.views) v.wrist_found[s] = false;
     if (!t.active) continue;
-    std::array<cv::Point2d, 2> wrist_px;
-    bool measured = t.state == TrackState::Tracked && t.measured_left >= 0 && t.measured_right >= 0;
-    bool well_shaped = true;
-    const Eigen::Vector3d hand_W =
-        measured ? m_candidates[static_cast<std::size_t>(t.measured_candidate)].p_W : t.kalman.position();
-    // Where the wrist is expected: last frame's wrist moved with the hand (the offset changes
-    // slowly), else the elbow hint, which is stale until IK feeds it back.
-    // With IK in the loop its elbow is the reference (paper §4); without, the last wrist.
-    const Eigen::Vector3d reference_W = m_elbow_from_ik || !m_wrist_offset_valid[s]
-                                            ? m_elbow_W[s]
-                                            : Eigen::Vector3d(hand_W + m_wrist_offset_W[s]);
-    for (int v = 0; v < 2 && measured; ++v) {
-      const SkinBlob& blob =
-          m_blobs[v][static_cast<std::size_t>(v == 0 ? t.measured_left : t.measured_right)];
-      out.views[v].elbow_px[s] = project(v, m_elbow_W[s]);
-      const cv::Point2d reference = project(v, reference_W);
-      const cv::Point2d c(blob.ellipse.center.x, blob.ellipse.center.y);
-      cv::Point2d u = reference - c;
-      const double len = cv::norm(u);
-      const bool reference_usable = finite(reference) && len > 1e-6;
-      if (reference_usable) u *= 1.0 / len;
-      const double major = blob.ellipse.size.width, minor = std::max(1e-3f, blob.ellipse.size.height);
-      if (major / minor < kWellShaped) well_shaped = false;
-      if (m_settings.wrists.use_major_axis && major / minor >= m_settings.wrists.min_elongation) {
-        const double th = blob.ellipse.angle * 3.14159265358979323846 / 180.0;
-        cv::Point2d axis(std::cos(th), std::sin(th));
-        // The sleeve decides when it is clear (not when the hand lies over the shirt).
-        const int plus = sleeveScore(v, blob, axis, 1.0), minus = sleeveScore(v, blob, axis, -1.0);
-        if (std::abs(plus - minus) >= 4 && !m_elbow_from_ik) {
-          if (minus > plus) axis = -axis;
-        } else if (reference_usable) {
-          if (axis.dot(u) < 0.0) axis = -axis;
-        } else {
-          measured = false;
-          break;
-        }
-        u = axis;
-      } else if (!reference_usable) {
-        measured = false;
-        break;
-      }
-      wrist_px[v] = ellipseExit(blob.ellipse, u);
-      out.views[v].wrist_px[s] = wrist_px[v];
-      out.views[v].wrist_found[s] = true;
-    }
+    for (int v = 0; v < 2; ++v) out.views[v].elbow_px[s] = project(v, m_elbow_W[s]);
+    const bool measured = t.state == TrackState::Tracked && t.measured_left >= 0 && t.measured_right >= 0;
     if (measured) {
-      const Triangulation tri = triangulate(m_calib, wrist_px[0], wrist_px[1]);
-      const Eigen::Vector3d edge_offset = tri.p_W - hand_W;
-      const double n = edge_offset.norm();
-      if (tri.valid && tri.ray_gap <= 2.0 * m_settings.tracking3d.max_ray_gap_m && n > 1e-3 &&
-          n < kMaxEdgeDistance) {
-        // The edge distance is a constant of the hand: learn it from well-shaped views and
-        // use it when foreshortening shortens the ellipses.
-        if (well_shaped)
-          m_edge_distance[s] = m_edge_distance[s] > 0.0 ? 0.9 * m_edge_distance[s] + 0.1 * n : n;
-        const double length =
-            (m_edge_distance[s] > 0.0 ? m_edge_distance[s] : n) + m_settings.wrists.joint_inset_m;
-        // The wrist moves rigidly with the hand: keep the offset and apply it to the filtered
-        // hand, so the wrist shares the filter's smoothing.
-        m_wrist_offset_W[s] = edge_offset * (length / n);
-        m_wrist_offset_valid[s] = true;
-      }
-    }
-    // With an IK elbow, a wrist off the forearm line (the ellipse axis of a foreshortened or
-    // rotated hand) is replaced by the point on the line elbow-hand (paper §4, in 3D).
-    if (m_elbow_from_ik && m_edge_distance[s] > 0.0) {
+      const Eigen::Vector3d hand_W = m_candidates[static_cast<std::size_t>(t.measured_candidate)].p_W;
       const Eigen::Vector3d to_elbow = m_elbow_W[s] - hand_W;
-      const double d = to_elbow.norm();
-      if (d > 1e-3) {
-        const Eigen::Vector3d dir = to_elbow / d;
-        const double length = std::min(d, m_edge_distance[s] + m_settings.wrists.joint_inset_m);
-        if (!m_wrist_offset_valid[s] || m_wrist_offset_W[s].normalized().dot(dir) < kMaxAxisDisagreement) {
-          m_wrist_offset_W[s] = dir * length;
-          m_wrist_offset_valid[s] = true;
+      const Eigen::Vector3d elbow_dir =
+          to_elbow.norm() > 1e-6 ? Eigen::Vector3d(to_elbow.normalized()) : Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d previous_dir =
+          m_wrist_offset_valid[s] ? Eigen::Vector3d(m_wrist_offset_W[s].normalized()) : elbow_dir;
+      Eigen::Matrix3d information = (kPreviousWeight + kElbowWeight) * Eigen::Matrix3d::Identity();
+      const Eigen::Vector3d moment = kPreviousWeight * previous_dir + kElbowWeight * elbow_dir;
+      for (int v = 0; v < 2 && m_settings.wrists.use_major_axis; ++v) {
+        const SkinBlob& blob =
+            m_blobs[v][static_cast<std::size_t>(v == 0 ? t.measured_left : t.measured_right)];
+        const double elongation = blob.ellipse.size.width / std::max(1e-3f, blob.ellipse.size.height);
+        if (elongation < m_settings.wrists.min_elongation) continue;
+        const Eigen::Vector3d camera = v == 0 ? m_calib.X_WCl.translation() : m_calib.X_WCr().translation();
+        const double fx = v == 0 ? m_calib.M1(0, 0) : m_calib.M2(0, 0);
+        const double major_m = blob.ellipse.size.width * (hand_W - camera).norm() / fx;
+        // The hand's length: the longest major axis seen (a broadside view).
+        if (major_m < kMaxHandLength) m_hand_length[s] = std::max(m_hand_length[s], major_m);
+        const double q = major_m / std::max(1e-3, m_hand_length[s]);
+        const double plane_share = std::clamp((q - kEndOn) / kBand, 0.0, 1.0);
+        const double ray_share = std::clamp((kEndOn - q) / kBand, 0.0, 1.0);
+        if (ray_share > 0.0) {
+          const Eigen::Vector3d ray = (hand_W - camera).normalized();
+          information += kRayWeight * ray_share * (Eigen::Matrix3d::Identity() - ray * ray.transpose());
+        }
+        if (plane_share > 0.0) {
+          const double th = blob.ellipse.angle * kPi / 180.0;
+          const Eigen::Vector3d n = axisPlaneNormal(v, hand_W, cv::Point2d(std::cos(th), std::sin(th)));
+          information +=
+              plane_share * kPlaneWeight * (elongation - 1.0) * (elongation - 1.0) * n * n.transpose();
         }
       }
+      Eigen::Vector3d dir = information.ldlt().solve(moment);
+      dir = dir.norm() > 1e-9 ? Eigen::Vector3d(dir.normalized()) : previous_dir;
+      // Overlay: where the axis leaves each hand ellipse.
+      for (int v = 0; v < 2; ++v) {
+        const SkinBlob& blob =
+            m_blobs[v][static_cast<std::size_t>(v == 0 ? t.measured_left : t.measured_right)];
+        const cv::Point2d u = project(v, hand_W + 0.05 * dir) - project(v, hand_W);
+        const double len = cv::norm(u);
+        if (!finite(u) || len < 1e-6) continue;
+        out.views[v].wrist_px[s] = ellipseExit(blob.ellipse, u * (1.0 / len));
+        out.views[v].wrist_found[s] = true;
+      }
+      const double half_length =
+          m_hand_length[s] > 0.0 ? 0.5 * m_hand_length[s] : kHandBelowWrist - m_settings.wrists.joint_inset_m;
+      // The wrist moves rigidly with the hand: keep the offset and apply it to the filtered
+      // hand, so the wrist shares the filter's smoothing.
+      m_wrist_offset_W[s] = dir * (half_length + m_settings.wrists.joint_inset_m);
+      m_wrist_offset_valid[s] = true;
     }
     if (!m_wrist_offset_valid[s]) continue;
     out.wrist_W[s] = t.kalman.position() + m_wrist_offset_W[s];

@@ -49,8 +49,8 @@ void print(const std::string& motion, const TrackingEvaluation::Report& r) {
 
 class VisionAcceptance : public ::testing::TestWithParam<std::string> {};
 
-// Head target, no swaps, goals present, and the wrists no worse than measured when this test
-// was written (75 mm RMS: a regression guard, not the target).
+// Head target, no swaps, goals present, and the wrists no worse than measured with the 3D
+// hand-axis wrist (worst clip 24.5-25.4 mm RMS run to run; 30 mm is the regression guard).
 TEST_P(VisionAcceptance, HeadWithinTargetNoSwapsWristsBounded) {
   const TrackingEvaluation::Report r = runClip(GetParam());
   print(GetParam(), r);
@@ -58,13 +58,14 @@ TEST_P(VisionAcceptance, HeadWithinTargetNoSwapsWristsBounded) {
   EXPECT_EQ(r.swap_frames[0], 0);
   EXPECT_EQ(r.swap_frames[1], 0);
   for (int k = 0; k < 3; ++k) EXPECT_LT(r.missing_goal[k], r.frames / 20) << k;  // goals present >95 %
-  EXPECT_LE(r.all[1].rmse, 0.075);
-  EXPECT_LE(r.all[2].rmse, 0.075);
+  EXPECT_LE(r.all[1].rmse, 0.030);
+  EXPECT_LE(r.all[2].rmse, 0.030);
 }
 
-// The wrist target (<= 25 mm RMS). Not met yet on imaginary-box, arm-flex (right),
-// forward-reach (right) and elbow-sweep (right): the wrist end/axis of a hand seen over the
-// shirt or foreshortened follows the IK elbow, which the swivel leaves uncertain. Run with
+// The wrist target (<= 25 mm RMS). Met on five clips; elbow-sweep's right wrist sits
+// at 24.5-25.4 mm run to run (forward-reach's right at ~24 mm): the forearm turns toward the
+// cameras there, the hand is seen end-on and neither ellipse gives its axis, while the IK
+// elbow (the other prior) is up to 0.3 m off in its swivel. Run with
 // --gtest_also_run_disabled_tests.
 TEST_P(VisionAcceptance, DISABLED_WristsWithinTarget) {
   const TrackingEvaluation::Report r = runClip(GetParam());

@@ -60,15 +60,15 @@ struct Tracking3DSettings {
   double reacquire_radius_m = 0.35;    // a lost effector is re-acquired near its last position
 };
 
-// Wrist on the hand ellipse: the line from the elbow hint through the hand centre meets the
-// ellipse at the wrist (paper §4). With use_major_axis the ellipse's major axis replaces that
-// line when the blob is elongated, its wrist end being the one that continues into the
-// sleeve (non-skin silhouette), so a stale elbow cannot flip it. The sleeve hides the wrist
-// joint centre: the triangulated skin edge is moved this far further along the forearm.
+// Wrist on the hand's long axis (paper §4, in 3D): the axis comes from the two views' hand
+// ellipses (the planes their major axes span with the cameras, or the viewing ray of a hand
+// seen end-on), completed by the last direction and the IK elbow; the wrist lies half the
+// hand's learned length plus joint_inset_m from the hand centre. Without use_major_axis only
+// the priors (last direction, elbow) give the axis.
 struct WristSettings {
   bool enabled = true;
   bool use_major_axis = true;
-  double min_elongation = 1.3;  // major/minor ratio above which the axis is used
+  double min_elongation = 1.3;  // major/minor ratio below which a view's ellipse is ignored
   double joint_inset_m = 0.02;  // visible skin edge to wrist joint centre, metres
 };
 

@@ -69,7 +69,7 @@ class Vision {
   void associate(std::array<Labelling2D, 2>& labels);
   void acquire();
   void locateWrists(VisionResult& out);
-  int sleeveScore(int view, const SkinBlob& blob, const cv::Point2d& axis, double sign) const;
+  Eigen::Vector3d axisPlaneNormal(int view, const Eigen::Vector3d& p_W, const cv::Point2d& axis) const;
   Eigen::Vector3d restPosition(Effector e) const;
   cv::Point2d project(int view, const Eigen::Vector3d& p_W) const;
 
@@ -83,8 +83,7 @@ class Vision {
   std::array<Eigen::Vector3d, 2> m_elbow_W;
   std::array<Eigen::Vector3d, 2> m_wrist_offset_W;  // wrist - hand centre, last measured
   std::array<bool, 2> m_wrist_offset_valid{};
-  bool m_elbow_from_ik = false;             // setElbows called since the last reset
-  std::array<double, 2> m_edge_distance{};  // hand centre to skin edge, learned, metres
+  std::array<double, 2> m_hand_length{};  // longest hand major axis seen, metres
   std::vector<Candidate> m_candidates;
   double m_last_t = 0.0;
   bool m_have_time = false;
