@@ -252,16 +252,16 @@ void Vision::locateWrists(VisionResult& out) {
           m_wrist_offset_valid[s] ? Eigen::Vector3d(m_wrist_offset_W[s].normalized()) : elbow_dir;
       Eigen::Matrix3d information = (kPreviousWeight + kElbowWeight) * Eigen::Matrix3d::Identity();
       const Eigen::Vector3d moment = kPreviousWeight * previous_dir + kElbowWeight * elbow_dir;
-      for (int v = 0; v < 2 && m_settings.wrists.use_major_axis; ++v) {
+      for (int v = 0; v < 2; ++v) {
         const SkinBlob& blob =
             m_blobs[v][static_cast<std::size_t>(v == 0 ? t.measured_left : t.measured_right)];
         const double elongation = blob.ellipse.size.width / std::max(1e-3f, blob.ellipse.size.height);
-        if (elongation < m_settings.wrists.min_elongation) continue;
         const Eigen::Vector3d camera = v == 0 ? m_calib.X_WCl.translation() : m_calib.X_WCr().translation();
         const double fx = v == 0 ? m_calib.M1(0, 0) : m_calib.M2(0, 0);
         const double major_m = blob.ellipse.size.width * (hand_W - camera).norm() / fx;
-        // The hand's length: the longest major axis seen (a broadside view).
+        // The hand's length: the longest major axis seen (a broadside view; a round hand's diameter).
         if (major_m < kMaxHandLength) m_hand_length[s] = std::max(m_hand_length[s], major_m);
+        if (!m_settings.wrists.use_major_axis || elongation < m_settings.wrists.min_elongation) continue;
         const double q = major_m / std::max(1e-3, m_hand_length[s]);
         const double plane_share = std::clamp((q - kEndOn) / kBand, 0.0, 1.0);
         const double ray_share = std::clamp((kEndOn - q) / kBand, 0.0, 1.0);
