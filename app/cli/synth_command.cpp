@@ -14,6 +14,7 @@
 
 #include "cli/cli_values.h"
 #include "cli/command.h"
+#include "cli/session_recording.h"
 #include "reachlab/pipeline/bvh.h"
 #include "reachlab/pipeline/synthetic_source.h"
 
@@ -40,6 +41,7 @@ struct SynthArgs {
   bool no_chroma = false;
   bool distortion = false;
   std::string truth_format = "json";
+  std::string images = "jpeg";
 };
 
 json vec(const Eigen::Vector3d& v) {
@@ -144,6 +146,23 @@ void runSynth(const SynthArgs& a, const GlobalOptions& global) {
     throw InputError(e.what());
   }
 
+  if (fs::path(a.out).extension() ==
+      ".h5") {  // a session: the full pipeline recorded (cli/session_recording.h)
+    sessions::SessionWriterOptions w;
+    w.images = sessions::parseImageStorage(a.images);
+    const ik::Skeleton skeleton = source->trueSkeleton();
+    const auto r =
+        recordSession(std::move(source), skeleton, a.out, w, false, !global.json && isatty(STDERR_FILENO));
+    json s = {{"out", a.out},
+              {"frames", r.frames},
+              {"wall_s", r.wall_s},
+              {"frames_dropped", r.stats.frames_dropped},
+              {"images_dropped", r.stats.images_dropped},
+              {"image_bytes", r.stats.image_bytes},
+              {"file_bytes", fs::file_size(a.out)}};
+    std::cout << (global.json ? s.dump() : "recorded " + s.dump()) << '\n';
+    return;
+  }
   const fs::path out(a.out);
   std::error_code ec;
   fs::create_directories(out, ec);
@@ -231,7 +250,11 @@ const CommandRegistration registration(10, [](CLI::App& root, const GlobalOption
                   "Built-in motion (arm-flex, lateral-reach, far-lateral-reach, "
                   "imaginary-box, forward-reach, elbow-sweep) or a .bvh file")
       ->capture_default_str();
-  cmd->add_option("--out", a->out, "Output folder")->required();
+  cmd->add_option("--out", a->out, "Output folder, or a session file x.h5 (full pipeline recorded)")
+      ->required();
+  cmd->add_option("--images", a->images, "Images in a session file: none, raw, jpeg, png")
+      ->check(CLI::IsMember({"none", "raw", "jpeg", "png"}))
+      ->capture_default_str();
   cmd->add_option("--resolution", a->resolution, "Image size WxH (640x480, or 320x240 as in the paper)")
       ->capture_default_str();
   cmd->add_option("--seconds", a->seconds, "Length to render (default: the whole motion)")

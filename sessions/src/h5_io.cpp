@@ -129,9 +129,20 @@ void writeMatrix(H5::Group& group, const std::string& name, const std::vector<hs
   ds.write(data, H5::PredType::NATIVE_DOUBLE);
 }
 
+H5::Group createGroup(H5::Group& parent, const std::string& name) {
+  const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_link_phase_change(gcpl, 1000, 999);
+  const hid_t id = H5Gcreate2(parent.getId(), name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
+  if (id < 0) throw H5::GroupIException("createGroup", "H5Gcreate2 failed for " + name);
+  H5::Group group(id);
+  H5Idec_ref(id);  // the H5::Group took its own reference
+  return group;
+}
+
 H5::Group openOrCreateGroup(H5::Group& parent, const std::string& name) {
   if (parent.nameExists(name)) return parent.openGroup(name);
-  return parent.createGroup(name);
+  return createGroup(parent, name);
 }
 
 std::string utcNow() {

@@ -58,6 +58,16 @@ void writeDoubleAttribute(H5::H5Object& object, const std::string& name, double 
 void writeMatrix(H5::Group& group, const std::string& name, const std::vector<hsize_t>& dims,
                  const double* data);
 
+// Creates a group whose links stay in its (checksummed) object header instead of the dense
+// fractal-heap storage HDF5 switches to past 8 links: format v1 never uses dense storage, and
+// the reader refuses it (libhdf5 1.10.8 crashes on some damaged dense groups; see
+// docs/session-format.md, "Fuzzing the reader").
+H5::Group createGroup(H5::Group& parent, const std::string& name);
+inline H5::Group createGroup(H5::H5File& file, const std::string& name) {
+  H5::Group root = file.openGroup("/");
+  return createGroup(root, name);
+}
+
 // Opens an existing group or creates it.
 H5::Group openOrCreateGroup(H5::Group& parent, const std::string& name);
 

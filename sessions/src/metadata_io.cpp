@@ -96,7 +96,7 @@ void writeMetadata(H5::H5File& file, const SessionMetadata& m, ImageStorage imag
 
   if (m.calibration) {
     const pipeline::StereoCalibration& c = *m.calibration;
-    H5::Group g = file.createGroup("calibration");
+    H5::Group g = detail::createGroup(file, "calibration");
     writeMatrix(g, "M1", {3, 3}, rowMajor(c.M1).data());
     writeMatrix(g, "M2", {3, 3}, rowMajor(c.M2).data());
     const auto d1 = rowMajor(c.D1), d2 = rowMajor(c.D2);
@@ -117,15 +117,15 @@ void writeMetadata(H5::H5File& file, const SessionMetadata& m, ImageStorage imag
                          "p_Cr = R p_Cl + T; X_WCl = left camera pose in world (4x4 row-major)");
   }
   if (m.skeleton) {
-    H5::Group g = file.createGroup("skeleton");
+    H5::Group g = detail::createGroup(file, "skeleton");
     writeStringAttribute(g, "json", skeletonToJson(*m.skeleton));
     std::vector<double> rest;
     for (const auto& p : m.skeleton->rest_W) rest.insert(rest.end(), {p.x(), p.y(), p.z()});
     writeMatrix(g, "rest_W", {ik::kJointCount, 3}, rest.data());
   }
-  H5::Group settings = file.createGroup("settings");
+  H5::Group settings = detail::createGroup(file, "settings");
   for (const auto& [stage, json] : m.settings_json) writeStringAttribute(settings, stage, json);
-  H5::Group scene = file.createGroup("scene");
+  H5::Group scene = detail::createGroup(file, "scene");
   writeStringAttribute(scene, "json", m.scene_json.empty() ? "{}" : m.scene_json);
 }
 

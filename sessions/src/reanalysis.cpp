@@ -141,11 +141,11 @@ void writeAnalysis(const std::string& path, const Analysis& analysis, bool overw
                                     "' (choose another --name or overwrite)");
       analyses.unlink(analysis.name);
     }
-    H5::Group group = analyses.createGroup(analysis.name);
+    H5::Group group = detail::createGroup(analyses, analysis.name);
     detail::writeStringAttribute(group, "created_utc", analysis.created_utc);
     detail::writeStringAttribute(group, "settings_json", analysis.settings_json);
     for (const AnalysisTrack& track : analysis.tracks) {
-      H5::Group g = group.createGroup(track.name);
+      H5::Group g = detail::createGroup(group, track.name);
       detail::writeStringAttribute(g, "solver",
                                    track.solver == ik::SolverKind::Analytic ? "analytic" : "numeric");
       detail::writeIntAttribute(g, "pik_steps", track.pik_steps);

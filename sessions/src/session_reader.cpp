@@ -32,9 +32,21 @@ std::optional<Eigen::Vector3d> goalAt(const std::vector<double>& v, std::size_t 
   return p;
 }
 
+// Format v1 groups keep their links compact (see detail::createGroup); enumerating a dense
+// group of a damaged file can crash libhdf5 1.10.8, so such a group is refused before.
+void requireCompactLinks(const H5::Group& group, const std::string& path) {
+  H5G_info_t info{};
+  if (H5Gget_info(group.getId(), &info) < 0) throw FormatError(path + ": group information is unreadable");
+  if (info.storage_type != H5G_STORAGE_TYPE_COMPACT)
+    throw FormatError(path +
+                      " stores its members in dense (or old-style) link storage, which ReachLab session "
+                      "files never use: damaged or not written by ReachLab");
+}
+
 // Per-frame datasets of a group, recursively, with their row counts (images excluded).
 void collectRowCounts(const H5::Group& group, const std::string& path,
                       std::vector<std::pair<std::string, std::size_t>>& out) {
+  requireCompactLinks(group, path);
   const hsize_t n = group.getNumObjs();
   if (n > 10000) throw FormatError(path + " has an implausible number of members");
   for (hsize_t i = 0; i < n; ++i) {
@@ -416,6 +428,7 @@ std::vector<std::string> SessionReader::analysisNames() const {
   try {
     if (!m_impl->file.nameExists("analyses")) return names;
     H5::Group g = m_impl->file.openGroup("analyses");
+    requireCompactLinks(g, "/analyses");
     for (hsize_t i = 0; i < g.getNumObjs(); ++i) names.push_back(g.getObjnameByIdx(i));
   } catch (const H5::Exception& e) {
     throw FormatError(m_impl->path + ": /analyses is damaged: " + detail::describe(e));
@@ -436,6 +449,7 @@ Analysis SessionReader::readAnalysis(const std::string& name) const {
   const std::string path = "/analyses/" + name;
   try {
     H5::Group g = m_impl->file.openGroup(path);
+    requireCompactLinks(g, path);
     Analysis a;
     a.name = name;
     a.created_utc = detail::readStringAttribute(g, "created_utc").value_or("");

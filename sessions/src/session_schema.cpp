@@ -88,18 +88,18 @@ FrameColumnsWriter::FrameColumnsWriter(H5::Group& frames, bool with_truth, hsize
     : m_index(frames, "index", Element::I64, {}, chunk, deflate),
       m_t(frames, "t_s", Element::F64, {}, chunk, deflate),
       m_with_truth(with_truth) {
-  H5::Group timings = frames.createGroup("timings");
+  H5::Group timings = detail::createGroup(frames, "timings");
   for (std::size_t i = 0; i < kStageNames.size(); ++i)
     m_timings[i] = Column(timings, std::string(kStageNames[i]) + "_us", Element::F64, {}, chunk, deflate);
-  H5::Group goals = frames.createGroup("goals");
+  H5::Group goals = detail::createGroup(frames, "goals");
   for (std::size_t i = 0; i < kGoalNames.size(); ++i)
     m_goals[i] = Column(goals, kGoalNames[i], Element::F64, {3}, chunk, deflate);
-  H5::Group postures = frames.createGroup("postures");
-  H5::Group analytic = postures.createGroup("analytic");
-  H5::Group numeric = postures.createGroup("numeric");
+  H5::Group postures = detail::createGroup(frames, "postures");
+  H5::Group analytic = detail::createGroup(postures, "analytic");
+  H5::Group numeric = detail::createGroup(postures, "numeric");
   m_analytic.emplace(analytic, chunk, deflate);
   m_numeric.emplace(numeric, chunk, deflate);
-  H5::Group vision = frames.createGroup("vision");
+  H5::Group vision = detail::createGroup(frames, "vision");
   m_vision_valid = Column(vision, "valid", Element::U8, {}, chunk, deflate);
   m_track_state = Column(vision, "track_state", Element::I8, {3}, chunk, deflate);
   writeStringAttribute(m_track_state.dataset(), "values", "tracked,occluded,predicted,lost");
@@ -111,16 +111,16 @@ FrameColumnsWriter::FrameColumnsWriter(H5::Group& frames, bool with_truth, hsize
   m_wrist_px = Column(vision, "wrist_px", Element::F64, {2, 2, 2}, chunk, deflate);
   m_cog_found = Column(vision, "cog_found", Element::U8, {2}, chunk, deflate);
   m_cog_px = Column(vision, "cog_px", Element::F64, {2, 2}, chunk, deflate);
-  H5::Group collision = frames.createGroup("collision");
+  H5::Group collision = detail::createGroup(frames, "collision");
   const char* collision_names[3] = {"analytic", "numeric", "truth"};
   for (std::size_t k = 0; k < 3; ++k) {
-    H5::Group g = collision.createGroup(collision_names[k]);
+    H5::Group g = detail::createGroup(collision, collision_names[k]);
     m_collision[k][0] = Column(g, "evaluated", Element::U8, {}, chunk, deflate);
     m_collision[k][1] = Column(g, "contact_count", Element::I32, {}, chunk, deflate);
     m_collision[k][2] = Column(g, "min_distance", Element::F64, {}, chunk, deflate);
     m_collision[k][3] = Column(g, "nearest_obstacle", Element::I32, {}, chunk, deflate);
   }
-  H5::Group reach = frames.createGroup("reach");
+  H5::Group reach = detail::createGroup(frames, "reach");
   writeStringAttribute(reach, "axes", "frame, solver (analytic, numeric), hand (left, right)");
   m_reach_valid = Column(reach, "valid", Element::U8, {2, 2}, chunk, deflate);
   m_reach_tag = Column(reach, "tag", Element::I8, {2, 2}, chunk, deflate);
@@ -130,7 +130,7 @@ FrameColumnsWriter::FrameColumnsWriter(H5::Group& frames, bool with_truth, hsize
   m_reach_residual = Column(reach, "residual", Element::F64, {2, 2}, chunk, deflate);
   m_reach_free = Column(reach, "collision_free", Element::U8, {2, 2}, chunk, deflate);
   if (with_truth) {
-    H5::Group truth = frames.createGroup("truth");
+    H5::Group truth = detail::createGroup(frames, "truth");
     m_truth_present = Column(truth, "present", Element::U8, {}, chunk, deflate);
     m_truth_p = Column(truth, "p_W", Element::F64, {kJoints, 3}, chunk, deflate);
     m_truth_com = Column(truth, "com_W", Element::F64, {3}, chunk, deflate);

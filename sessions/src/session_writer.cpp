@@ -110,7 +110,7 @@ SessionWriter::SessionWriter(const std::string& path, const SessionMetadata& met
         {"chunk_frames",
          d.options.chunk_frames}}.dump();
     detail::writeMetadata(*d.file, meta, d.options.images);
-    H5::Group recording = d.file->createGroup("recording");
+    H5::Group recording = detail::createGroup(*d.file, "recording");
     const hsize_t counter_dims[1] = {6};
     d.counters = recording.createDataSet("counters", H5::PredType::STD_I64LE, H5::DataSpace(1, counter_dims));
     detail::writeStringAttribute(
@@ -249,10 +249,10 @@ void SessionWriter::Impl::run() {
 }
 
 void SessionWriter::Impl::createFrameDatasets(const pipeline::FrameResult& first) {
-  H5::Group frames_group = file->createGroup("frames");
+  H5::Group frames_group = detail::createGroup(*file, "frames");
   frames.emplace(frames_group, first.truth.has_value(), options.chunk_frames, options.deflate_level);
   if (options.images != ImageStorage::None) {
-    H5::Group images = frames_group.createGroup("images");
+    H5::Group images = detail::createGroup(frames_group, "images");
     detail::writeStringAttribute(images, "encoding", imageStorageName(options.images));
     image_size = first.left.empty() ? cv::Size(0, 0) : first.left.size();
     if (image_size.area() == 0 && options.images == ImageStorage::Raw) {

@@ -1,0 +1,87 @@
+// `reachlab-cli report <session> [--analysis NAME] --json|--csv|--plots DIR`: the paper's
+// Table 2 and Table 3, errors against ground truth and the reach summary.
+#include <cstdio>
+#include <iostream>
+
+#include "cli/command.h"
+#include "cli/session_cli.h"
+#include "reachlab/sessions/session_report.h"
+
+namespace reachlab::cli {
+namespace {
+
+struct ReportArgs {
+  std::string path, analysis, plots;
+  bool csv = false;
+};
+
+void printText(const sessions::SessionReport& r) {
+  std::printf(
+      "%s: %zu frames, %.1f s\n\nTable 2 — wrist goal error (mm): paper 'RMSE' (= mean norm), std, rmse\n",
+      r.path.c_str(), r.frames, r.duration_s);
+  for (const auto& t : r.tracks)
+    for (int side = 1; side >= 0; --side) {
+      const auto& e = t.wrist_goal[side];
+      std::printf("  %-28s %-5s wrist %8.2f %8.2f %8.2f  (%zu frames)\n", t.name.c_str(),
+                  side ? "right" : "left", e.mean * 1e3, e.stddev * 1e3, e.rmse * 1e3, e.count);
+    }
+  bool truth = false;
+  for (const auto& t : r.tracks)
+    if (t.truth) {
+      if (!truth) std::printf("\nErrors against ground truth (mean / std, mm)\n");
+      truth = true;
+      std::printf("  %-28s", t.name.c_str());
+      for (std::size_t k = 0; k < ik::kComparedPointCount; ++k)
+        std::printf(" %s %.1f/%.1f",
+                    std::string(ik::comparedPointName(static_cast<ik::ComparedPoint>(k))).c_str(),
+                    (*t.truth)[k].mean * 1e3, (*t.truth)[k].stddev * 1e3);
+      std::printf("\n");
+    }
+  std::printf("\nTable 3 — per-stage time (us): median, p95\n");
+  for (const auto& s : r.stages)
+    if (s.frames)
+      std::printf("  %-10s %10.1f %10.1f  (%zu frames)\n", s.stage.c_str(), s.median_us, s.p95_us, s.frames);
+  if (r.reach)
+    std::printf(
+        "\nReach: %u reachable, %u unreachable, %u collision samples; %zu voxels, reachable volume %.4f m3\n",
+        r.reach->sample_counts[ik::ReachTag::Reachable], r.reach->sample_counts[ik::ReachTag::Unreachable],
+        r.reach->sample_counts[ik::ReachTag::Collision], r.reach->voxel_count, r.reach->reachable_volume_m3);
+}
+
+void runReport(const ReportArgs& a, bool json) {
+  const auto reader = openSession(a.path);
+  sessions::SessionReport report;
+  try {
+    report = sessions::buildReport(
+        *reader, a.analysis.empty() ? std::nullopt : std::optional<std::string>(a.analysis));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  } catch (const sessions::FormatError& e) {
+    throw InputError(e.what());
+  }
+  if (!a.plots.empty()) {
+    const auto files = sessions::writeErrorPlots(report, a.plots);
+    if (!json)
+      for (const auto& f : files) std::cerr << "wrote " << f << '\n';
+  }
+  if (json)
+    std::cout << sessions::reportJson(report) << '\n';
+  else if (a.csv)
+    std::cout << sessions::reportCsv(report);
+  else if (a.plots.empty())
+    printText(report);
+}
+
+const CommandRegistration registration(62, [](CLI::App& root, const GlobalOptions& options) {
+  auto* cmd =
+      root.add_subcommand("report", "Table 2 / Table 3 report of a session (text, --json, --csv, --plots)");
+  auto a = std::make_shared<ReportArgs>();
+  cmd->add_option("session", a->path, "Session file (.h5)")->required();
+  cmd->add_option("--analysis", a->analysis, "Include the tracks of this analysis");
+  cmd->add_flag("--csv", a->csv, "Print CSV");
+  cmd->add_option("--plots", a->plots, "Write PNG plots of the wrist error over time into this folder");
+  cmd->callback([a, &options] { runReport(*a, options.json); });
+});
+
+}  // namespace
+}  // namespace reachlab::cli
