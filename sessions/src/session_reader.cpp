@@ -126,6 +126,10 @@ void SessionReader::Impl::open() {
   // Strong close: closing the file closes whatever a damaged file left open.
   H5::FileAccPropList strong;
   strong.setFcloseDegree(H5F_CLOSE_STRONG);
+  // A SWMR reader retries a failed metadata checksum (default 100 times, sleeping longer each
+  // time) in case the writer is mid-flush. Our writer is gone when we read, so a bad checksum
+  // is damage: two attempts, not minutes (found by the fuzzer as a "hang").
+  H5Pset_metadata_read_attempts(strong.getId(), 2);
   try {
     file = H5::H5File(path, H5F_ACC_RDONLY, H5::FileCreatPropList::DEFAULT, strong);
   } catch (const H5::Exception& plain) {

@@ -2,12 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <thread>
 
+#include "reachlab/pipeline/bvh.h"
 #include "reachlab/pipeline/synthetic_source.h"
 #include "reachlab/sessions/errors.h"
 #include "reachlab/sessions/session_exports.h"
@@ -173,6 +175,25 @@ TEST(SessionExports, BvhRoundTripWithinOneMillimetre) {
       }
     }
     EXPECT_LT(worst, 1e-3) << track.name << ": worst joint position difference " << worst << " m";
+    // The pipeline's own BVH reader (the performer's) agrees: file units are centimetres.
+    const pipeline::BvhClip theirs = pipeline::readBvh(bvh);
+    ASSERT_EQ(theirs.frame_count, static_cast<int>(track.postures.size()));
+    std::vector<Eigen::Vector3d> p;
+    double worst_theirs = 0;
+    for (int f = 0; f < theirs.frame_count; ++f) {
+      if (!track.postures[static_cast<std::size_t>(f)].valid) continue;
+      theirs.positions(f, p);
+      for (std::size_t j = 0; j < ik::kJointCount; ++j) {
+        const int k = theirs.find(std::string(ik::jointName(static_cast<ik::Joint>(j))));
+        ASSERT_GE(k, 0);
+        worst_theirs = std::max(worst_theirs, (p[static_cast<std::size_t>(k)] / 100.0 -
+                                               track.postures[static_cast<std::size_t>(f)].p_W[j])
+                                                  .norm());
+      }
+    }
+    EXPECT_LT(worst_theirs, 1e-3) << track.name << " via pipeline::readBvh: " << worst_theirs << " m";
+    std::printf("[ bvh ] %s: worst joint difference %.4f mm (sessions reader), %.4f mm (pipeline reader)\n",
+                track.name.c_str(), worst * 1e3, worst_theirs * 1e3);
     RecordProperty(track.name + "_bvh_worst_mm", std::to_string(worst * 1e3));
   }
 }
