@@ -15,7 +15,9 @@
 #include "gui/main_window.h"
 #include "gui/metatypes.h"
 #include "gui/pipeline_factory.h"
+#include "reachlab/widgets/calibration_flow.h"
 #include "reachlab/widgets/palette.h"
+#include "reachlab/widgets/session_player.h"
 
 namespace {
 
@@ -33,6 +35,9 @@ struct Arguments {
   bool truth = false;
   bool no_settings = false;
   double max_display_fps = 30.0;
+  std::string open_session;  // with --screenshot: grab the session window instead
+  int seek = 0;
+  bool calibrate = false;                    // with --screenshot: grab the calibration window instead
   std::vector<std::vector<double>> boxes;    // x y z sx sy sz
   std::vector<std::vector<double>> targets;  // x y z
 };
@@ -107,6 +112,10 @@ int main(int argc, char** argv) {
   cli.add_option("--target", args.targets, "Add a product target: X,Y,Z (metres)")
       ->delimiter(',')
       ->expected(3);
+  cli.add_option("--open-session", args.open_session, "Open this session file in the player (Session menu)");
+  cli.add_option("--seek", args.seek, "With --open-session: show this frame of the recording");
+  cli.add_flag("--calibrate", args.calibrate,
+               "Open the calibration flow on the current frame (Pipeline menu)");
   CLI11_PARSE(cli, argc, argv);
 
   if (args.headless) return runHeadless(args);
@@ -164,8 +173,20 @@ int main(int argc, char** argv) {
                   window.controller().publishedRate(),
                   static_cast<long long>(window.controller().framesShown()),
                   static_cast<long long>(window.controller().framesDropped()), elapsed_s);
-      QTimer::singleShot(300, &window, [&] {
-        const bool ok = window.grab().save(QString::fromStdString(args.screenshot));
+      // The session or calibration window instead of the main one, when asked for.
+      QWidget* target = &window;
+      bool shown = true;
+      if (!args.open_session.empty()) {
+        shown = window.openSession(QString::fromStdString(args.open_session));
+        window.sessionPlayer().seek(args.seek);
+        target = &window.sessionWindow();
+      } else if (args.calibrate) {
+        window.showCalibration();
+        window.calibrationFlow().showStep(widgets::CalibrationStepId::Skeleton);
+        target = &window.calibrationWindow();
+      }
+      QTimer::singleShot(300, &window, [&, target, shown] {
+        const bool ok = shown && target->grab().save(QString::fromStdString(args.screenshot));
         std::cerr << (ok ? "wrote " : "could not write ") << args.screenshot << '\n';
         application.exit(ok && opened ? 0 : 1);
       });

@@ -22,6 +22,7 @@
 #include "gui/pipeline_factory.h"
 #include "gui/scene_stage.h"
 #include "reachlab/sessions/session_exports.h"
+#include "reachlab/widgets/calibration_flow.h"
 #include "reachlab/widgets/epipolar.h"
 #include "reachlab/widgets/error_banner.h"
 #include "reachlab/widgets/obstacle_panel.h"
@@ -29,8 +30,11 @@
 #include "reachlab/widgets/pipeline_status_bar.h"
 #include "reachlab/widgets/posture_comparison.h"
 #include "reachlab/widgets/reach_panel.h"
+#include "reachlab/widgets/reanalysis_panel.h"
+#include "reachlab/widgets/recording_panel.h"
 #include "reachlab/widgets/rolling_chart.h"
 #include "reachlab/widgets/scene_view.h"
+#include "reachlab/widgets/session_player.h"
 #include "reachlab/widgets/skeleton_bones.h"
 #include "reachlab/widgets/solver_stats_panel.h"
 #include "reachlab/widgets/stereo_view.h"
@@ -126,9 +130,22 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   addDockWidget(Qt::RightDockWidgetArea, comparison_dock);
   resizeDocks({comparison_dock}, {380}, Qt::Horizontal);
 
+  // Left dock, below the controls: recording. The controller forwards every result to the
+  // panel's sink on the worker; the sink only queues, the session writer's thread writes.
+  m_recording = new widgets::RecordingPanel;
+  m_recording->setMetadataProvider([this] { return recordingMetadata(); });
+  m_controller.setResultSink(m_recording->sink());
+  auto* session_dock = new QDockWidget("Session", this);
+  session_dock->setObjectName("SessionDock");
+  session_dock->setWidget(m_recording);
+  session_dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable |
+                            QDockWidget::DockWidgetClosable);
+  addDockWidget(Qt::LeftDockWidgetArea, session_dock);
+
   m_status = new widgets::PipelineStatusBar(this);
   setStatusBar(m_status);
 
+  buildSessionWindows();
   buildMenus();
 
   connect(&m_controller, &PipelineController::frameReady, this, &MainWindow::showFrame);
@@ -223,6 +240,18 @@ void MainWindow::buildMenus() {
   QAction* stop = run->addAction("S&top", this, [this] { m_controller.stop(); });
   stop->setShortcut(QKeySequence(Qt::SHIFT | Qt::Key_F5));
 
+  run->addSeparator();
+  QAction* calibrate = run->addAction("&Calibrate…", this, &MainWindow::showCalibration);
+  calibrate->setObjectName("CalibrateAction");
+  calibrate->setToolTip("Guided calibration (rig, chroma key, skin, skeleton) on the current frames");
+
+  QMenu* session = menuBar()->addMenu("&Session");
+  QAction* open_session = session->addAction("&Open session…", this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, "Open session", {}, "Sessions (*.h5 *.hdf5)");
+    if (!path.isEmpty()) openSession(path);
+  });
+  open_session->setObjectName("OpenSessionAction");
+
   QMenu* view = menuBar()->addMenu("&View");
   m_side_by_side_action = view->addAction("&Side-by-side comparison");
   m_side_by_side_action->setCheckable(true);
@@ -269,9 +298,17 @@ bool MainWindow::openSource(const widgets::SourceRequest& request, std::int64_t 
   m_request = request;
   m_max_frames = max_frames;
   m_panel->setSourceRequest(request);
+  // A session describes one source and one skeleton: a reopened pipeline ends the recording.
+  if (m_recording->recording()) {
+    m_recording->stop();
+    m_status->showMessage("recording stopped: the pipeline was reopened", 5000);
+  }
   try {
-    OpenedPipeline opened = openPipeline(request, m_panel->tuning(), m_world_scene);
+    OpenedPipeline opened = openPipeline(request, m_panel->tuning(), m_world_scene, m_calibrated);
     m_calibration = opened.calibration;
+    m_skeleton = opened.skeleton;
+    m_settings = opened.settings;
+    m_description = opened.description;
     m_analytic_solver = opened.analytic;
     m_numeric_solver = opened.numeric;
     m_scene_stage = opened.scene_stage;
@@ -292,6 +329,93 @@ bool MainWindow::openSource(const widgets::SourceRequest& request, std::int64_t 
     showError("Cannot open the source:", QString::fromStdString(e.what()));
     return false;
   }
+}
+
+void MainWindow::buildSessionWindows() {
+  // Playback, reanalysis and the report (inside the reanalysis panel) in a window of their
+  // own: the live views keep their room.
+  m_session_window = new QWidget(this, Qt::Window);
+  m_session_window->setObjectName("SessionWindow");
+  m_session_window->setWindowTitle("ReachLab · session");
+  auto* split = new QSplitter(Qt::Horizontal, m_session_window);
+  m_player = new widgets::SessionPlayer(split);
+  m_reanalysis = new widgets::ReanalysisPanel(split);
+  split->setStretchFactor(0, 3);
+  split->setStretchFactor(1, 2);
+  auto* layout = new QVBoxLayout(m_session_window);
+  layout->setContentsMargins(4, 4, 4, 4);
+  layout->addWidget(split);
+  m_session_window->resize(1500, 900);
+  // HDF5 cannot write a file this process has open: the player lets go before the write
+  // (direct: before the writer starts) and reopens the file afterwards.
+  connect(m_reanalysis, &widgets::ReanalysisPanel::releaseSession, m_player,
+          &widgets::SessionPlayer::releaseFile, Qt::DirectConnection);
+  connect(m_reanalysis, &widgets::ReanalysisPanel::analysisWritten, m_player,
+          [this](const QString&, const QString& name) {
+            m_player->reloadAnalyses();
+            if (!name.isEmpty()) m_player->showAnalysis(name);
+          });
+
+  m_calibration_window = new QWidget(this, Qt::Window);
+  m_calibration_window->setObjectName("CalibrationWindow");
+  m_calibration_window->setWindowTitle("ReachLab · calibration");
+  m_calibration_flow = new widgets::CalibrationFlow(m_calibration_window);
+  auto* calib_layout = new QVBoxLayout(m_calibration_window);
+  calib_layout->setContentsMargins(4, 4, 4, 4);
+  calib_layout->addWidget(m_calibration_flow);
+  m_calibration_window->resize(1500, 900);
+  // The steps work on the newest frame on screen (what the controller last delivered).
+  m_calibration_flow->setFrameGrabber([this](cv::Mat& left, cv::Mat& right, QString& caption) {
+    if (!m_shown || m_shown->left.empty() || m_shown->right.empty()) {
+      caption = "no frame yet: open and run a source first";
+      return false;
+    }
+    m_shown->left.copyTo(left);
+    m_shown->right.copyTo(right);
+    caption = QString("frame %1 · %2 s").arg(m_shown->index).arg(m_shown->t_s, 0, 'f', 2);
+    return true;
+  });
+  connect(m_calibration_flow, &widgets::CalibrationFlow::calibrationApplied, this,
+          &MainWindow::applyCalibration);
+}
+
+bool MainWindow::openSession(const QString& path) {
+  const bool opened = m_player->open(path);
+  if (opened) m_reanalysis->setSession(path);
+  m_session_window->show();
+  m_session_window->raise();
+  if (!opened) showError("Cannot open the session:", m_player->statusText());
+  return opened;
+}
+
+void MainWindow::showCalibration() {
+  if (m_calibration)
+    m_calibration_flow->setCalibration(*m_calibration, QString::fromStdString(m_description));
+  m_calibration_flow->setSettings(m_settings);
+  m_calibration_window->show();
+  m_calibration_window->raise();
+}
+
+void MainWindow::applyCalibration(const widgets::CalibrationOutcome& outcome) {
+  m_calibrated.skeleton = outcome.skeleton;
+  m_calibrated.calibration = outcome.calibration;
+  m_calibrated.settings = outcome.settings;
+  if (!openSource(m_request, m_max_frames)) return;
+  m_status->showMessage(
+      QString("both solvers now use the calibrated skeleton (upper arms %1 / %2 m, forearms %3 / %4 m)")
+          .arg(m_skeleton.upper_arm_length[0], 0, 'f', 3)
+          .arg(m_skeleton.upper_arm_length[1], 0, 'f', 3)
+          .arg(m_skeleton.forearm_length[0], 0, 'f', 3)
+          .arg(m_skeleton.forearm_length[1], 0, 'f', 3),
+      10000);
+}
+
+sessions::SessionMetadata MainWindow::recordingMetadata() const {
+  sessions::SessionMetadata meta;
+  meta.source = m_description;
+  meta.calibration = m_calibration;
+  meta.skeleton = m_skeleton;
+  return meta;
 }
 
 void MainWindow::showFrame(const PipelineController::ResultPtr& result) {

@@ -14,7 +14,9 @@
 #include "reachlab/ik/scene.h"
 
 #include "gui/pipeline_controller.h"
+#include "gui/pipeline_factory.h"
 #include "reachlab/pipeline/stereo_calibration.h"
+#include "reachlab/sessions/session_types.h"
 #include "reachlab/widgets/control_panel.h"
 #include "reachlab/widgets/image_overlay.h"
 
@@ -23,7 +25,12 @@ class QSplitter;
 class QTimer;
 
 namespace reachlab::widgets {
+class CalibrationFlow;
+struct CalibrationOutcome;
 class ErrorBanner;
+class ReanalysisPanel;
+class RecordingPanel;
+class SessionPlayer;
 class ObstaclePanel;
 class ReachPanel;
 class RollingChart;
@@ -73,6 +80,22 @@ class MainWindow : public QMainWindow {
   // a Runner command (controller().post). Null when not in the chain.
   RetunableSolver* workerSolver(bool numeric) const { return numeric ? m_numeric_solver : m_analytic_solver; }
 
+  // Session dock: the record toggle, fed with every result of the running pipeline.
+  widgets::RecordingPanel& recordingPanel() { return *m_recording; }
+  // Session ▸ Open session…: the player with reanalysis and the report, in their own window.
+  bool openSession(const QString& path);
+  widgets::SessionPlayer& sessionPlayer() { return *m_player; }
+  widgets::ReanalysisPanel& reanalysisPanel() { return *m_reanalysis; }
+  QWidget& sessionWindow() { return *m_session_window; }
+  // Pipeline ▸ Calibrate…: the guided calibration on the newest frame shown.
+  void showCalibration();
+  widgets::CalibrationFlow& calibrationFlow() { return *m_calibration_flow; }
+  QWidget& calibrationWindow() { return *m_calibration_window; }
+  // Reopens the current source with the calibration's skeleton, rig and vision settings.
+  void applyCalibration(const widgets::CalibrationOutcome& outcome);
+  // What the open pipeline's solvers use.
+  const ik::Skeleton& pipelineSkeleton() const { return m_skeleton; }
+
  signals:
   void frameShown(std::int64_t index);
 
@@ -81,6 +104,8 @@ class MainWindow : public QMainWindow {
 
  private:
   void buildMenus();
+  void buildSessionWindows();
+  sessions::SessionMetadata recordingMetadata() const;
   void showFrame(const PipelineController::ResultPtr& result);
   void onRunnerEvent(const pipeline::RunnerEvent& event);
   void onTuning(const widgets::SolverTuning& tuning);
@@ -106,6 +131,10 @@ class MainWindow : public QMainWindow {
   RetunableSolver* m_analytic_solver = nullptr;
   RetunableSolver* m_numeric_solver = nullptr;
   SceneStage* m_scene_stage = nullptr;
+  PipelineCalibration m_calibrated;  // set by the calibration flow, used by every open
+  ik::Skeleton m_skeleton;
+  pipeline::PipelineSettings m_settings;
+  std::string m_description;
   ik::Scene m_world_scene;
   std::array<std::unique_ptr<ik::ReachCloud>, 2> m_clouds;  // GUI copies, per SolverKind
   int m_cloud_generation = 0;  // bumps when the clouds are cleared or the pipeline changes
@@ -122,6 +151,12 @@ class MainWindow : public QMainWindow {
   widgets::SolverStatsPanel* m_stats = nullptr;
   widgets::ObstaclePanel* m_obstacles = nullptr;
   widgets::ReachPanel* m_reach = nullptr;
+  widgets::RecordingPanel* m_recording = nullptr;
+  QWidget* m_session_window = nullptr;
+  widgets::SessionPlayer* m_player = nullptr;
+  widgets::ReanalysisPanel* m_reanalysis = nullptr;
+  QWidget* m_calibration_window = nullptr;
+  widgets::CalibrationFlow* m_calibration_flow = nullptr;
   QSplitter* m_vertical = nullptr;
   QSplitter* m_stereo_split = nullptr;
   QSplitter* m_scene_split = nullptr;

@@ -36,8 +36,12 @@ void PipelineController::open(std::unique_ptr<pipeline::FrameSource> source,
   m_last_shown.reset();
   m_pending = false;
   m_paused = !start_now;
-  // Worker thread: count, and post one delivery unless one is already pending.
-  runner->setFrameSink([this](const ResultPtr&) { onPublished(); });
+  // Worker thread: forward every result (recording), count, and post one delivery unless one
+  // is already pending. The forward sink is copied so the GUI can replace it for the next open.
+  runner->setFrameSink([this, forward = m_result_sink](const ResultPtr& result) {
+    if (forward) forward(result);
+    onPublished();
+  });
   // Events are rare: each one is queued to the GUI thread as a value.
   runner->setEventSink([this, generation](const pipeline::RunnerEvent& event) {
     QMetaObject::invokeMethod(

@@ -37,6 +37,9 @@ class PipelineController : public QObject {
   void step();
   void stop();
   bool paused() const;
+  // Every result also goes to `sink` on the worker thread (the session recorder), so it must
+  // not block. Taken by the next open(): the running worker keeps the sink it started with.
+  void setResultSink(pipeline::Runner::FrameSink sink) { m_result_sink = std::move(sink); }
   // Runs `command` on the worker at the next frame boundary; false when nothing is open.
   bool post(pipeline::Runner::Command command);
 
@@ -60,6 +63,7 @@ class PipelineController : public QObject {
   void deliver();      // GUI thread
 
   std::unique_ptr<pipeline::Runner> m_runner;
+  pipeline::Runner::FrameSink m_result_sink;
   std::atomic<bool> m_pending{false};
   std::atomic<std::int64_t> m_published{0};
   std::atomic<std::int64_t> m_first_publish_ns{0}, m_last_publish_ns{0};

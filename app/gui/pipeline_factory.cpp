@@ -47,7 +47,8 @@ std::vector<std::string> builtinMotions() {
 }
 
 OpenedPipeline openPipeline(const widgets::SourceRequest& request,
-                            const std::optional<widgets::SolverTuning>& tuning, const ik::Scene& scene) {
+                            const std::optional<widgets::SolverTuning>& tuning, const ik::Scene& scene,
+                            const PipelineCalibration& calibrated) {
   OpenedPipeline opened;
   ik::Skeleton skeleton = ik::defaultSkeleton();
   if (request.kind == widgets::SourceKind::Synthetic || request.kind == widgets::SourceKind::Bvh) {
@@ -72,6 +73,10 @@ OpenedPipeline openPipeline(const widgets::SourceRequest& request,
     if (!request.calibration_path.empty())
       opened.calibration = pipeline::loadStereoCalibration(request.calibration_path);
   }
+  if (calibrated.skeleton) skeleton = *calibrated.skeleton;
+  if (calibrated.calibration) opened.calibration = calibrated.calibration;
+  if (calibrated.settings) opened.settings = *calibrated.settings;
+  opened.skeleton = skeleton;
   opened.description = opened.source->describe();
   if (!opened.calibration) {
     opened.processor = std::make_unique<ImagesOnlyProcessor>();
@@ -90,8 +95,8 @@ OpenedPipeline openPipeline(const widgets::SourceRequest& request,
   opened.numeric = numeric.get();
   opened.tuning = {numeric->pikSettings().steps, numeric->pikSettings().wrist.damping,
                    analytic->analyticSettings().trunk_hand_weight};
-  auto chain = std::make_unique<pipeline::FramePipeline>(
-      *opened.calibration, skeleton, pipeline::PipelineSettings{}, std::move(analytic), std::move(numeric));
+  auto chain = std::make_unique<pipeline::FramePipeline>(*opened.calibration, skeleton, opened.settings,
+                                                         std::move(analytic), std::move(numeric));
   auto stage = std::make_unique<SceneStage>(scene, skeleton);
   opened.scene_stage = stage.get();
   chain->addPostureStage(std::move(stage));

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "reachlab/ik/scene.h"
+#include "reachlab/ik/skeleton.h"
+#include "reachlab/pipeline/pipeline_settings.h"
 #include "reachlab/pipeline/runner.h"
 #include "reachlab/pipeline/stereo_calibration.h"
 #include "reachlab/widgets/control_panel.h"
@@ -25,6 +27,8 @@ struct OpenedPipeline {
   std::unique_ptr<pipeline::FrameSource> source;
   std::unique_ptr<pipeline::FrameProcessor> processor;
   std::optional<pipeline::StereoCalibration> calibration;  // for overlays and the 3D frusta
+  ik::Skeleton skeleton;                                   // what the solvers use
+  pipeline::PipelineSettings settings;                     // the vision stages' settings
   std::string description;                                 // the source's describe()
   // The solvers inside `processor`, owned by it: touch them only from Runner commands (they
   // live on the worker). Null when that solver is not in the chain.
@@ -38,12 +42,21 @@ struct OpenedPipeline {
 std::vector<widgets::SourceKind> availableSourceKinds();
 std::vector<std::string> builtinMotions();
 
+// What a calibration replaces in the chain; each empty member keeps the source's own value
+// (the skeleton: the synthetic performer's true one, else the default skeleton; the rig: the
+// source's or the request's calibration file; the vision settings: the defaults).
+struct PipelineCalibration {
+  std::optional<ik::Skeleton> skeleton;
+  std::optional<pipeline::StereoCalibration> calibration;
+  std::optional<pipeline::PipelineSettings> settings;
+};
+
 // Throws std::exception (invalid_argument, BvhError, ...) whose message names the problem:
 // an unknown motion, a missing or malformed file, a camera that cannot be opened.
 // The solvers start with `tuning`, when given.
 OpenedPipeline openPipeline(const widgets::SourceRequest& request,
                             const std::optional<widgets::SolverTuning>& tuning = std::nullopt,
-                            const ik::Scene& scene = {});
+                            const ik::Scene& scene = {}, const PipelineCalibration& calibrated = {});
 
 // Runner commands applying a tuning change to the solvers of an opened pipeline. They run on
 // the worker; a value a solver rejects is reported through `on_error` (worker thread).
