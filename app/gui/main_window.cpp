@@ -337,14 +337,15 @@ void MainWindow::buildSessionWindows() {
   m_session_window = new QWidget(this, Qt::Window);
   m_session_window->setObjectName("SessionWindow");
   m_session_window->setWindowTitle("ReachLab · session");
-  auto* split = new QSplitter(Qt::Horizontal, m_session_window);
-  m_player = new widgets::SessionPlayer(split);
-  m_reanalysis = new widgets::ReanalysisPanel(split);
-  split->setStretchFactor(0, 3);
-  split->setStretchFactor(1, 2);
+  // Tabs, not a splitter: the report's tables are wide and would squeeze the player's views.
+  auto* tabs = new QTabWidget(m_session_window);
+  m_player = new widgets::SessionPlayer;
+  m_reanalysis = new widgets::ReanalysisPanel;
+  tabs->addTab(m_player, "Playback");
+  tabs->addTab(m_reanalysis, "Reanalysis and report");
   auto* layout = new QVBoxLayout(m_session_window);
   layout->setContentsMargins(4, 4, 4, 4);
-  layout->addWidget(split);
+  layout->addWidget(tabs);
   m_session_window->resize(1500, 900);
   // HDF5 cannot write a file this process has open: the player lets go before the write
   // (direct: before the writer starts) and reopens the file afterwards.
