@@ -9,3 +9,7 @@ foreach(source IN LISTS bench_sources)
   target_link_libraries(reachlab_bench_${name} PRIVATE reachlab::sessions reachlab_test_support benchmark::benchmark_main)
   reachlab_target_defaults(reachlab_bench_${name})
 endforeach()
+# bench_collision compares our closed-form capsule–box distance with FCL's.
+if(TARGET reachlab_bench_collision)
+  target_link_libraries(reachlab_bench_collision PRIVATE fcl)
+endif()

@@ -1,0 +1,68 @@
+#include "reachlab/pipeline/collision_stage.h"
+
+#include <chrono>
+
+namespace reachlab::pipeline {
+namespace {
+
+double microsecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+CollisionStage::CollisionStage(const ik::Scene& scene, const ik::Skeleton& skeleton,
+                               const CollisionStageSettings& settings)
+    : scene_(scene),
+      settings_(settings),
+      sizes_(ik::bodySizesFor(skeleton)),
+      world_(scene, settings.collision),
+      analytic_cloud_(settings.reach, settings.expected_samples),
+      numeric_cloud_(settings.reach, settings.expected_samples) {}
+
+void CollisionStage::setScene(const ik::Scene& scene) {
+  world_ = ik::CollisionWorld(scene, settings_.collision);
+  scene_ = scene;
+}
+
+void CollisionStage::setSkeleton(const ik::Skeleton& skeleton) {
+  sizes_ = ik::bodySizesFor(skeleton);
+}
+
+void CollisionStage::clearClouds() {
+  analytic_cloud_.clear();
+  numeric_cloud_.clear();
+}
+
+void CollisionStage::process(FrameResult& result) noexcept {
+  const auto start = std::chrono::steady_clock::now();
+  auto check = [&](const ik::Posture& posture, ik::CollisionReport& report) {
+    report = ik::CollisionReport{};
+    if (posture.valid) world_.query(ik::bodyGeometryOf(posture, sizes_), report);
+  };
+  check(result.analytic, result.collision_analytic);
+  check(result.numeric, result.collision_numeric);
+  result.collision_truth = ik::CollisionReport{};
+  if (settings_.check_truth && result.truth)
+    world_.query(ik::bodyGeometryOf(result.truth->p_W, sizes_), result.collision_truth);
+  result.timings.collision_us = microsecondsSince(start);
+
+  const auto reach_start = std::chrono::steady_clock::now();
+  for (ik::Side side : {ik::Side::Left, ik::Side::Right}) {
+    const std::size_t s = static_cast<std::size_t>(side);
+    result.reach.analytic[s] = ik::tagWrist(result.analytic, result.goals, side, result.collision_analytic,
+                                            settings_.reach, result.index);
+    result.reach.numeric[s] = ik::tagWrist(result.numeric, result.goals, side, result.collision_numeric,
+                                           settings_.reach, result.index);
+    // The clouds reserve their capacity up front; past it push_back may throw bad_alloc, which
+    // here means the process is out of memory: drop the sample rather than throw per frame.
+    try {
+      analytic_cloud_.add(result.reach.analytic[s]);
+      numeric_cloud_.add(result.reach.numeric[s]);
+    } catch (...) {
+    }
+  }
+  result.timings.reach_us = microsecondsSince(reach_start);
+}
+
+}  // namespace reachlab::pipeline

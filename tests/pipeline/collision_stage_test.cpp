@@ -1,0 +1,101 @@
+// The per-frame collision + reach stage: fills every report of a FrameResult consistently with
+// direct queries, tags wrists, accumulates the clouds, and does not allocate after warm-up.
+#include "reachlab/pipeline/collision_stage.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "reachlab/pipeline/scene_file.h"
+#include "support/allocation_counter.h"
+
+namespace reachlab::pipeline {
+namespace {
+
+ik::Posture restPosture(const ik::Skeleton& s, ik::SolverKind kind) {
+  ik::Posture p;
+  p.solver = kind;
+  p.valid = true;
+  p.p_W = s.rest_W;
+  return p;
+}
+
+TEST(CollisionStage, FlagsTheHipsInTheBehindCubeAndTagsTheWrists) {
+  const ik::Skeleton skeleton = ik::defaultSkeleton(1.75);
+  CollisionStage stage(loadScene("behind-cube"), skeleton);
+  FrameResult frame;
+  frame.index = 7;
+  frame.analytic = restPosture(skeleton, ik::SolverKind::Analytic);
+  frame.numeric = restPosture(skeleton, ik::SolverKind::Numeric);
+  // Numeric posture: hips pushed 15 cm back into the cube.
+  frame.numeric.p_W[ik::index(ik::Joint::Back)].x() -= 0.15;
+  frame.goals.wrist_left_W = skeleton.rest(ik::Joint::WristLeft);
+  frame.goals.wrist_right_W = skeleton.rest(ik::Joint::WristRight) + Eigen::Vector3d(0.05, 0, 0);
+  stage.process(frame);
+  ASSERT_TRUE(frame.collision_analytic.evaluated);
+  EXPECT_FALSE(frame.collision_analytic.colliding()) << frame.collision_analytic.min_distance;
+  EXPECT_GT(frame.collision_analytic.min_distance, 0.0);
+  ASSERT_TRUE(frame.collision_numeric.colliding());
+  EXPECT_TRUE(frame.collision_numeric.partColliding(ik::BodyPart::LowerBody));
+  EXPECT_FALSE(frame.collision_truth.evaluated);  // no ground truth on this frame
+  EXPECT_EQ(frame.reach.analytic[0].tag, ik::ReachTag::Reachable);
+  EXPECT_EQ(frame.reach.analytic[1].tag, ik::ReachTag::Unreachable);  // 5 cm residual
+  EXPECT_EQ(frame.reach.numeric[0].tag, ik::ReachTag::Collision);
+  EXPECT_EQ(frame.reach.numeric[0].frame, 7);
+  EXPECT_EQ(stage.cloud(ik::SolverKind::Analytic).samples().size(), 2u);
+  EXPECT_EQ(stage.cloud(ik::SolverKind::Numeric).sampleCounts()[ik::ReachTag::Collision], 2u);
+  EXPECT_GE(frame.timings.collision_us, 0.0);
+}
+
+TEST(CollisionStage, TruthReportUsesTheSameGeometryAsTheDirectQuery) {
+  const ik::Skeleton skeleton = ik::defaultSkeleton(1.75);
+  const ik::Scene scene = loadScene("side-box");
+  CollisionStage stage(scene, skeleton);
+  ik::CollisionWorld world(scene);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> j(-0.3, 0.3);
+  for (int trial = 0; trial < 100; ++trial) {
+    FrameResult frame;
+    GroundTruth truth;
+    truth.p_W = skeleton.rest_W;
+    for (std::size_t i = 1; i < ik::kJointCount; ++i) truth.p_W[i] += Eigen::Vector3d(j(rng), j(rng), j(rng));
+    frame.truth = truth;
+    stage.process(frame);
+    ik::CollisionReport direct;
+    world.query(ik::bodyGeometryOf(truth.p_W, stage.bodySizes()), direct);
+    ASSERT_TRUE(frame.collision_truth.evaluated);
+    EXPECT_EQ(frame.collision_truth.colliding(), direct.colliding());
+    EXPECT_DOUBLE_EQ(frame.collision_truth.min_distance, direct.min_distance);
+    EXPECT_FALSE(frame.collision_analytic.evaluated);  // no posture: not checked
+    EXPECT_FALSE(frame.reach.analytic[0].valid);
+  }
+}
+
+TEST(CollisionStage, ProcessDoesNotAllocateAfterWarmUp) {
+  const ik::Skeleton skeleton = ik::defaultSkeleton(1.75);
+  CollisionStage stage(loadScene("workbench"), skeleton);
+  std::vector<FrameResult> frames(60);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> j(-0.2, 0.2);
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    FrameResult& f = frames[k];
+    f.index = static_cast<std::int64_t>(k);
+    f.analytic = restPosture(skeleton, ik::SolverKind::Analytic);
+    f.numeric = restPosture(skeleton, ik::SolverKind::Numeric);
+    for (std::size_t i = 1; i < ik::kJointCount; ++i)
+      f.numeric.p_W[i] += Eigen::Vector3d(j(rng), j(rng), j(rng));
+    f.goals.wrist_left_W = skeleton.rest(ik::Joint::WristLeft);
+    f.goals.wrist_right_W = skeleton.rest(ik::Joint::WristRight);
+    GroundTruth truth;
+    truth.p_W = f.numeric.p_W;
+    f.truth = truth;
+  }
+  stage.process(frames[0]);
+  test::AllocationScope scope;
+  for (std::size_t k = 1; k < frames.size(); ++k) stage.process(frames[k]);
+  EXPECT_EQ(scope.count(), 0u);
+  EXPECT_EQ(stage.cloud(ik::SolverKind::Numeric).samples().size(), 2 * frames.size());
+}
+
+}  // namespace
+}  // namespace reachlab::pipeline
