@@ -18,24 +18,25 @@ ik::Obstacle box(std::string name, const Eigen::Vector3d& centre, const Eigen::V
   return o;
 }
 
-// Paper §7.4, Fig. 14: a cube a small distance behind the user. The hips sit about 12 cm
-// behind the foot point's vertical in the body model (lower-body capsule radius); the cube's
-// front face is a few centimetres further back, at hip height, so standing still is clear and
-// the counter-balancing hip shift of a forward reach hits it.
+// Paper §7.4, Fig. 14: a cube a small distance behind the user, at hip height; its front face
+// is 20 cm behind the foot point. Placed against the synthetic performer's forward-reach: the
+// true body is clear standing and at the start, and the counter-balancing hip shift of the
+// reach takes it up to 3 cm into the cube (about half of the clip).
 ik::Scene behindCube() {
   ik::Scene s;
   s.name = "behind-cube";
-  s.obstacles.push_back(box("cube", Eigen::Vector3d(-0.34, 0.0, 0.80), Eigen::Vector3d(0.40, 0.40, 0.40)));
+  s.obstacles.push_back(box("cube", Eigen::Vector3d(-0.40, 0.0, 0.80), Eigen::Vector3d(0.40, 0.40, 0.40)));
   return s;
 }
 
 // Paper §7.4, Fig. 15: a box on the user's right side at elbow height, clear of the hanging
-// arm, in the path the elbow takes when the right hand sweeps horizontally across the front.
+// arm, in the path the elbow takes when the right hand sweeps horizontally (placed against the
+// performer's elbow-sweep: the true elbow enters it by up to 5 cm).
 ik::Scene sideBox() {
   ik::Scene s;
   s.name = "side-box";
   s.obstacles.push_back(
-      box("side_box", Eigen::Vector3d(-0.25, -0.70, 1.30), Eigen::Vector3d(0.40, 0.30, 0.40)));
+      box("side_box", Eigen::Vector3d(-0.15, -0.66, 1.30), Eigen::Vector3d(0.40, 0.30, 0.40)));
   return s;
 }
 

@@ -1,6 +1,7 @@
 #include "reachlab/pipeline/collision_stage.h"
 
 #include <chrono>
+#include <stdexcept>
 
 namespace reachlab::pipeline {
 namespace {
@@ -34,8 +35,7 @@ void CollisionStage::clearClouds() {
   numeric_cloud_.clear();
 }
 
-void CollisionStage::process(FrameResult& result) noexcept {
-  const auto start = std::chrono::steady_clock::now();
+void CollisionStage::checkCollisions(FrameResult& result) noexcept {
   auto check = [&](const ik::Posture& posture, ik::CollisionReport& report) {
     report = ik::CollisionReport{};
     if (posture.valid) world_.query(ik::bodyGeometryOf(posture, sizes_), report);
@@ -45,9 +45,9 @@ void CollisionStage::process(FrameResult& result) noexcept {
   result.collision_truth = ik::CollisionReport{};
   if (settings_.check_truth && result.truth)
     world_.query(ik::bodyGeometryOf(result.truth->p_W, sizes_), result.collision_truth);
-  result.timings.collision_us = microsecondsSince(start);
+}
 
-  const auto reach_start = std::chrono::steady_clock::now();
+void CollisionStage::tagReach(FrameResult& result) noexcept {
   for (ik::Side side : {ik::Side::Left, ik::Side::Right}) {
     const std::size_t s = static_cast<std::size_t>(side);
     result.reach.analytic[s] = ik::tagWrist(result.analytic, result.goals, side, result.collision_analytic,
@@ -62,7 +62,45 @@ void CollisionStage::process(FrameResult& result) noexcept {
     } catch (...) {
     }
   }
+}
+
+void CollisionStage::process(FrameResult& result) noexcept {
+  const auto start = std::chrono::steady_clock::now();
+  checkCollisions(result);
+  result.timings.collision_us = microsecondsSince(start);
+  const auto reach_start = std::chrono::steady_clock::now();
+  tagReach(result);
   result.timings.reach_us = microsecondsSince(reach_start);
+}
+
+namespace {
+
+class CollisionCheckStage final : public PostureStage {
+ public:
+  explicit CollisionCheckStage(std::shared_ptr<CollisionStage> stage) : stage_(std::move(stage)) {}
+  void process(FrameResult& result) override { stage_->checkCollisions(result); }
+  double StageTimings::*timingField() const override { return &StageTimings::collision_us; }
+
+ private:
+  std::shared_ptr<CollisionStage> stage_;
+};
+
+class ReachTagStage final : public PostureStage {
+ public:
+  explicit ReachTagStage(std::shared_ptr<CollisionStage> stage) : stage_(std::move(stage)) {}
+  void process(FrameResult& result) override { stage_->tagReach(result); }
+  double StageTimings::*timingField() const override { return &StageTimings::reach_us; }
+
+ private:
+  std::shared_ptr<CollisionStage> stage_;
+};
+
+}  // namespace
+
+std::pair<std::unique_ptr<PostureStage>, std::unique_ptr<PostureStage>> collisionPostureStages(
+    std::shared_ptr<CollisionStage> stage) {
+  if (!stage) throw std::invalid_argument("collisionPostureStages: null stage");
+  return {std::make_unique<CollisionCheckStage>(stage), std::make_unique<ReachTagStage>(stage)};
 }
 
 }  // namespace reachlab::pipeline

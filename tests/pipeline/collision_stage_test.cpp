@@ -97,5 +97,23 @@ TEST(CollisionStage, ProcessDoesNotAllocateAfterWarmUp) {
   EXPECT_EQ(stage.cloud(ik::SolverKind::Numeric).samples().size(), 2 * frames.size());
 }
 
+TEST(CollisionStage, PostureStagesSplitTheWorkAndNameTheirTimingFields) {
+  const ik::Skeleton skeleton = ik::defaultSkeleton(1.75);
+  auto stage = std::make_shared<CollisionStage>(loadScene("behind-cube"), skeleton);
+  auto stages = collisionPostureStages(stage);
+  EXPECT_EQ(stages.first->timingField(), &StageTimings::collision_us);
+  EXPECT_EQ(stages.second->timingField(), &StageTimings::reach_us);
+  FrameResult frame;
+  frame.numeric = restPosture(skeleton, ik::SolverKind::Numeric);
+  frame.numeric.p_W[ik::index(ik::Joint::Back)].x() -= 0.15;
+  frame.goals.wrist_left_W = skeleton.rest(ik::Joint::WristLeft);
+  stages.first->process(frame);
+  EXPECT_TRUE(frame.collision_numeric.colliding());
+  EXPECT_FALSE(frame.reach.numeric[0].valid);  // not tagged yet
+  stages.second->process(frame);
+  EXPECT_EQ(frame.reach.numeric[0].tag, ik::ReachTag::Collision);
+  EXPECT_EQ(stage->cloud(ik::SolverKind::Numeric).samples().size(), 1u);
+  EXPECT_THROW(collisionPostureStages(nullptr), std::invalid_argument);
+}
 }  // namespace
 }  // namespace reachlab::pipeline

@@ -3,12 +3,15 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
+#include <utility>
 
 #include "reachlab/ik/body_geometry.h"
 #include "reachlab/ik/collision.h"
 #include "reachlab/ik/reach.h"
 #include "reachlab/ik/scene.h"
 #include "reachlab/ik/skeleton.h"
+#include "reachlab/pipeline/frame_pipeline.h"
 #include "reachlab/pipeline/frame_result.h"
 
 namespace reachlab::pipeline {
@@ -31,6 +34,9 @@ class CollisionStage {
   // timings.reach_us, and adds the valid wrist samples to the clouds. Never throws; allocates
   // only when a cloud outgrows its reserved capacity.
   void process(FrameResult& result) noexcept;
+  // The two halves of process(), for FramePipeline, which times each into its own field.
+  void checkCollisions(FrameResult& result) noexcept;
+  void tagReach(FrameResult& result) noexcept;
 
   // The scene and subject changed (scene edit, new calibration): rebuilds the world, keeps
   // the clouds. Throws like the constructor; call between frames.
@@ -55,5 +61,10 @@ class CollisionStage {
   ik::ReachCloud analytic_cloud_;
   ik::ReachCloud numeric_cloud_;
 };
+
+// The stage as FramePipeline posture stages: collision checks (timed into collision_us), then
+// reach tagging (reach_us), both working on the one shared CollisionStage.
+std::pair<std::unique_ptr<PostureStage>, std::unique_ptr<PostureStage>> collisionPostureStages(
+    std::shared_ptr<CollisionStage> stage);
 
 }  // namespace reachlab::pipeline
