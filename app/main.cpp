@@ -167,6 +167,7 @@ int main(int argc, char** argv) {
       if (!done) return;
       poll->stop();
       window.controller().flush();
+      window.pullReachCloud();  // the last reach samples, before the picture
       const double elapsed_s = std::chrono::duration<double>(Clock::now() - started).count();
       std::printf("with GUI: %lld frames, %.1f frames/s, %lld shown, %lld dropped, %.2f s\n",
                   static_cast<long long>(window.controller().framesPublished()),

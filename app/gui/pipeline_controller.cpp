@@ -4,6 +4,7 @@
 #include <QTimer>
 
 #include "gui/metatypes.h"
+#include "gui/thread_priority.h"
 
 namespace reachlab::app {
 namespace {
@@ -52,6 +53,17 @@ void PipelineController::open(std::unique_ptr<pipeline::FrameSource> source,
         Qt::QueuedConnection);
   });
   m_runner = std::move(runner);
+  // The worker reports its thread id; from then on the GUI's threads run below it.
+  m_worker_tid = 0;
+  m_runner->post([this, generation](pipeline::FrameSource&, pipeline::FrameProcessor&) {
+    m_worker_tid = currentThreadId();
+    QMetaObject::invokeMethod(
+        this,
+        [this, generation] {
+          if (generation == m_generation) lowerDisplayPriority();
+        },
+        Qt::QueuedConnection);
+  });
   if (!start_now) m_runner->pause();
   m_runner->start();
 }
@@ -95,7 +107,12 @@ void PipelineController::deliver() {
   m_last_shown_index = result->index;
   ++m_shown;
   m_since_display.start();
+  if (m_shown % 64 == 1) lowerDisplayPriority();  // threads created since (a new GL context)
   emit frameReady(result);
+}
+
+void PipelineController::lowerDisplayPriority() {
+  if (m_worker_tid.load() != 0) deprioritiseAllBut(m_worker_tid.load());
 }
 
 void PipelineController::flush() {

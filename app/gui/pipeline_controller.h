@@ -59,8 +59,9 @@ class PipelineController : public QObject {
   void runnerEvent(const reachlab::pipeline::RunnerEvent& event);
 
  private:
-  void onPublished();  // worker thread: must not block
-  void deliver();      // GUI thread
+  void onPublished();           // worker thread: must not block
+  void lowerDisplayPriority();  // GUI thread: everything but the worker yields to it
+  void deliver();               // GUI thread
 
   std::unique_ptr<pipeline::Runner> m_runner;
   pipeline::Runner::FrameSink m_result_sink;
@@ -74,6 +75,7 @@ class PipelineController : public QObject {
   bool m_paused = false;
   double m_min_display_interval_s = 0.0;
   QElapsedTimer m_since_display;
+  std::atomic<long> m_worker_tid{0};
 };
 
 }  // namespace reachlab::app

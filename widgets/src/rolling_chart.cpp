@@ -102,6 +102,7 @@ RollingChart::RollingChart(const QString& title, const QString& x_label, const Q
     plot->SetInputData(d.table, 0, static_cast<vtkIdType>(i + 1));
     plot->SetColor(series[i].colour.r, series[i].colour.g, series[i].colour.b, 255);
     plot->SetWidth(2.0);
+    plot->SetVisible(false);  // until the trace has two points
   }
 }
 
@@ -126,6 +127,10 @@ void RollingChart::clear() {
 
 void RollingChart::render() {
   if (m_impl->dirty) m_impl->fill();
+  // A line needs two points: plots stay hidden until the trace has them.
+  const bool drawable = m_impl->rows.size() >= 2;
+  for (vtkIdType i = 0; i < m_impl->chart->GetNumberOfPlots(); ++i)
+    m_impl->chart->GetPlot(i)->SetVisible(drawable);
   m_impl->chart->RecalculateBounds();
   m_impl->window->Render();
 }
