@@ -109,8 +109,10 @@ TEST(Workstation, ASettingChangedInThePanelReachesTheWorker) {
   EXPECT_DOUBLE_EQ(after.first.wrist.damping, 0.042);
   EXPECT_DOUBLE_EQ(after.second.trunk_hand_weight, 0.8);
   // And the numeric solver now runs at most one step per frame.
-  const std::int64_t seen = window.lastShownIndex();
-  QTRY_VERIFY_WITH_TIMEOUT(window.lastShownIndex() > seen + 2, 30000);
+  // Frames the worker processes after the change (it may be ahead of the display).
+  const std::int64_t changed_at = window.controller().stats().frames_processed;
+  QTRY_VERIFY_WITH_TIMEOUT(window.controller().framesShown() > 0 && window.lastShownIndex() > changed_at + 2,
+                           30000);
   EXPECT_LE(window.statsPanel().cellText("iterations", 1).toInt(), 1);
   EXPECT_TRUE(window.pipelineStatusBar().errorText().isEmpty());
 }
