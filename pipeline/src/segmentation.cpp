@@ -227,10 +227,12 @@ void ImageSegmenter::keepSubjectComponents() {
   const int count = cv::connectedComponentsWithStats(work, m_labels, m_stats, m_centroids, 8, CV_32S);
   int largest = 0;
   for (int i = 1; i < count; ++i) largest = std::max(largest, m_stats.at<int>(i, cv::CC_STAT_AREA));
-  const double min_area = std::max(m_seg.min_part_fraction * largest, m_blob.min_area_fraction * m_raw.total());
+  const double min_area =
+      std::max(m_seg.min_part_fraction * largest, m_blob.min_area_fraction * m_raw.total());
   for (int i = 1; i < count; ++i) {
     const int* st = m_stats.ptr<int>(i);
-    const cv::Rect box(st[cv::CC_STAT_LEFT], st[cv::CC_STAT_TOP], st[cv::CC_STAT_WIDTH], st[cv::CC_STAT_HEIGHT]);
+    const cv::Rect box(st[cv::CC_STAT_LEFT], st[cv::CC_STAT_TOP], st[cv::CC_STAT_WIDTH],
+                       st[cv::CC_STAT_HEIGHT]);
     const int area = st[cv::CC_STAT_AREA];
     if (area >= min_area && area > 0) {
       const double* c = m_centroids.ptr<double>(i);

@@ -40,7 +40,7 @@ struct FrameResult {
   ik::CollisionReport collision_numeric;
   ik::CollisionReport collision_truth;
   ik::FrameReach reach;  // per solver and wrist: reachable / unreachable / collision
-  VisionResult vision;  // track states, confidences and 2D overlays (valid == false: not run)
+  VisionResult vision;   // track states, confidences and 2D overlays (valid == false: not run)
   StageTimings timings;
 };
 
