@@ -1,4 +1,5 @@
 #include "reachlab/sessions/session_report.h"
+#include "reachlab/pipeline/speed_benchmark.h"
 
 #include <algorithm>
 #include <cmath>
@@ -60,13 +61,6 @@ TrackReport trackReport(const std::string& name, ik::SolverKind solver, int step
   return r;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  const std::size_t k = static_cast<std::size_t>(std::clamp(q * (v.size() - 1) + 0.5, 0.0, v.size() - 1.0));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
 nlohmann::json summaryJson(const ErrorSummary& s) {
   return {{"count", s.count},
           {"mean_mm", s.mean * 1e3},
@@ -105,7 +99,9 @@ SessionReport buildReport(const SessionReader& reader, const std::optional<std::
                            t.collision_us, t.reach_us,  t.total_us};
       if (v[s] > 0) values.push_back(v[s]);
     }
-    report.stages.push_back({names[s], values.size(), percentile(values, 0.5), percentile(values, 0.95)});
+    // The same median/p95 rule as `reachlab-cli bench`, so the two Table 3s agree.
+    const pipeline::TimingSummary summary = pipeline::summarizeTimings(std::move(values));
+    report.stages.push_back({names[s], summary.samples, summary.median, summary.p95});
   }
   if (!f.truth.empty()) {
     std::array<ik::ErrorStatistics, 3> vision;
