@@ -162,20 +162,7 @@ TEST(SessionExports, BvhRoundTripWithinOneMillimetre) {
   for (const AnalysisTrack& track : result.analysis.tracks) {
     const std::string bvh = tempPath("export_" + track.name + ".bvh");
     writePostureBvh(bvh, *reader.metadata().skeleton, track.postures, 1.0 / 30.0);
-    const BvhClip clip = readBvh(bvh);
-    ASSERT_EQ(clip.positions.size(), track.postures.size());
-    ASSERT_EQ(clip.joint_names.size(), ik::kJointCount);
-    double worst = 0;
-    for (std::size_t f = 0; f < clip.positions.size(); ++f) {
-      if (!track.postures[f].valid) continue;
-      for (std::size_t k = 0; k < clip.joint_names.size(); ++k) {
-        std::size_t j = 0;
-        while (ik::jointName(static_cast<ik::Joint>(j)) != clip.joint_names[k]) ++j;
-        worst = std::max(worst, (clip.positions[f][k] - track.postures[f].p_W[j]).norm());
-      }
-    }
-    EXPECT_LT(worst, 1e-3) << track.name << ": worst joint position difference " << worst << " m";
-    // The pipeline's own BVH reader (the performer's) agrees: file units are centimetres.
+    // Read back with the project's BVH reader (pipeline/bvh.h): file units are centimetres.
     const pipeline::BvhClip theirs = pipeline::readBvh(bvh);
     ASSERT_EQ(theirs.frame_count, static_cast<int>(track.postures.size()));
     std::vector<Eigen::Vector3d> p;
@@ -191,10 +178,10 @@ TEST(SessionExports, BvhRoundTripWithinOneMillimetre) {
                                                   .norm());
       }
     }
-    EXPECT_LT(worst_theirs, 1e-3) << track.name << " via pipeline::readBvh: " << worst_theirs << " m";
-    std::printf("[ bvh ] %s: worst joint difference %.4f mm (sessions reader), %.4f mm (pipeline reader)\n",
-                track.name.c_str(), worst * 1e3, worst_theirs * 1e3);
-    RecordProperty(track.name + "_bvh_worst_mm", std::to_string(worst * 1e3));
+    EXPECT_LT(worst_theirs, 1e-3) << track.name << ": worst joint position difference " << worst_theirs
+                                  << " m";
+    std::printf("[ bvh ] %s: worst joint difference %.4f mm\n", track.name.c_str(), worst_theirs * 1e3);
+    RecordProperty(track.name + "_bvh_worst_mm", std::to_string(worst_theirs * 1e3));
   }
 }
 

@@ -17,21 +17,11 @@ namespace reachlab::sessions {
 // in End Sites. Offsets from the skeleton's rest posture (its rotations are zero), in
 // centimetres, z up as in our world frame (Blender: import with "Z up"). Each joint's rotation
 // is recovered from the joint positions (the rotation carrying the rest offsets of its
-// children onto the posture's), so re-reading gives the posture's joint positions. Invalid
-// postures repeat the previous frame. Throws IoError when the file cannot be written and
+// children onto the posture's), so re-reading (pipeline::readBvh) gives the posture's joint positions.
+// Invalid postures repeat the previous frame. Throws IoError when the file cannot be written and
 // std::invalid_argument for an empty sequence or frame_time_s <= 0.
 void writePostureBvh(const std::string& path, const ik::Skeleton& skeleton,
                      const std::vector<ik::Posture>& postures, double frame_time_s);
-
-// A BVH clip read back: every joint's world position per frame (metres, same axes as the
-// file), by joint name in file order. Reads any BVH (channel orders per joint). Throws
-// FormatError naming the line when the file is malformed.
-struct BvhClip {
-  std::vector<std::string> joint_names;  // ROOT and JOINT names, file order
-  double frame_time_s = 0;
-  std::vector<std::vector<Eigen::Vector3d>> positions;  // [frame][joint]
-};
-BvhClip readBvh(const std::string& path, double units_to_metres = 0.01);
 
 // Reach cloud files: one point per valid sample at its wrist goal position, with tag,
 // residual, hand, solver and frame. VTP is VTK XML PolyData as ASCII (points + vertices +
