@@ -15,7 +15,9 @@
 #include "gui/main_window.h"
 #include "gui/metatypes.h"
 #include "gui/pipeline_factory.h"
+#include "reachlab/pipeline/scene_file.h"
 #include "reachlab/widgets/calibration_flow.h"
+#include "reachlab/widgets/obstacle_panel.h"
 #include "reachlab/widgets/palette.h"
 #include "reachlab/widgets/session_player.h"
 
@@ -38,6 +40,7 @@ struct Arguments {
   std::string open_session;  // with --screenshot: grab the session window instead
   int seek = 0;
   bool calibrate = false;                    // with --screenshot: grab the calibration window instead
+  std::string scene;                         // built-in scene name or scene file
   std::vector<std::vector<double>> boxes;    // x y z sx sy sz
   std::vector<std::vector<double>> targets;  // x y z
 };
@@ -53,15 +56,40 @@ widgets::SourceRequest requestOf(const Arguments& args) {
   return request;
 }
 
+// --scene, then every --box and --target added to it. Throws pipeline::SceneError.
+ik::Scene sceneOf(const Arguments& args) {
+  ik::Scene scene = args.scene.empty() ? ik::Scene{} : pipeline::loadScene(args.scene);
+  for (const auto& b : args.boxes) {
+    ik::Obstacle o;
+    o.name = widgets::ObstaclePanel::uniqueObstacleName(scene,
+                                                        "box " + std::to_string(scene.obstacles.size() + 1));
+    o.position_W = Eigen::Vector3d(b[0], b[1], b[2]);
+    o.size = Eigen::Vector3d(b[3], b[4], b[5]);
+    scene.obstacles.push_back(o);
+  }
+  for (const auto& t : args.targets)
+    scene.targets.push_back({widgets::ObstaclePanel::uniqueTargetName(
+                                 scene, "target " + std::to_string(scene.targets.size() + 1)),
+                             Eigen::Vector3d(t[0], t[1], t[2]), 0.03});
+  return scene;
+}
+
 // The same pipeline as the window's, with no window at all: the headless rate baseline.
 int runHeadless(const Arguments& args) {
   if (args.frames <= 0) {
     std::cerr << "--headless needs --frames N (N > 0)\n";
     return 2;
   }
+  ik::Scene scene;
+  try {
+    scene = sceneOf(args);
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << '\n';
+    return 3;
+  }
   app::OpenedPipeline opened;
   try {
-    opened = app::openPipeline(requestOf(args));
+    opened = app::openPipeline(requestOf(args), std::nullopt, scene);
   } catch (const std::exception& e) {
     std::cerr << "cannot open the source: " << e.what() << '\n';
     return 1;
@@ -106,6 +134,9 @@ int main(int argc, char** argv) {
   cli.add_flag("--no-settings", args.no_settings,
                "Neither read nor write remembered window and settings state");
   cli.add_option("--max-display-fps", args.max_display_fps, "Upper bound of the display rate (0: unbounded)");
+  cli.add_option(
+      "--scene", args.scene,
+      "Obstacles and targets: a built-in scene (behind-cube, side-box, workbench) or a scene file");
   cli.add_option("--box", args.boxes, "Add a box obstacle: X,Y,Z,SX,SY,SZ (centre and edge lengths, metres)")
       ->delimiter(',')
       ->expected(6);
@@ -140,20 +171,19 @@ int main(int argc, char** argv) {
     window.controlPanel().setViewOptions(view);
     window.setViewOptions(view);
   }
-  ik::Scene scene;
-  for (const auto& b : args.boxes) {
-    ik::Obstacle o;
-    o.name = "box " + std::to_string(scene.obstacles.size() + 1);
-    o.position_W = Eigen::Vector3d(b[0], b[1], b[2]);
-    o.size = Eigen::Vector3d(b[3], b[4], b[5]);
-    scene.obstacles.push_back(o);
+  // A bad --scene is shown in the window (and on stderr); the demo runs without obstacles.
+  bool scene_ok = true;
+  QString scene_error;
+  try {
+    window.setScene(sceneOf(args));
+  } catch (const std::exception& e) {
+    scene_ok = false;
+    scene_error = QString::fromStdString(e.what());
+    std::cerr << e.what() << '\n';
   }
-  for (const auto& t : args.targets)
-    scene.targets.push_back(
-        {"target " + std::to_string(scene.targets.size() + 1), Eigen::Vector3d(t[0], t[1], t[2]), 0.03});
-  window.setScene(scene);
   window.show();
-  const bool opened = window.openSource(requestOf(args), args.frames);
+  const bool opened = window.openSource(requestOf(args), args.frames) && scene_ok;
+  if (!scene_ok) window.showError("Cannot load the scene:", scene_error);
   using Clock = std::chrono::steady_clock;
   const Clock::time_point started = Clock::now();
 

@@ -4,8 +4,10 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDateTime>
+#include <QDir>
 #include <QDockWidget>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QKeySequence>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -20,7 +22,9 @@
 #include <vector>
 
 #include "gui/pipeline_factory.h"
-#include "gui/scene_stage.h"
+#include "reachlab/ik/collision.h"
+#include "reachlab/pipeline/collision_stage.h"
+#include "reachlab/pipeline/scene_file.h"
 #include "reachlab/sessions/session_exports.h"
 #include "reachlab/widgets/calibration_flow.h"
 #include "reachlab/widgets/epipolar.h"
@@ -167,19 +171,17 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   });
   connect(m_scene[0], &widgets::SceneView::obstacleEdited, m_obstacles,
           &widgets::ObstaclePanel::updateObstacle);
-  auto unavailable = [this] {
-    showError("Scene files:",
-              "reading and writing scene and mesh files comes with the collision module's scene IO, "
-              "which is not in this build");
-  };
-  connect(m_obstacles, &widgets::ObstaclePanel::loadSceneRequested, this, unavailable);
-  connect(m_obstacles, &widgets::ObstaclePanel::saveSceneRequested, this, unavailable);
-  connect(m_obstacles, &widgets::ObstaclePanel::loadMeshRequested, this, unavailable);
+  connect(m_obstacles, &widgets::ObstaclePanel::loadSceneRequested, this,
+          [this](const QString& path) { loadScene(path); });
+  connect(m_obstacles, &widgets::ObstaclePanel::saveSceneRequested, this,
+          [this](const QString& path) { saveScene(path); });
+  connect(m_obstacles, &widgets::ObstaclePanel::loadMeshRequested, this,
+          [this](const QString& path, double scale) { loadMesh(path, scale); });
   connect(m_reach, &widgets::ReachPanel::displayChanged, this, &MainWindow::showReach);
   connect(m_reach, &widgets::ReachPanel::clearRequested, this, [this] {
     ++m_cloud_generation;
     for (auto& cloud : m_clouds) cloud->clear();
-    if (SceneStage* stage = m_scene_stage)
+    if (pipeline::CollisionStage* stage = m_collision)
       m_controller.post([stage](pipeline::FrameSource&, pipeline::FrameProcessor&) { stage->clearClouds(); });
     showReach();
   });
@@ -244,6 +246,23 @@ void MainWindow::buildMenus() {
   QAction* calibrate = run->addAction("&Calibrate…", this, &MainWindow::showCalibration);
   calibrate->setObjectName("CalibrateAction");
   calibrate->setToolTip("Guided calibration (rig, chroma key, skin, skeleton) on the current frames");
+
+  QMenu* scene = menuBar()->addMenu("S&cene");
+  QAction* load_scene = scene->addAction("&Load scene…", m_obstacles, &widgets::ObstaclePanel::askLoadScene);
+  load_scene->setObjectName("LoadSceneAction");
+  load_scene->setShortcut(QKeySequence("Ctrl+L"));
+  QAction* save_scene = scene->addAction("&Save scene…", m_obstacles, &widgets::ObstaclePanel::askSaveScene);
+  save_scene->setObjectName("SaveSceneAction");
+  QAction* load_mesh =
+      scene->addAction("Load &mesh obstacle…", m_obstacles, &widgets::ObstaclePanel::askLoadMesh);
+  load_mesh->setObjectName("LoadMeshAction");
+  QMenu* builtin = scene->addMenu("&Built-in scene");
+  for (const std::string& name : pipeline::builtinSceneNames()) {
+    const QString qname = QString::fromStdString(name);
+    builtin->addAction(qname, this, [this, qname] { loadScene(qname); });
+  }
+  scene->addSeparator();
+  scene->addAction("&Clear obstacles and targets", this, [this] { setScene(ik::Scene{}); });
 
   QMenu* session = menuBar()->addMenu("&Session");
   QAction* open_session = session->addAction("&Open session…", this, [this] {
@@ -311,7 +330,7 @@ bool MainWindow::openSource(const widgets::SourceRequest& request, std::int64_t 
     m_description = opened.description;
     m_analytic_solver = opened.analytic;
     m_numeric_solver = opened.numeric;
-    m_scene_stage = opened.scene_stage;
+    m_collision = opened.collision;
     ++m_cloud_generation;
     for (auto& cloud : m_clouds) cloud->clear();
     m_scene[0]->clearReachCloud();
@@ -416,6 +435,9 @@ sessions::SessionMetadata MainWindow::recordingMetadata() const {
   meta.source = m_description;
   meta.calibration = m_calibration;
   meta.skeleton = m_skeleton;
+  // The scene the recording starts with, as a scene file would hold it.
+  if (!m_world_scene.obstacles.empty() || !m_world_scene.targets.empty())
+    meta.scene_json = pipeline::sceneToJson(m_world_scene);
   return meta;
 }
 
@@ -584,7 +606,7 @@ void MainWindow::onSceneEdited(const ik::Scene& scene) {
   if (m_view.side_by_side) m_scene[1]->setObstacles(scene.obstacles);
   m_scene[0]->render();
   // The whole scene goes to the worker as one value; it swaps it in between frames.
-  if (SceneStage* stage = m_scene_stage) {
+  if (pipeline::CollisionStage* stage = m_collision) {
     m_controller.post([this, stage, scene](pipeline::FrameSource&, pipeline::FrameProcessor&) {
       try {
         stage->setScene(scene);
@@ -597,8 +619,103 @@ void MainWindow::onSceneEdited(const ik::Scene& scene) {
   }
 }
 
+std::optional<std::string> MainWindow::unusableScene(const ik::Scene& scene) {
+  try {
+    const ik::CollisionWorld world(scene);  // what the worker's CollisionStage builds
+    return std::nullopt;
+  } catch (const std::exception& e) {
+    return std::string(e.what());
+  }
+}
+
+bool MainWindow::loadScene(const QString& name_or_file) {
+  ik::Scene scene;
+  try {
+    scene = pipeline::loadScene(name_or_file.toStdString());
+  } catch (const std::exception& e) {
+    showError("Cannot load the scene:", QString::fromStdString(e.what()));
+    return false;
+  }
+  if (const auto problem = unusableScene(scene)) {
+    showError("Cannot load the scene:", name_or_file + ": " + QString::fromStdString(*problem));
+    return false;
+  }
+  // Mesh paths as absolute files: the scene may be saved elsewhere later.
+  const QFileInfo file(name_or_file);
+  for (ik::Obstacle& o : scene.obstacles)
+    if (o.shape == ik::ObstacleShape::Mesh && QFileInfo(QString::fromStdString(o.mesh_file)).isRelative())
+      o.mesh_file =
+          QDir(file.absolutePath()).absoluteFilePath(QString::fromStdString(o.mesh_file)).toStdString();
+  setScene(scene);
+  m_banner->hide();
+  m_status->clearError();
+  m_status->showMessage(QString("scene %1: %2 obstacles, %3 targets")
+                            .arg(QString::fromStdString(scene.name))
+                            .arg(scene.obstacles.size())
+                            .arg(scene.targets.size()),
+                        5000);
+  return true;
+}
+
+bool MainWindow::saveScene(const QString& path) {
+  const QFileInfo file(path);
+  ik::Scene scene = m_world_scene;
+  if (scene.name.empty()) scene.name = file.completeBaseName().toStdString();
+  // Meshes next to (or below) the scene file are referred to relatively, so the folder can move.
+  const QDir dir(file.absolutePath());
+  for (ik::Obstacle& o : scene.obstacles) {
+    if (o.shape != ik::ObstacleShape::Mesh) continue;
+    const QString relative = dir.relativeFilePath(QString::fromStdString(o.mesh_file));
+    if (!relative.startsWith("..")) o.mesh_file = relative.toStdString();
+  }
+  try {
+    // Read the text back first: a scene the loader would reject (two obstacles of one name)
+    // is reported now, not when someone opens the file.
+    pipeline::parseScene(pipeline::sceneToJson(scene), path.toStdString(), dir.absolutePath().toStdString());
+    pipeline::writeSceneFile(scene, path.toStdString());
+  } catch (const std::exception& e) {
+    showError("Cannot save the scene:", QString::fromStdString(e.what()));
+    return false;
+  }
+  if (m_world_scene.name.empty()) {
+    m_world_scene.name = scene.name;
+    ik::Scene named = m_obstacles->scene();
+    named.name = scene.name;
+    m_obstacles->setScene(named);
+  }
+  m_status->showMessage("wrote " + path, 5000);
+  return true;
+}
+
+bool MainWindow::loadMesh(const QString& path, double scale) {
+  ik::Obstacle o;
+  o.shape = ik::ObstacleShape::Mesh;
+  try {
+    o.mesh = std::make_shared<ik::TriangleMesh>(pipeline::readMeshFile(path.toStdString(), scale));
+  } catch (const std::exception& e) {
+    showError("Cannot load the mesh:", QString::fromStdString(e.what()));
+    return false;
+  }
+  ik::Scene scene = m_obstacles->scene();
+  const QFileInfo file(path);
+  o.name = widgets::ObstaclePanel::uniqueObstacleName(scene, file.completeBaseName().toStdString());
+  o.mesh_file = file.absoluteFilePath().toStdString();
+  o.mesh_scale = scale;
+  scene.obstacles.push_back(o);
+  if (const auto problem = unusableScene(scene)) {
+    showError("Cannot add the mesh:", path + ": " + QString::fromStdString(*problem));
+    return false;
+  }
+  setScene(scene);
+  m_obstacles->selectObstacle(static_cast<int>(scene.obstacles.size()) - 1);
+  m_status->showMessage(
+      QString("mesh %1: %2 triangles").arg(QString::fromStdString(o.name)).arg(o.mesh->triangles.size()),
+      5000);
+  return true;
+}
+
 void MainWindow::pullReachCloud() {
-  SceneStage* stage = m_scene_stage;
+  pipeline::CollisionStage* stage = m_collision;
   if (!stage || !m_controller.isOpen()) return;
   const std::size_t have_a = m_clouds[0]->samples().size(), have_n = m_clouds[1]->samples().size();
   const int generation = m_cloud_generation;
@@ -665,6 +782,7 @@ void MainWindow::restoreSettings() {
   restoreState(s.value("window/state").toByteArray());
   m_vertical->restoreState(s.value("window/vertical").toByteArray());
   m_stereo_split->restoreState(s.value("window/stereo").toByteArray());
+  m_obstacles->setFileDirectory(s.value("scene/directory").toString());
   m_view.side_by_side = s.value("view/side_by_side", false).toBool();
   m_view.truth_3d = s.value("view/truth_3d", false).toBool();
   m_view.overlay.vision = s.value("view/overlay_vision", true).toBool();
@@ -685,6 +803,7 @@ void MainWindow::saveSettings() const {
   s.setValue("window/state", saveState());
   s.setValue("window/vertical", m_vertical->saveState());
   s.setValue("window/stereo", m_stereo_split->saveState());
+  s.setValue("scene/directory", m_obstacles->fileDirectory());
   s.setValue("view/side_by_side", m_view.side_by_side);
   s.setValue("view/truth_3d", m_view.truth_3d);
   s.setValue("view/overlay_vision", m_view.overlay.vision);

@@ -24,6 +24,10 @@ class QAction;
 class QSplitter;
 class QTimer;
 
+namespace reachlab::pipeline {
+class CollisionStage;
+}  // namespace reachlab::pipeline
+
 namespace reachlab::widgets {
 class CalibrationFlow;
 struct CalibrationOutcome;
@@ -43,7 +47,6 @@ class StereoView;
 namespace reachlab::app {
 
 class RetunableSolver;
-class SceneStage;
 
 struct MainWindowOptions {
   bool use_settings = true;  // read and write QSettings (off for tests and screenshots)
@@ -62,6 +65,16 @@ class MainWindow : public QMainWindow {
   // The obstacles and targets: shown, listed, and sent to the worker as one value.
   void setScene(const ik::Scene& scene);
   const ik::Scene& scene() const { return m_world_scene; }
+  // Scene ▸ / the Scene panel's buttons. Each shows what went wrong in the window (the banner
+  // names the file, the field and what was expected) and then changes nothing: the current
+  // scene, the reach clouds and a running recording stay as they were. False on error.
+  // A built-in scene name (behind-cube, side-box, workbench) or a scene file.
+  bool loadScene(const QString& name_or_file);
+  bool saveScene(const QString& path);
+  // Adds an STL/OBJ file as a mesh obstacle; its coordinates × scale are metres in the world.
+  bool loadMesh(const QString& path, double scale = 1.0);
+  // The error banner over the views plus the status bar's error field.
+  void showError(const QString& title, const QString& detail);
   widgets::ObstaclePanel& obstaclePanel() { return *m_obstacles; }
   widgets::ReachPanel& reachPanel() { return *m_reach; }
   // Asks the worker for the reach samples added since the last call (also on a timer).
@@ -113,8 +126,9 @@ class MainWindow : public QMainWindow {
   void clearCursor();
   void updateStatus();
   void applyLayout();
-  void showError(const QString& title, const QString& detail);
   void onSceneEdited(const ik::Scene& scene);
+  // Null when `scene` can be checked against (the same test the worker's stage makes), else why not.
+  static std::optional<std::string> unusableScene(const ik::Scene& scene);
   void addReachSamples(int generation, const std::vector<ik::ReachSample>& analytic,
                        const std::vector<ik::ReachSample>& numeric);
   void showReach();
@@ -130,7 +144,7 @@ class MainWindow : public QMainWindow {
   // Worker-owned solvers of the open pipeline, only ever touched inside Runner commands.
   RetunableSolver* m_analytic_solver = nullptr;
   RetunableSolver* m_numeric_solver = nullptr;
-  SceneStage* m_scene_stage = nullptr;
+  pipeline::CollisionStage* m_collision = nullptr;
   PipelineCalibration m_calibrated;  // set by the calibration flow, used by every open
   ik::Skeleton m_skeleton;
   pipeline::PipelineSettings m_settings;

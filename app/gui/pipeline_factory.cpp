@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 #include "gui/retunable_solver.h"
-#include "gui/scene_stage.h"
+#include "reachlab/pipeline/collision_stage.h"
 #include "reachlab/pipeline/frame_pipeline.h"
 #include "reachlab/pipeline/frame_source_spec.h"
 #include "reachlab/pipeline/performer_motion.h"
@@ -97,9 +97,13 @@ OpenedPipeline openPipeline(const widgets::SourceRequest& request,
                    analytic->analyticSettings().trunk_hand_weight};
   auto chain = std::make_unique<pipeline::FramePipeline>(*opened.calibration, skeleton, opened.settings,
                                                          std::move(analytic), std::move(numeric));
-  auto stage = std::make_unique<SceneStage>(scene, skeleton);
-  opened.scene_stage = stage.get();
-  chain->addPostureStage(std::move(stage));
+  // The same collision and reach stages as `reachlab-cli collide`: checks timed into
+  // collision_us, tagging into reach_us.
+  auto collision = std::make_shared<pipeline::CollisionStage>(scene, skeleton);
+  opened.collision = collision.get();
+  auto stages = pipeline::collisionPostureStages(std::move(collision));
+  chain->addPostureStage(std::move(stages.first));
+  chain->addPostureStage(std::move(stages.second));
   opened.processor = std::move(chain);
   return opened;
 }

@@ -16,9 +16,12 @@
 #include "reachlab/pipeline/stereo_calibration.h"
 #include "reachlab/widgets/control_panel.h"
 
+namespace reachlab::pipeline {
+class CollisionStage;
+}  // namespace reachlab::pipeline
+
 namespace reachlab::app {
 class RetunableSolver;
-class SceneStage;
 }  // namespace reachlab::app
 
 namespace reachlab::app {
@@ -34,8 +37,10 @@ struct OpenedPipeline {
   // live on the worker). Null when that solver is not in the chain.
   RetunableSolver* analytic = nullptr;
   RetunableSolver* numeric = nullptr;
-  SceneStage* scene_stage = nullptr;  // collision + reach, same rule as the solvers
-  widgets::SolverTuning tuning;       // the values the solvers started with
+  // The pipeline's collision + reach stage (shared by its two posture stages inside
+  // `processor`), same rule as the solvers.
+  pipeline::CollisionStage* collision = nullptr;
+  widgets::SolverTuning tuning;  // the values the solvers started with
 };
 
 // Source kinds this build can open, and the built-in motion names (default first).

@@ -3,7 +3,9 @@
 
 #include <QApplication>
 #include <QDoubleSpinBox>
+#include <QFile>
 #include <QSpinBox>
+#include <QTemporaryDir>
 #include <QTest>
 #include <future>
 
@@ -185,6 +187,91 @@ TEST(Workstation, ObstacleEditsChangeTheCollisionResults) {
   EXPECT_EQ(window.sceneView(0).highlightedBoneCount(widgets::SkeletonSlot::Numeric), 0);
   // The reach cloud arrives from the worker on the status timer.
   QTRY_VERIFY_WITH_TIMEOUT(window.sceneView(0).reachPointCount() > 0, 30000);
+}
+
+}  // namespace
+}  // namespace reachlab::app
+
+namespace reachlab::app {
+namespace {
+
+// A vertical 1 m square through the subject's trunk (x = 0), as an ASCII STL: two triangles.
+void writeWallStl(const QString& path) {
+  QFile f(path);
+  ASSERT_TRUE(f.open(QIODevice::WriteOnly | QIODevice::Text));
+  f.write(
+      "solid wall\n"
+      " facet normal 1 0 0\n  outer loop\n"
+      "   vertex 0 -0.5 0.8\n   vertex 0 0.5 0.8\n   vertex 0 0.5 1.8\n"
+      "  endloop\n endfacet\n"
+      " facet normal 1 0 0\n  outer loop\n"
+      "   vertex 0 -0.5 0.8\n   vertex 0 0.5 1.8\n   vertex 0 -0.5 1.8\n"
+      "  endloop\n endfacet\n"
+      "endsolid wall\n");
+}
+
+TEST(Workstation, SceneFilesAndMeshesLoadSaveAndReachTheWorker) {
+  QTemporaryDir dir;
+  ASSERT_TRUE(dir.isValid());
+  MainWindow window(testOptions());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+
+  // A built-in scene by name: shown in the panel and the 3D view.
+  ASSERT_TRUE(window.loadScene("workbench"));
+  const ik::Scene workbench = window.scene();
+  ASSERT_FALSE(workbench.obstacles.empty());
+  EXPECT_EQ(window.obstaclePanel().scene().obstacles.size(), workbench.obstacles.size());
+  EXPECT_EQ(window.sceneView(0).obstacleActorCount(), static_cast<int>(workbench.obstacles.size()));
+
+  // Saved and read back: the same obstacles and targets.
+  const QString file = dir.filePath("bench.json");
+  ASSERT_TRUE(window.saveScene(file));
+  window.setScene(ik::Scene{});
+  ASSERT_TRUE(window.scene().obstacles.empty());
+  ASSERT_TRUE(window.loadScene(file));
+  ASSERT_EQ(window.scene().obstacles.size(), workbench.obstacles.size());
+  ASSERT_EQ(window.scene().targets.size(), workbench.targets.size());
+  for (std::size_t i = 0; i < workbench.obstacles.size(); ++i) {
+    EXPECT_EQ(window.scene().obstacles[i].name, workbench.obstacles[i].name);
+    EXPECT_LT((window.scene().obstacles[i].position_W - workbench.obstacles[i].position_W).norm(), 1e-9);
+    EXPECT_LT((window.scene().obstacles[i].size - workbench.obstacles[i].size).norm(), 1e-9);
+  }
+
+  // A bad file is shown in the window and changes nothing.
+  const QString bad = dir.filePath("bad.json");
+  {
+    QFile f(bad);
+    ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+    f.write(
+        "{\"reachlab_scene\": 1, \"name\": \"x\", \"obstacles\": [{\"name\": \"b\", \"type\": \"box\"}]}");
+  }
+  EXPECT_FALSE(window.loadScene(bad));
+  EXPECT_TRUE(window.errorBanner().isVisible());
+  EXPECT_TRUE(window.errorBanner().text().contains("bad.json")) << window.errorBanner().text().toStdString();
+  EXPECT_EQ(window.scene().obstacles.size(), workbench.obstacles.size());
+
+  // A mesh obstacle through the trunk: the worker's collision stage sees it.
+  window.setScene(ik::Scene{});
+  const QString stl = dir.filePath("wall.stl");
+  writeWallStl(stl);
+  ASSERT_TRUE(window.loadMesh(stl, 1.0));
+  ASSERT_EQ(window.scene().obstacles.size(), 1u);
+  EXPECT_EQ(window.scene().obstacles[0].shape, ik::ObstacleShape::Mesh);
+  EXPECT_EQ(window.scene().obstacles[0].name, "wall");
+  ASSERT_TRUE(window.openSource(demo("imaginary-box", true)));
+  QTRY_VERIFY_WITH_TIMEOUT(window.sceneView(0).collidingObstacleCount() == 1, 30000);
+  // Saved with the mesh next to the scene file, it refers to it relatively and loads again.
+  const QString with_mesh = dir.filePath("wall_scene.json");
+  ASSERT_TRUE(window.saveScene(with_mesh));
+  QFile saved(with_mesh);
+  ASSERT_TRUE(saved.open(QIODevice::ReadOnly));
+  EXPECT_TRUE(saved.readAll().contains("\"wall.stl\""));
+  window.setScene(ik::Scene{});
+  ASSERT_TRUE(window.loadScene(with_mesh));
+  ASSERT_EQ(window.scene().obstacles.size(), 1u);
+  ASSERT_TRUE(window.scene().obstacles[0].mesh);
+  EXPECT_EQ(window.scene().obstacles[0].mesh->triangles.size(), 2u);
 }
 
 }  // namespace

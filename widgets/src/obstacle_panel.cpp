@@ -2,6 +2,7 @@
 
 #include <QDoubleSpinBox>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QGroupBox>
@@ -108,23 +109,67 @@ ObstaclePanel::ObstaclePanel(QWidget* parent)
   connect(add_box, &QPushButton::clicked, this, &ObstaclePanel::addBox);
   connect(add_target, &QPushButton::clicked, this, &ObstaclePanel::addTarget);
   connect(m_remove, &QPushButton::clicked, this, &ObstaclePanel::removeSelected);
-  connect(load_mesh, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, "Load mesh obstacle", {}, "Meshes (*.stl *.obj)");
-    if (path.isEmpty()) return;
-    bool ok = false;
-    const double scale = QInputDialog::getDouble(
-        this, "Mesh units", "Scale to metres (e.g. 0.001 for millimetres)", 1.0, 1e-6, 1e6, 6, &ok);
-    if (ok) emit loadMeshRequested(path, scale);
-  });
-  connect(load, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, "Load scene", {}, "Scene (*.json)");
-    if (!path.isEmpty()) emit loadSceneRequested(path);
-  });
-  connect(save, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, "Save scene", "scene.json", "Scene (*.json)");
-    if (!path.isEmpty()) emit saveSceneRequested(path);
-  });
+  load_mesh->setToolTip("Add a triangle mesh obstacle from an STL or OBJ file");
+  load->setToolTip("Replace the obstacles and targets with a scene file (JSON, docs/scene-format.md)");
+  save->setToolTip("Write the obstacles and targets as a scene file");
+  connect(load_mesh, &QPushButton::clicked, this, &ObstaclePanel::askLoadMesh);
+  connect(load, &QPushButton::clicked, this, &ObstaclePanel::askLoadScene);
+  connect(save, &QPushButton::clicked, this, &ObstaclePanel::askSaveScene);
   showSelected();
+}
+
+void ObstaclePanel::askLoadMesh() {
+  const QString path = QFileDialog::getOpenFileName(this, "Load mesh obstacle", m_directory,
+                                                    "Meshes (*.stl *.STL *.obj *.OBJ);;All files (*)");
+  if (path.isEmpty()) return;
+  rememberDirectory(path);
+  bool ok = false;
+  const double scale = QInputDialog::getDouble(
+      this, "Mesh units", "Scale to metres (e.g. 0.001 for millimetres)", 1.0, 1e-6, 1e6, 6, &ok);
+  if (ok) emit loadMeshRequested(path, scale);
+}
+
+void ObstaclePanel::askLoadScene() {
+  const QString path =
+      QFileDialog::getOpenFileName(this, "Load scene", m_directory, "Scenes (*.json);;All files (*)");
+  if (path.isEmpty()) return;
+  rememberDirectory(path);
+  emit loadSceneRequested(path);
+}
+
+void ObstaclePanel::askSaveScene() {
+  const QString name = m_scene.name.empty() ? QString("scene") : QString::fromStdString(m_scene.name);
+  const QString start = m_directory.isEmpty() ? name + ".json" : m_directory + "/" + name + ".json";
+  const QString path = QFileDialog::getSaveFileName(this, "Save scene", start, "Scenes (*.json)");
+  if (path.isEmpty()) return;
+  rememberDirectory(path);
+  emit saveSceneRequested(path);
+}
+
+void ObstaclePanel::rememberDirectory(const QString& file) {
+  m_directory = QFileInfo(file).absolutePath();
+}
+
+std::string ObstaclePanel::uniqueObstacleName(const ik::Scene& scene, const std::string& base) {
+  auto taken = [&](const std::string& name) {
+    for (const auto& o : scene.obstacles)
+      if (o.name == name) return true;
+    return false;
+  };
+  std::string name = base;
+  for (int n = 2; taken(name); ++n) name = base + " " + std::to_string(n);
+  return name;
+}
+
+std::string ObstaclePanel::uniqueTargetName(const ik::Scene& scene, const std::string& base) {
+  auto taken = [&](const std::string& name) {
+    for (const auto& t : scene.targets)
+      if (t.name == name) return true;
+    return false;
+  };
+  std::string name = base;
+  for (int n = 2; taken(name); ++n) name = base + " " + std::to_string(n);
+  return name;
 }
 
 void ObstaclePanel::setScene(const ik::Scene& scene) {
@@ -164,7 +209,11 @@ void ObstaclePanel::selectObstacle(int index) {
 
 void ObstaclePanel::addBox() {
   ik::Obstacle o;
-  o.name = "box " + std::to_string(m_scene.obstacles.size() + 1);
+  // "box N", the first N from the count up no other obstacle uses (a scene file needs unique names).
+  for (std::size_t n = m_scene.obstacles.size() + 1;; ++n) {
+    o.name = "box " + std::to_string(n);
+    if (uniqueObstacleName(m_scene, o.name) == o.name) break;
+  }
   o.position_W = Eigen::Vector3d(0.45, -0.45, 0.9);  // in front of the subject, to its right
   o.size = Eigen::Vector3d(0.3, 0.3, 0.3);
   m_scene.obstacles.push_back(o);
@@ -176,7 +225,10 @@ void ObstaclePanel::addBox() {
 
 void ObstaclePanel::addTarget() {
   ik::ProductTarget t;
-  t.name = "target " + std::to_string(m_scene.targets.size() + 1);
+  for (std::size_t n = m_scene.targets.size() + 1;; ++n) {
+    t.name = "target " + std::to_string(n);
+    if (uniqueTargetName(m_scene, t.name) == t.name) break;
+  }
   t.position_W = Eigen::Vector3d(0.5, 0.0, 1.1);
   t.radius = 0.03;
   m_scene.targets.push_back(t);

@@ -3,7 +3,9 @@
 // sends to the worker as one command; file loading and saving are requests the app performs.
 #pragma once
 
+#include <QString>
 #include <QWidget>
+#include <string>
 #include <vector>
 
 #include "reachlab/ik/scene.h"
@@ -33,6 +35,19 @@ class ObstaclePanel : public QWidget {
   void addBox();
   void removeSelected();
   void addTarget();
+  // The file dialogs behind the Load/Save buttons (also the Scene menu's actions); each emits
+  // its request when the user picked a file. They start in fileDirectory(), which follows the
+  // last file picked.
+  void askLoadScene();
+  void askSaveScene();
+  void askLoadMesh();
+  void setFileDirectory(const QString& directory) { m_directory = directory; }
+  const QString& fileDirectory() const { return m_directory; }
+
+  // `base`, or `base 2`, `base 3`, ... : a name no obstacle (or target) of `scene` has yet, as a
+  // scene file requires.
+  static std::string uniqueObstacleName(const ik::Scene& scene, const std::string& base);
+  static std::string uniqueTargetName(const ik::Scene& scene, const std::string& base);
 
  signals:
   void sceneEdited(const reachlab::ik::Scene& scene);
@@ -45,6 +60,7 @@ class ObstaclePanel : public QWidget {
   void refreshList();
   void showSelected();
   void editFromFields();
+  void rememberDirectory(const QString& file);
 
   ik::Scene m_scene;
   std::vector<bool> m_colliding;
@@ -55,6 +71,7 @@ class ObstaclePanel : public QWidget {
   QDoubleSpinBox* m_yaw_deg;
   QPushButton* m_remove;
   bool m_quiet = false;
+  QString m_directory;
 };
 
 }  // namespace reachlab::widgets
