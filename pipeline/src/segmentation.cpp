@@ -49,6 +49,11 @@ cv::Mat diskKernel(int radius) {
   return cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * radius + 1, 2 * radius + 1));
 }
 
+// Morphology on a box of a larger image: OpenCV reads the border from the pixels around the
+// box unless told not to, and around m_tmp's box they are stale (earlier frames, earlier
+// allocations): frame results then depended on the heap, run to run.
+constexpr int kIsolatedBorder = cv::BORDER_CONSTANT | cv::BORDER_ISOLATED;
+
 }  // namespace
 
 ColourClassifier::ColourClassifier() : m_lut(32 * 32 * 32, 0) {
@@ -206,12 +211,12 @@ void ImageSegmenter::classify(const cv::Mat& bgr, const ColourClassifier& classi
   m_tmp.create(m_raw.size(), CV_8UC1);
   if (!m_open_kernel.empty()) {
     cv::Mat src = m_raw(m_work), dst = m_tmp(m_work);
-    cv::morphologyEx(src, dst, cv::MORPH_OPEN, m_open_kernel);
+    cv::morphologyEx(src, dst, cv::MORPH_OPEN, m_open_kernel, cv::Point(-1, -1), 1, kIsolatedBorder);
     dst.copyTo(src);
   }
   if (!m_close_kernel.empty()) {
     cv::Mat src = m_raw(m_work), dst = m_tmp(m_work);
-    cv::morphologyEx(src, dst, cv::MORPH_CLOSE, m_close_kernel);
+    cv::morphologyEx(src, dst, cv::MORPH_CLOSE, m_close_kernel, cv::Point(-1, -1), 1, kIsolatedBorder);
     dst.copyTo(src);
   }
 }
