@@ -1,5 +1,6 @@
 #include "reachlab/pipeline/collision_stage.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -28,6 +29,21 @@ void CollisionStage::setScene(const ik::Scene& scene) {
 
 void CollisionStage::setSkeleton(const ik::Skeleton& skeleton) {
   sizes_ = ik::bodySizesFor(skeleton);
+}
+
+void CollisionStage::setThresholds(const ik::CollisionSettings& collision, const ik::ReachSettings& reach) {
+  if (collision.near_miss_distance != settings_.collision.near_miss_distance) {
+    world_ = ik::CollisionWorld(scene_, collision);
+    settings_.collision = collision;
+  }
+  const bool rebin = reach.voxel_size != settings_.reach.voxel_size;
+  settings_.reach = reach;
+  if (!rebin) return;
+  for (ik::ReachCloud* cloud : {&analytic_cloud_, &numeric_cloud_}) {
+    ik::ReachCloud rebinned(reach, std::max(settings_.expected_samples, cloud->samples().size()));
+    for (const ik::ReachSample& sample : cloud->samples()) rebinned.add(sample);
+    *cloud = std::move(rebinned);
+  }
 }
 
 void CollisionStage::clearClouds() {
@@ -80,6 +96,9 @@ class CollisionCheckStage final : public PostureStage {
   explicit CollisionCheckStage(std::shared_ptr<CollisionStage> stage) : stage_(std::move(stage)) {}
   void process(FrameResult& result) override { stage_->checkCollisions(result); }
   double StageTimings::*timingField() const override { return &StageTimings::collision_us; }
+  void applySettings(const PipelineSettings& settings) override {
+    stage_->setThresholds(settings.collision, settings.reach);
+  }
 
  private:
   std::shared_ptr<CollisionStage> stage_;
@@ -90,6 +109,9 @@ class ReachTagStage final : public PostureStage {
   explicit ReachTagStage(std::shared_ptr<CollisionStage> stage) : stage_(std::move(stage)) {}
   void process(FrameResult& result) override { stage_->tagReach(result); }
   double StageTimings::*timingField() const override { return &StageTimings::reach_us; }
+  void applySettings(const PipelineSettings& settings) override {
+    stage_->setThresholds(settings.collision, settings.reach);
+  }
 
  private:
   std::shared_ptr<CollisionStage> stage_;
@@ -101,6 +123,21 @@ std::pair<std::unique_ptr<PostureStage>, std::unique_ptr<PostureStage>> collisio
     std::shared_ptr<CollisionStage> stage) {
   if (!stage) throw std::invalid_argument("collisionPostureStages: null stage");
   return {std::make_unique<CollisionCheckStage>(stage), std::make_unique<ReachTagStage>(stage)};
+}
+
+std::shared_ptr<CollisionStage> addCollisionStages(FramePipeline& pipeline, const ik::Scene& scene,
+                                                   const ik::Skeleton& skeleton,
+                                                   const CollisionStageSettings& settings) {
+  std::shared_ptr<CollisionStage> stage;
+  try {
+    stage = std::make_shared<CollisionStage>(scene, skeleton, settings);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("scene '" + scene.name + "': " + e.what());
+  }
+  auto stages = collisionPostureStages(stage);
+  pipeline.addPostureStage(std::move(stages.first));  // applies the pipeline's thresholds
+  pipeline.addPostureStage(std::move(stages.second));
+  return stage;
 }
 
 }  // namespace reachlab::pipeline

@@ -126,7 +126,7 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
   std::optional<ik::CollisionWorld> world;
   ik::BodySizes sizes = ik::bodySizesFor(skeleton);
   if (options.scene) {
-    world.emplace(*options.scene);
+    world.emplace(*options.scene, options.settings.collision);
     r.has_scene = true;
     r.scene_name = options.scene->name;
     r.obstacles = options.scene->obstacles.size();
@@ -207,12 +207,12 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
     };
 
     const ik::Posture& analytic = truth_analytic ? truth_analytic->solve(goals) : result.analytic;
-    accumulate(r.solvers[0], analytic, goals, reference, check(analytic), truth_colliding, options.reach,
-               result.index);
+    accumulate(r.solvers[0], analytic, goals, reference, check(analytic), truth_colliding,
+               options.settings.reach, result.index);
     for (std::size_t k = 0; k < options.pik_steps.size(); ++k) {
       const ik::Posture& posture = side_by_side[k] ? side_by_side[k]->solve(goals) : result.numeric;
-      accumulate(r.solvers[1 + k], posture, goals, reference, check(posture), truth_colliding, options.reach,
-                 result.index);
+      accumulate(r.solvers[1 + k], posture, goals, reference, check(posture), truth_colliding,
+                 options.settings.reach, result.index);
     }
     if (progress) progress(r.frames, total);
   }

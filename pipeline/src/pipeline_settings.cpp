@@ -91,6 +91,18 @@ void read(const json& j, PipelineSettings& s) {
     r.choice("mode", s.solvers.mode, kSolverModeNames);
     r.finish();
   }
+  if (const json* o = root.object("collision")) {
+    ObjectReader r(*o, "collision");
+    r.number("near_miss_distance", s.collision.near_miss_distance, 0.0, 1.0);
+    r.finish();
+  }
+  if (const json* o = root.object("reach")) {
+    ObjectReader r(*o, "reach");
+    r.number("residual_threshold", s.reach.residual_threshold, 1e-5, 1.0);
+    r.number("voxel_size", s.reach.voxel_size, 1e-3, 1.0);
+    r.number("target_tolerance", s.reach.target_tolerance, 0.0, 1.0);
+    r.finish();
+  }
   root.finish();
 }
 
@@ -127,6 +139,10 @@ json write(const PipelineSettings& s) {
                  {"joint_inset_m", s.wrists.joint_inset_m}};
   j["cog"] = {{"enabled", s.cog.enabled}};
   j["solvers"] = {{"mode", kSolverModeNames[static_cast<std::size_t>(s.solvers.mode)]}};
+  j["collision"] = {{"near_miss_distance", s.collision.near_miss_distance}};
+  j["reach"] = {{"residual_threshold", s.reach.residual_threshold},
+                {"voxel_size", s.reach.voxel_size},
+                {"target_tolerance", s.reach.target_tolerance}};
   return j;
 }
 

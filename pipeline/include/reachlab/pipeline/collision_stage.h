@@ -43,6 +43,10 @@ class CollisionStage {
   void setScene(const ik::Scene& scene);
   void setSkeleton(const ik::Skeleton& skeleton);
   void clearClouds();
+  // New thresholds (PipelineSettings::collision / ::reach): rebuilds the world when the near-miss
+  // distance changed and re-bins the clouds' samples when the voxel size did; call between frames.
+  void setThresholds(const ik::CollisionSettings& collision, const ik::ReachSettings& reach);
+  const CollisionStageSettings& settings() const { return settings_; }
 
   const ik::Scene& scene() const { return scene_; }
   const ik::BodySizes& bodySizes() const { return sizes_; }
@@ -63,8 +67,17 @@ class CollisionStage {
 };
 
 // The stage as FramePipeline posture stages: collision checks (timed into collision_us), then
-// reach tagging (reach_us), both working on the one shared CollisionStage.
+// reach tagging (reach_us), both working on the one shared CollisionStage. The pipeline's
+// settings (collision and reach thresholds) reach the stage through PostureStage::applySettings.
 std::pair<std::unique_ptr<PostureStage>, std::unique_ptr<PostureStage>> collisionPostureStages(
     std::shared_ptr<CollisionStage> stage);
+
+// `--scene` wherever the pipeline runs (CLI track/evaluate/synth, the workstation's --demo,
+// vision reanalysis): a CollisionStage for `scene` appended to `pipeline` as its two posture
+// stages, with the pipeline's collision and reach thresholds. Returns the stage (for its
+// clouds and summaries). Throws std::invalid_argument naming the scene when it is unusable.
+std::shared_ptr<CollisionStage> addCollisionStages(FramePipeline& pipeline, const ik::Scene& scene,
+                                                   const ik::Skeleton& skeleton,
+                                                   const CollisionStageSettings& settings = {});
 
 }  // namespace reachlab::pipeline

@@ -21,8 +21,8 @@
 namespace reachlab::pipeline {
 
 struct EvaluationOptions {
-  SyntheticSourceOptions source;                // motion, resolution, seed, appearance (loop must be false)
-  PipelineSettings settings;                    // vision settings; solver mode is forced to Both
+  SyntheticSourceOptions source;  // motion, resolution, seed, appearance (loop must be false)
+  PipelineSettings settings;      // vision, collision and reach thresholds; solver mode is forced to Both
   std::vector<int> pik_steps = {1, 5, 10, 20};  // PIK step budgets run side by side
   int live_pik_steps = 5;          // the budget of the PIK inside the FramePipeline (one of pik_steps)
   std::optional<ik::Scene> scene;  // collision precision/recall and reach tags when given
@@ -35,7 +35,6 @@ struct EvaluationOptions {
   // the vision goals, separating IK error from vision error. Vision still runs (with its own
   // analytic elbow feedback) and is scored as usual.
   bool goals_from_truth = false;
-  ik::ReachSettings reach;
 };
 
 // Frames where a solver's body collided with the scene, against the performer's true body

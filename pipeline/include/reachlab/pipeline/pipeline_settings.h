@@ -6,6 +6,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "reachlab/ik/collision.h"
+#include "reachlab/ik/reach.h"
+
 namespace reachlab::pipeline {
 
 // How the silhouette is separated from the background.
@@ -82,8 +85,10 @@ struct SolverSettings {
   SolverMode mode = SolverMode::Both;  // which PostureSolver(s) run on the goals
 };
 
-// Post-IK stages (collision, reach tagging) keep their settings in their own structs; they
-// are added here as members when they land.
+// The post-IK stages' thresholds are the ik structs themselves (JSON "collision" and "reach"):
+// collision.near_miss_distance (m), reach.residual_threshold (m, wrist IK residual above it:
+// unreachable), reach.voxel_size (m, envelope voxel edge), reach.target_tolerance (m). They
+// are saved with every session and honoured by reanalysis.
 struct PipelineSettings {
   SegmentationSettings segmentation;
   SkinSettings skin;
@@ -93,6 +98,8 @@ struct PipelineSettings {
   WristSettings wrists;
   CogSettings cog;
   SolverSettings solvers;
+  ik::CollisionSettings collision;
+  ik::ReachSettings reach;
 };
 
 // Bad settings JSON: the message names the field path (e.g. "tracking3d.lost_after_frames")
