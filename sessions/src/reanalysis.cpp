@@ -6,9 +6,16 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include <filesystem>
+
 #include "h5_io.h"
 #include "hdf5_errors.h"
+#include "reachlab/pipeline/collision_stage.h"
+#include "reachlab/pipeline/frame_pipeline.h"
+#include "reachlab/pipeline/scene_file.h"
+#include "reachlab/pipeline/solver_settings_json.h"
 #include "reachlab/sessions/errors.h"
+#include "reachlab/sessions/session_frame_source.h"
 #include "session_schema.h"
 
 namespace reachlab::sessions {
@@ -51,11 +58,233 @@ std::string settingsJson(const ReanalysisOptions& o) {
                        {"rest_gain", p.rest_gain},
                        {"max_optimisation_norm", p.max_optimisation_norm},
                        {"observer_enabled", p.observer.enabled}};
-  j["source"] = "stored goals (/frames/goals)";
+  if (o.vision) {
+    j["source"] = "stored stereo frames (/frames/images): vision rerun";
+    j["pipeline"] = nlohmann::json::parse(pipeline::settingsToJson(o.pipeline_settings));
+    j["live_pik_steps"] = o.pik_settings.steps;
+    j["scene"] = o.scene ? nlohmann::json(o.scene->name) : nlohmann::json(nullptr);
+  } else {
+    j["source"] = "stored goals (/frames/goals)";
+  }
   return j.dump();
 }
 
+// The values of a frame's result the analysis keeps: everything but images, silhouettes and
+// blob lists (which would allocate per frame and are not stored).
+void keepForAnalysis(const pipeline::FrameResult& from, pipeline::FrameResult& to) {
+  to.index = from.index;
+  to.t_s = from.t_s;
+  to.goals = from.goals;
+  to.analytic = from.analytic;
+  to.numeric = from.numeric;
+  to.truth = from.truth;
+  to.collision_analytic = from.collision_analytic;
+  to.collision_numeric = from.collision_numeric;
+  to.collision_truth = from.collision_truth;
+  to.reach = from.reach;
+  to.timings = from.timings;
+  const pipeline::VisionResult& v = from.vision;
+  pipeline::VisionResult& w = to.vision;
+  w.valid = v.valid;
+  w.effectors = v.effectors;
+  w.wrist_W = v.wrist_W;
+  w.wrist_found = v.wrist_found;
+  w.wrist_px_reprojected = v.wrist_px_reprojected;
+  w.cog_W = v.cog_W;
+  w.cog_found = v.cog_found;
+  w.cog_px_reprojected = v.cog_px_reprojected;
+  w.chroma_key = v.chroma_key;
+  for (std::size_t k = 0; k < 2; ++k) {
+    w.views[k].silhouette_box = v.views[k].silhouette_box;
+    w.views[k].wrist_px = v.views[k].wrist_px;
+    w.views[k].wrist_found = v.views[k].wrist_found;
+    w.views[k].elbow_px = v.views[k].elbow_px;
+    w.views[k].cog_px = v.views[k].cog_px;
+    w.views[k].cog_found = v.views[k].cog_found;
+  }
+}
+
+std::string describeSettingsError(const std::string& path, const std::string& stage,
+                                  const std::exception& e) {
+  return path + ": /settings attribute " + stage + " is not usable: " + e.what();
+}
+
 }  // namespace
+
+RecordedSettings recordedSettings(const SessionReader& reader) {
+  RecordedSettings out;
+  const auto& stored = reader.metadata().settings_json;
+  const auto parse = [&](const char* stage, auto&& from_json) {
+    const auto it = stored.find(stage);
+    if (it == stored.end()) return;
+    try {
+      from_json(it->second);
+    } catch (const std::exception& e) {
+      throw FormatError(describeSettingsError(reader.path(), stage, e));
+    }
+  };
+  parse("pipeline", [&](const std::string& j) { out.pipeline = pipeline::settingsFromJson(j); });
+  parse("analytic", [&](const std::string& j) { out.analytic = pipeline::analyticSettingsFromJson(j); });
+  parse("pik", [&](const std::string& j) { out.pik = pipeline::pikSettingsFromJson(j); });
+  return out;
+}
+
+std::optional<ik::Scene> recordedScene(const SessionReader& reader) {
+  const std::string& text = reader.metadata().scene_json;
+  if (text.empty() || nlohmann::json::parse(text, nullptr, false) == nlohmann::json::object())
+    return std::nullopt;
+  const std::filesystem::path dir = std::filesystem::path(reader.path()).parent_path();
+  try {
+    return pipeline::parseScene(text, reader.path() + ": /scene", dir.string());
+  } catch (const pipeline::SceneError& e) {
+    throw FormatError(e.what());
+  }
+}
+
+ReanalysisOptions recordedReanalysisOptions(const SessionReader& reader) {
+  const RecordedSettings recorded = recordedSettings(reader);
+  ReanalysisOptions o;
+  o.analytic_settings = recorded.analytic;
+  o.pik_settings = recorded.pik;
+  o.pipeline_settings = recorded.pipeline;
+  o.scene = recordedScene(reader);
+  return o;
+}
+
+ReanalysisResult computeVisionReanalysis(const SessionReader& reader, const ReanalysisOptions& options,
+                                         const ProgressCallback& progress) {
+  validateOptions(options);
+  if (!options.vision) throw std::invalid_argument("computeVisionReanalysis: options.vision is not set");
+  const SessionMetadata& meta = reader.metadata();
+  if (reader.imageStorage() == ImageStorage::None)
+    throw std::invalid_argument(reader.path() +
+                                " stores no stereo frames (image_storage none): vision reanalysis needs a "
+                                "session recorded with images raw, jpeg or png");
+  if (!meta.skeleton)
+    throw FormatError(reader.path() + " has no /skeleton: the solvers cannot be rebuilt for reanalysis");
+  if (!meta.calibration)
+    throw FormatError(reader.path() + " has no /calibration: vision cannot triangulate for reanalysis");
+  try {
+    pipeline::validateSettings(options.pipeline_settings);
+  } catch (const pipeline::SettingsError& e) {
+    throw std::invalid_argument(std::string("reanalysis pipeline settings: ") + e.what());
+  }
+  const ik::Skeleton& skeleton = *meta.skeleton;
+  const std::size_t n = reader.frameCount();
+  ReanalysisResult result;
+  result.frames = n;
+  result.analysis.name = options.name;
+  result.analysis.created_utc = detail::utcNow();
+  result.analysis.settings_json = settingsJson(options);
+
+  // The live configuration: both solvers in the pipeline (the analytic elbows steer the next
+  // frame's wrist search), collision + reach after them when there is a scene.
+  pipeline::PipelineSettings settings = options.pipeline_settings;
+  settings.solvers.mode = pipeline::SolverMode::Both;
+  const int live_steps = std::max(1, options.pik_settings.steps);
+  ik::PikSettings live_pik = options.pik_settings;
+  live_pik.steps = live_steps;
+  pipeline::FramePipeline pipe(*meta.calibration, skeleton, settings,
+                               std::make_unique<ik::AnalyticSolver>(skeleton, options.analytic_settings),
+                               std::make_unique<ik::PikSolver>(skeleton, live_pik));
+  if (options.scene) {
+    pipeline::CollisionStageSettings stage_settings;
+    stage_settings.expected_samples = 4 * n + 4;
+    std::shared_ptr<pipeline::CollisionStage> stage;
+    try {
+      stage = std::make_shared<pipeline::CollisionStage>(*options.scene, skeleton, stage_settings);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("reanalysis scene: ") + e.what());
+    }
+    auto stages = pipeline::collisionPostureStages(stage);
+    pipe.addPostureStage(std::move(stages.first));
+    pipe.addPostureStage(std::move(stages.second));
+  }
+
+  // Tracks: the pipeline's analytic and live PIK, and every other PIK budget on the new goals.
+  struct Extra {
+    AnalysisTrack track;
+    std::unique_ptr<ik::PikSolver> solver;
+  };
+  std::optional<AnalysisTrack> analytic_track, live_track;
+  if (options.analytic) analytic_track = AnalysisTrack{"analytic", ik::SolverKind::Analytic, 0, {}};
+  std::vector<Extra> extras;
+  for (int steps : options.pik_steps) {
+    AnalysisTrack track{"pik_" + std::to_string(steps), ik::SolverKind::Numeric, steps, {}};
+    if (steps == live_steps && !live_track) {
+      live_track = std::move(track);
+      continue;
+    }
+    ik::PikSettings s = options.pik_settings;
+    s.steps = steps;
+    extras.push_back({std::move(track), std::make_unique<ik::PikSolver>(skeleton, s)});
+  }
+  for (AnalysisTrack* t : {analytic_track ? &*analytic_track : nullptr, live_track ? &*live_track : nullptr})
+    if (t) t->postures.resize(n);
+  for (Extra& e : extras) e.track.postures.resize(n);
+  result.frame_results.resize(n);
+
+  // A non-owning view of the caller's reader: the source replays its frames in order.
+  SessionFrameSource source(
+      std::shared_ptr<const SessionReader>(std::shared_ptr<const SessionReader>(), &reader));
+  pipeline::StereoFrame frame;
+  pipeline::FrameResult work;  // reused: the pipeline's per-frame buffers stay warm
+  pipe.reset();
+  const std::size_t report_every = std::clamp<std::size_t>(n / 100, 1, 64);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < n; ++i) {
+    const pipeline::SourceStatus status = source.next(frame);
+    if (status.state != pipeline::SourceState::Ok)
+      throw FormatError(reader.path() + ": replaying frame row " + std::to_string(i) +
+                        " failed: " + status.message);
+    work.index = frame.index;
+    work.t_s = frame.t_s;
+    work.truth = frame.truth;
+    work.timings = {};
+    const auto f0 = std::chrono::steady_clock::now();
+    pipe.process(frame, work);
+    work.timings.total_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - f0).count();
+    pipeline::FrameResult& r = result.frame_results[i];
+    keepForAnalysis(work, r);
+    if (analytic_track) analytic_track->postures[i] = r.analytic;
+    if (live_track) live_track->postures[i] = r.numeric;
+    for (Extra& e : extras) e.track.postures[i] = e.solver->solve(r.goals);
+    if ((i + 1) % report_every == 0 && progress && !progress(static_cast<double>(i + 1) / n)) {
+      result.cancelled = true;
+      result.frame_results.clear();
+      result.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return result;
+    }
+  }
+  result.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (analytic_track) result.analysis.tracks.push_back(std::move(*analytic_track));
+  // Tracks in the order of options.pik_steps, the live one among them.
+  for (int steps : options.pik_steps) {
+    if (live_track && steps == live_steps) {
+      result.analysis.tracks.push_back(std::move(*live_track));
+      live_track.reset();
+      continue;
+    }
+    for (Extra& e : extras)
+      if (e.track.pik_steps == steps && !e.track.postures.empty()) {
+        result.analysis.tracks.push_back(std::move(e.track));
+        e.track.postures.clear();
+        break;
+      }
+  }
+  AnalysisFrames frames;
+  frames.goals.reserve(n);
+  frames.timings.reserve(n);
+  for (const pipeline::FrameResult& r : result.frame_results) {
+    frames.goals.push_back(r.goals);
+    frames.timings.push_back(r.timings);
+    if (options.scene) frames.reach.push_back(r.reach);
+  }
+  result.analysis.frames = std::move(frames);
+  if (progress) progress(1.0);
+  return result;
+}
 
 ReanalysisResult computeIkReanalysis(const SessionReader& reader, const ReanalysisOptions& options,
                                      const ProgressCallback& progress) {
@@ -115,7 +344,8 @@ ReanalysisResult computeIkReanalysis(const SessionReader& reader, const Reanalys
   return result;
 }
 
-void writeAnalysis(const std::string& path, const Analysis& analysis, bool overwrite) {
+void writeAnalysis(const std::string& path, const Analysis& analysis, bool overwrite,
+                   const std::vector<pipeline::FrameResult>* frame_results) {
   detail::silenceHdf5();
   try {
     H5::H5File file;
@@ -153,6 +383,12 @@ void writeAnalysis(const std::string& path, const Analysis& analysis, bool overw
       for (const ik::Posture& p : track.postures) writer.append(p);
       writer.write();
     }
+    if (frame_results) {
+      H5::Group frames = detail::createGroup(group, "frames");
+      detail::FrameColumnsWriter writer(frames, false, 1024, 1, false);
+      for (const pipeline::FrameResult& r : *frame_results) writer.append(r);
+      writer.write();
+    }
     file.close();
   } catch (const H5::Exception& e) {
     throw IoError(path + ": writing analysis '" + analysis.name + "' failed: " + detail::describe(e));
@@ -168,9 +404,11 @@ ReanalysisResult reanalyze(const std::string& path, const ReanalysisOptions& opt
     validateOptions(options);
     if (!options.overwrite && std::find(names.begin(), names.end(), options.name) != names.end())
       throw std::invalid_argument(path + " already has an analysis named '" + options.name + "'");
-    result = computeIkReanalysis(reader, options, progress);
+    result = options.vision ? computeVisionReanalysis(reader, options, progress)
+                            : computeIkReanalysis(reader, options, progress);
   }
-  if (!result.cancelled) writeAnalysis(path, result.analysis, options.overwrite);
+  if (!result.cancelled)
+    writeAnalysis(path, result.analysis, options.overwrite, options.vision ? &result.frame_results : nullptr);
   return result;
 }
 

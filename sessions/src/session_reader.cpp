@@ -26,12 +26,6 @@ namespace {
 constexpr std::size_t kJoints = ik::kJointCount;
 constexpr std::uint64_t kMaxRecoveryBytes = std::uint64_t{4} << 30;
 
-std::optional<Eigen::Vector3d> goalAt(const std::vector<double>& v, std::size_t i) {
-  const Eigen::Vector3d p(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-  if (!p.allFinite()) return std::nullopt;
-  return p;
-}
-
 // Format v1 groups keep their links compact (see detail::createGroup); enumerating a dense
 // group of a damaged file can crash libhdf5 1.10.8, so such a group is refused before.
 void requireCompactLinks(const H5::Group& group, const std::string& path) {
@@ -259,30 +253,8 @@ void SessionReader::Impl::readFrames() {
   frames.index.assign(index.begin(), index.end());
   frames.t_s = t;
 
-  H5::Group timings_group = g.openGroup("timings");
-  frames.timings.resize(rows);
-  for (std::size_t s = 0; s < detail::kStageNames.size(); ++s) {
-    const auto v =
-        readDoubles(timings_group, std::string(detail::kStageNames[s]) + "_us", "/frames/timings", rows, {});
-    for (std::size_t i = 0; i < rows; ++i) {
-      pipeline::StageTimings& tm = frames.timings[i];
-      double* fields[] = {&tm.source_us,    &tm.vision_us, &tm.analytic_us, &tm.numeric_us,
-                          &tm.collision_us, &tm.reach_us,  &tm.total_us};
-      *fields[s] = v[i];
-    }
-  }
-  if (!g.nameExists("goals")) throw FormatError("missing group /frames/goals");
-  H5::Group goals = g.openGroup("goals");
-  std::array<std::vector<double>, 4> goal_values;
-  for (std::size_t k = 0; k < 4; ++k)
-    goal_values[k] = readDoubles(goals, detail::kGoalNames[k], "/frames/goals", rows, {3});
-  frames.goals.resize(rows);
-  for (std::size_t i = 0; i < rows; ++i) {
-    frames.goals[i].head_W = goalAt(goal_values[0], i);
-    frames.goals[i].wrist_left_W = goalAt(goal_values[1], i);
-    frames.goals[i].wrist_right_W = goalAt(goal_values[2], i);
-    frames.goals[i].cog_W = goalAt(goal_values[3], i);
-  }
+  frames.timings = detail::readTimingColumns(g, rows, "/frames");
+  frames.goals = detail::readGoalColumns(g, rows, "/frames");
   if (!g.nameExists("postures")) throw FormatError("missing group /frames/postures");
   H5::Group postures = g.openGroup("postures");
   for (const char* name : {"analytic", "numeric"})
@@ -462,6 +434,20 @@ Analysis SessionReader::readAnalysis(const std::string& name) const {
     for (hsize_t i = 0; i < g.getNumObjs(); ++i) {
       const std::string track_name = g.getObjnameByIdx(i);
       if (g.childObjType(track_name) != H5O_TYPE_GROUP) continue;
+      if (track_name == "frames") {  // a vision reanalysis's goals, timings, collision, reach
+        const H5::Group f = g.openGroup(track_name);
+        const std::string fp = path + "/frames";
+        requireCompactLinks(f, fp);
+        AnalysisFrames frames;
+        frames.goals = detail::readGoalColumns(f, rows, fp);
+        frames.timings = detail::readTimingColumns(f, rows, fp);
+        frames.reach = detail::readReachColumns(f, rows, fp);
+        for (std::size_t r = 0; r < frames.reach.size(); ++r)
+          for (auto* samples : {&frames.reach[r].analytic, &frames.reach[r].numeric})
+            for (ik::ReachSample& sample : *samples) sample.frame = m_impl->frames.index[r];
+        a.frames = std::move(frames);
+        continue;
+      }
       H5::Group t = g.openGroup(track_name);
       AnalysisTrack track;
       track.name = track_name;

@@ -21,8 +21,10 @@ ErrorSummary summarize(const ik::ErrorStatistics& s) {
   return {s.count(), s.mean(), s.rmse(), s.stddev(), s.max()};
 }
 
+// `goals` are the goals the track was solved for: the recording's, or a vision reanalysis's own.
 TrackReport trackReport(const std::string& name, ik::SolverKind solver, int steps,
-                        const std::vector<ik::Posture>& postures, const FrameColumns& frames) {
+                        const std::vector<ik::Posture>& postures, const std::vector<ik::EffectorGoals>& goals,
+                        const FrameColumns& frames) {
   TrackReport r;
   r.name = name;
   r.solver = solver;
@@ -36,7 +38,7 @@ TrackReport trackReport(const std::string& name, ik::SolverKind solver, int step
     if (p.valid) ++r.valid_frames;
     r.status_counts[static_cast<std::size_t>(p.stats.status)]++;
     for (int side = 0; side < 2; ++side) {
-      if (const auto e = ik::wristGoalError(p, frames.goals[i], static_cast<ik::Side>(side))) {
+      if (const auto e = ik::wristGoalError(p, goals[i], static_cast<ik::Side>(side))) {
         wrist[side].add(*e);
         r.wrist_error_series[i][side] = *e;
       }
@@ -61,6 +63,22 @@ TrackReport trackReport(const std::string& name, ik::SolverKind solver, int step
   return r;
 }
 
+// Goals against the true head and wrists: head, wrist L, wrist R.
+std::array<ErrorSummary, 3> visionTruthErrors(const std::vector<ik::EffectorGoals>& goals,
+                                              const FrameColumns& f) {
+  std::array<ik::ErrorStatistics, 3> vision;
+  for (std::size_t i = 0; i < f.size() && i < f.truth.size() && i < goals.size(); ++i) {
+    if (!f.truth[i]) continue;
+    const auto& p = f.truth[i]->p_W;
+    const std::optional<Eigen::Vector3d>* g[3] = {&goals[i].head_W, &goals[i].wrist_left_W,
+                                                  &goals[i].wrist_right_W};
+    const ik::Joint joints[3] = {ik::Joint::Head, ik::Joint::WristLeft, ik::Joint::WristRight};
+    for (int k = 0; k < 3; ++k)
+      if (*g[k]) vision[k].add((**g[k] - p[ik::index(joints[k])]).norm());
+  }
+  return {summarize(vision[0]), summarize(vision[1]), summarize(vision[2])};
+}
+
 nlohmann::json summaryJson(const ErrorSummary& s) {
   return {{"count", s.count},
           {"mean_mm", s.mean * 1e3},
@@ -83,13 +101,18 @@ SessionReport buildReport(const SessionReader& reader, const std::optional<std::
     return std::any_of(v.begin(), v.end(), [](const ik::Posture& p) { return p.valid; });
   };
   if (has_valid(f.analytic))
-    report.tracks.push_back(trackReport("recorded_analytic", ik::SolverKind::Analytic, 0, f.analytic, f));
+    report.tracks.push_back(
+        trackReport("recorded_analytic", ik::SolverKind::Analytic, 0, f.analytic, f.goals, f));
   if (has_valid(f.numeric))
-    report.tracks.push_back(trackReport("recorded_numeric", ik::SolverKind::Numeric, 0, f.numeric, f));
+    report.tracks.push_back(
+        trackReport("recorded_numeric", ik::SolverKind::Numeric, 0, f.numeric, f.goals, f));
   if (analysis) {
     const Analysis a = reader.readAnalysis(*analysis);
+    const std::vector<ik::EffectorGoals>& goals = a.frames ? a.frames->goals : f.goals;
     for (const AnalysisTrack& t : a.tracks)
-      report.tracks.push_back(trackReport(a.name + "/" + t.name, t.solver, t.pik_steps, t.postures, f));
+      report.tracks.push_back(
+          trackReport(a.name + "/" + t.name, t.solver, t.pik_steps, t.postures, goals, f));
+    if (a.frames && !f.truth.empty()) report.analysis_vision_truth = visionTruthErrors(a.frames->goals, f);
   }
   const char* names[7] = {"source", "vision", "analytic", "numeric", "collision", "reach", "total"};
   for (int s = 0; s < 7; ++s) {
@@ -103,20 +126,7 @@ SessionReport buildReport(const SessionReader& reader, const std::optional<std::
     const pipeline::TimingSummary summary = pipeline::summarizeTimings(std::move(values));
     report.stages.push_back({names[s], summary.samples, summary.median, summary.p95});
   }
-  if (!f.truth.empty()) {
-    std::array<ik::ErrorStatistics, 3> vision;
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      if (!f.truth[i]) continue;
-      const auto& p = f.truth[i]->p_W;
-      const std::optional<Eigen::Vector3d>* goals[3] = {&f.goals[i].head_W, &f.goals[i].wrist_left_W,
-                                                        &f.goals[i].wrist_right_W};
-      const ik::Joint joints[3] = {ik::Joint::Head, ik::Joint::WristLeft, ik::Joint::WristRight};
-      for (int k = 0; k < 3; ++k)
-        if (*goals[k]) vision[k].add((**goals[k] - p[ik::index(joints[k])]).norm());
-    }
-    report.vision_truth =
-        std::array<ErrorSummary, 3>{summarize(vision[0]), summarize(vision[1]), summarize(vision[2])};
-  }
+  if (!f.truth.empty()) report.vision_truth = visionTruthErrors(f.goals, f);
   if (!f.reach.empty()) {
     ik::ReachCloud cloud({}, f.reach.size() * 4);
     for (const ik::FrameReach& r : f.reach)
@@ -170,6 +180,11 @@ std::string reportJson(const SessionReport& r) {
     j["vision_goal_truth_errors"] = {{"head", summaryJson((*r.vision_truth)[0])},
                                      {"wrist_left", summaryJson((*r.vision_truth)[1])},
                                      {"wrist_right", summaryJson((*r.vision_truth)[2])}};
+  }
+  if (r.analysis_vision_truth) {
+    j["analysis_vision_goal_truth_errors"] = {{"head", summaryJson((*r.analysis_vision_truth)[0])},
+                                              {"wrist_left", summaryJson((*r.analysis_vision_truth)[1])},
+                                              {"wrist_right", summaryJson((*r.analysis_vision_truth)[2])}};
   }
   if (r.reach) {
     const ik::ReachSummary& s = *r.reach;

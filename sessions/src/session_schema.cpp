@@ -84,7 +84,8 @@ void PostureColumnsWriter::write() {
     c->write();
 }
 
-FrameColumnsWriter::FrameColumnsWriter(H5::Group& frames, bool with_truth, hsize_t chunk, int deflate)
+FrameColumnsWriter::FrameColumnsWriter(H5::Group& frames, bool with_truth, hsize_t chunk, int deflate,
+                                       bool with_postures)
     : m_index(frames, "index", Element::I64, {}, chunk, deflate),
       m_t(frames, "t_s", Element::F64, {}, chunk, deflate),
       m_with_truth(with_truth) {
@@ -94,11 +95,13 @@ FrameColumnsWriter::FrameColumnsWriter(H5::Group& frames, bool with_truth, hsize
   H5::Group goals = detail::createGroup(frames, "goals");
   for (std::size_t i = 0; i < kGoalNames.size(); ++i)
     m_goals[i] = Column(goals, kGoalNames[i], Element::F64, {3}, chunk, deflate);
-  H5::Group postures = detail::createGroup(frames, "postures");
-  H5::Group analytic = detail::createGroup(postures, "analytic");
-  H5::Group numeric = detail::createGroup(postures, "numeric");
-  m_analytic.emplace(analytic, chunk, deflate);
-  m_numeric.emplace(numeric, chunk, deflate);
+  if (with_postures) {
+    H5::Group postures = detail::createGroup(frames, "postures");
+    H5::Group analytic = detail::createGroup(postures, "analytic");
+    H5::Group numeric = detail::createGroup(postures, "numeric");
+    m_analytic.emplace(analytic, chunk, deflate);
+    m_numeric.emplace(numeric, chunk, deflate);
+  }
   H5::Group vision = detail::createGroup(frames, "vision");
   m_vision_valid = Column(vision, "valid", Element::U8, {}, chunk, deflate);
   m_track_state = Column(vision, "track_state", Element::I8, {3}, chunk, deflate);
@@ -152,8 +155,8 @@ void FrameColumnsWriter::append(const pipeline::FrameResult& r) {
   putGoal(m_goals[1], r.goals.wrist_left_W);
   putGoal(m_goals[2], r.goals.wrist_right_W);
   putGoal(m_goals[3], r.goals.cog_W);
-  m_analytic->append(r.analytic);
-  m_numeric->append(r.numeric);
+  if (m_analytic) m_analytic->append(r.analytic);
+  if (m_numeric) m_numeric->append(r.numeric);
   {
     const pipeline::VisionResult& v = r.vision;
     *static_cast<std::uint8_t*>(m_vision_valid.appendRow()) = v.valid ? 1 : 0;
@@ -244,8 +247,8 @@ void FrameColumnsWriter::write() {
   m_t.write();
   for (Column& c : m_timings) c.write();
   for (Column& c : m_goals) c.write();
-  m_analytic->write();
-  m_numeric->write();
+  if (m_analytic) m_analytic->write();
+  if (m_numeric) m_numeric->write();
   for (Column* c : {&m_vision_valid, &m_track_state, &m_track_confidence, &m_track_p, &m_track_px,
                     &m_wrist_found, &m_wrist_px, &m_cog_found, &m_cog_px, &m_reach_valid, &m_reach_tag,
                     &m_reach_position, &m_reach_achieved, &m_reach_residual, &m_reach_free})
@@ -399,11 +402,51 @@ std::vector<ik::Posture> readPostureColumns(const H5::Group& group, const std::s
   return out;
 }
 
-std::vector<ik::FrameReach> readReachColumns(const H5::Group& frames, std::size_t rows) {
+std::vector<ik::EffectorGoals> readGoalColumns(const H5::Group& frames, std::size_t rows,
+                                               const std::string& path) {
+  if (!frames.nameExists("goals")) throw FormatError("missing group " + path + "/goals");
+  const H5::Group goals = frames.openGroup("goals");
+  std::array<std::vector<double>, kGoalNames.size()> values;
+  for (std::size_t k = 0; k < kGoalNames.size(); ++k)
+    values[k] = readDoubles(goals, kGoalNames[k], path + "/goals", rows, {3});
+  const auto at = [&](std::size_t k, std::size_t i) -> std::optional<Eigen::Vector3d> {
+    const Eigen::Vector3d p(values[k][3 * i], values[k][3 * i + 1], values[k][3 * i + 2]);
+    if (!p.allFinite()) return std::nullopt;
+    return p;
+  };
+  std::vector<ik::EffectorGoals> out(rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    out[i].head_W = at(0, i);
+    out[i].wrist_left_W = at(1, i);
+    out[i].wrist_right_W = at(2, i);
+    out[i].cog_W = at(3, i);
+  }
+  return out;
+}
+
+std::vector<pipeline::StageTimings> readTimingColumns(const H5::Group& frames, std::size_t rows,
+                                                      const std::string& path) {
+  if (!frames.nameExists("timings")) throw FormatError("missing group " + path + "/timings");
+  const H5::Group timings = frames.openGroup("timings");
+  std::vector<pipeline::StageTimings> out(rows);
+  for (std::size_t s = 0; s < kStageNames.size(); ++s) {
+    const auto v = readDoubles(timings, std::string(kStageNames[s]) + "_us", path + "/timings", rows, {});
+    for (std::size_t i = 0; i < rows; ++i) {
+      pipeline::StageTimings& t = out[i];
+      double* fields[] = {&t.source_us,    &t.vision_us, &t.analytic_us, &t.numeric_us,
+                          &t.collision_us, &t.reach_us,  &t.total_us};
+      *fields[s] = v[i];
+    }
+  }
+  return out;
+}
+
+std::vector<ik::FrameReach> readReachColumns(const H5::Group& frames, std::size_t rows,
+                                             const std::string& frames_path) {
   std::vector<ik::FrameReach> out;
   if (!frames.nameExists("reach")) return out;
   const H5::Group g = frames.openGroup("reach");
-  const std::string path = "/frames/reach";
+  const std::string path = frames_path + "/reach";
   const auto valid = readInts(g, "valid", path, rows, {2, 2});
   const auto tag = readInts(g, "tag", path, rows, {2, 2});
   const auto position = readDoubles(g, "position_W", path, rows, {2, 2, 3});

@@ -31,10 +31,12 @@ class PostureColumnsWriter {
       m_swivel, m_time;
 };
 
-// Every per-frame column of /frames except images.
+// Every per-frame column of /frames except images. Without postures (a vision reanalysis's
+// /analyses/<name>/frames, whose postures are its tracks) the postures group is left out.
 class FrameColumnsWriter {
  public:
-  FrameColumnsWriter(H5::Group& frames, bool with_truth, hsize_t chunk, int deflate);
+  FrameColumnsWriter(H5::Group& frames, bool with_truth, hsize_t chunk, int deflate,
+                     bool with_postures = true);
   void append(const pipeline::FrameResult& result);
   void write();
   std::size_t rowsBuffered() const { return m_index.rowsBuffered(); }
@@ -53,8 +55,15 @@ class FrameColumnsWriter {
   Column m_truth_present, m_truth_p, m_truth_com, m_truth_left_px, m_truth_right_px, m_truth_visible;
 };
 
-// Reach samples of /frames/reach ([N, solver, hand]); empty when the group is absent.
-std::vector<ik::FrameReach> readReachColumns(const H5::Group& frames, std::size_t rows);
+// Reach samples of <path>/reach ([N, solver, hand]); empty when the group is absent. `path`
+// names `frames` in messages (/frames or /analyses/<name>/frames).
+std::vector<ik::FrameReach> readReachColumns(const H5::Group& frames, std::size_t rows,
+                                             const std::string& path = "/frames");
+// The IK goals of <path>/goals (NaN rows are absent goals) and the stage times of <path>/timings.
+std::vector<ik::EffectorGoals> readGoalColumns(const H5::Group& frames, std::size_t rows,
+                                               const std::string& path);
+std::vector<pipeline::StageTimings> readTimingColumns(const H5::Group& frames, std::size_t rows,
+                                                      const std::string& path);
 
 // Reading. Every function validates rank, shape and type class of what it reads and throws
 // FormatError naming the dataset (full path in the file) on a mismatch; `rows` is the

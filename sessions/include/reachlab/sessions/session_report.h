@@ -47,7 +47,9 @@ struct SessionReport {
   std::vector<TrackReport> tracks;
   std::vector<StageTiming> stages;
   std::optional<std::array<ErrorSummary, 3>> vision_truth;  // goals vs truth: head, wrist L, wrist R
-  std::optional<ik::ReachSummary> reach;                    // from /frames/reach when present
+  // The same for the goals of a vision reanalysis (when the report's analysis reran vision).
+  std::optional<std::array<ErrorSummary, 3>> analysis_vision_truth;
+  std::optional<ik::ReachSummary> reach;  // from /frames/reach when present
   std::vector<double> t_s;
 };
 

@@ -72,13 +72,22 @@ struct AnalysisTrack {
   std::vector<ik::Posture> postures;
 };
 
+// What a vision reanalysis recomputed besides postures (/analyses/<name>/frames), rows aligned
+// with /frames.
+struct AnalysisFrames {
+  std::vector<ik::EffectorGoals> goals;
+  std::vector<pipeline::StageTimings> timings;
+  std::vector<ik::FrameReach> reach;  // empty when the reanalysis had no scene
+};
+
 // A reanalysis stored under /analyses/<name>: settings used and one or more tracks over the
-// same frames as the recording.
+// same frames as the recording; `frames` when vision was rerun (the tracks then follow its goals).
 struct Analysis {
   std::string name;
   std::string created_utc;
   std::string settings_json;
   std::vector<AnalysisTrack> tracks;
+  std::optional<AnalysisFrames> frames;
 };
 
 }  // namespace reachlab::sessions
