@@ -7,9 +7,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <random>
 #include <thread>
 
 #include "reachlab/sessions/errors.h"
@@ -321,6 +324,82 @@ TEST(SessionWriter, SurvivesKillNine) {
       "/usr/bin/python3 -c \"import h5py,sys; f=h5py.File('" + path +
       "','r',swmr=True); sys.exit(0 if f['frames/t_s'].shape[0]>=" + std::to_string(flushed) + " else 1)\"";
   EXPECT_EQ(std::system(command.c_str()), 0);
+}
+
+// kill -9 at random moments, many of them inside a flush (flushes every 20 ms with raw images
+// take a good part of the time): every killed file must open with every frame the writer had
+// reported flushed, each row holding its frame's data. REACHLAB_KILL_LOOPS sets the number
+// of kills (default 8; the crash-safety numbers in docs/session-format.md come from 200).
+TEST(SessionWriter, SurvivesRepeatedKillNineAtRandomTimes) {
+  const char* env = std::getenv("REACHLAB_KILL_LOOPS");
+  const int loops = env ? std::max(1, std::atoi(env)) : 8;
+  std::mt19937 rng(20261217);
+  std::uniform_int_distribution<int> delay_us(0, 120000);
+  int opened = 0, failed = 0;
+  std::int64_t total_rows = 0;
+  for (int loop = 0; loop < loops; ++loop) {
+    const std::string path = tempPath("killed_loop.h5");
+    int fds[2];
+    ASSERT_EQ(pipe(fds), 0);
+    const pid_t pid = forkChild([&] {
+      close(fds[0]);
+      SessionWriterOptions options;
+      options.flush_interval_s = 0.02;
+      options.images = loop % 2 == 0 ? ImageStorage::Raw : ImageStorage::Jpeg;
+      options.chunk_frames = 16;
+      SessionWriter writer(path, syntheticMetadata(), options);
+      std::int64_t reported = 0;
+      for (int i = 0;; ++i) {
+        writer.push(syntheticResult(i, 5, {160, 120}));
+        const std::int64_t flushed = writer.stats().frames_flushed;
+        if (flushed != reported) {
+          reported = flushed;
+          if (write(fds[1], &flushed, sizeof flushed) != sizeof flushed) return 2;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    });
+    close(fds[1]);
+    std::int64_t flushed = 0;
+    ASSERT_EQ(read(fds[0], &flushed, sizeof flushed), static_cast<ssize_t>(sizeof flushed));  // first flush
+    // Drain the flush reports on a thread while the kill moment approaches.
+    std::atomic<std::int64_t> last_flushed{flushed};
+    std::thread drain([&] {
+      std::int64_t v = 0;
+      while (read(fds[0], &v, sizeof v) == sizeof v) last_flushed = v;
+    });
+    std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng) + 5000 * (loop % 4)));
+    const std::int64_t flushed_before_kill = last_flushed.load();
+    ASSERT_EQ(kill(pid, SIGKILL), 0);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    drain.join();
+    close(fds[0]);
+    ASSERT_TRUE(WIFSIGNALED(status));
+    try {
+      const SessionReader reader(path);
+      ++opened;
+      total_rows += static_cast<std::int64_t>(reader.frameCount());
+      EXPECT_GE(static_cast<std::int64_t>(reader.frameCount()), flushed_before_kill) << "kill " << loop;
+      for (std::size_t i = 0; i < reader.frameCount(); ++i) {
+        const std::int64_t index = reader.frames().index[i];
+        ASSERT_TRUE(i == 0 || index > reader.frames().index[i - 1]) << "kill " << loop << " row " << i;
+        EXPECT_EQ(reader.frames().numeric[i].p_W, syntheticResult(index, 5)->numeric.p_W)
+            << "kill " << loop << " row " << i;
+      }
+      cv::Mat l, r;
+      if (reader.frameCount() > 0) {
+        EXPECT_NO_THROW(reader.readImages(reader.frameCount() - 1, l, r)) << "kill " << loop;
+      }
+    } catch (const std::exception& e) {
+      ++failed;
+      ADD_FAILURE() << "kill " << loop << ": the killed file does not open: " << e.what();
+    }
+  }
+  std::printf("[ kill -9 ] %d kills: %d files opened, %d failed, %lld rows recovered in all\n", loops, opened,
+              failed, static_cast<long long>(total_rows));
+  RecordProperty("kills", loops);
+  RecordProperty("kill_failures", failed);
 }
 
 // A write error (here: the file-size limit, as a full disk would) stops the recording with
