@@ -5,11 +5,14 @@
 #include <unistd.h>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 #include "cli/cli_values.h"
 #include "cli/command.h"
+#include "cli/session_recording.h"
 #include "reachlab/pipeline/evaluation.h"
 #include "reachlab/pipeline/performer_motion.h"
 
@@ -29,6 +32,8 @@ struct EvaluateArgs {
   bool analytic_no_cog = false;
   bool pik_head_task = false;
   bool truth_goals = false;
+  std::string scene;     // built-in scene or scene file: collision precision/recall and reach tags
+  std::string settings;  // pipeline settings JSON (vision, collision and reach thresholds)
 };
 
 std::string builtinList() {
@@ -204,6 +209,18 @@ void runEvaluate(const EvaluateArgs& a, const GlobalOptions& global) {
   o.analytic.use_cog = !a.analytic_no_cog;
   o.pik_head_task = a.pik_head_task;
   o.goals_from_truth = a.truth_goals;
+  if (!a.scene.empty()) o.scene = sceneArgument(a.scene);
+  if (!a.settings.empty()) {
+    std::ifstream in(a.settings);
+    if (!in) throw InputError("--settings " + a.settings + ": cannot open the file");
+    std::stringstream text;
+    text << in.rdbuf();
+    try {
+      o.settings = pipeline::settingsFromJson(text.str());
+    } catch (const pipeline::SettingsError& e) {
+      throw InputError(a.settings + ": " + e.what());
+    }
+  }
   if (!pipeline::isBuiltinMotion(a.motion) && !std::filesystem::is_regular_file(a.motion))
     throw InputError(
         "evaluate: '" + a.motion +
@@ -235,6 +252,13 @@ const CommandRegistration registration(61, [](CLI::App& root, const GlobalOption
   cmd->add_option("--skeleton-map", a->skeleton_map, "BVH joint mapping file for non-CMU skeletons")
       ->check(CLI::ExistingFile);
   cmd->add_option("--resolution", a->resolution, "Image size WxH")->capture_default_str();
+  cmd->add_option(
+      "--scene", a->scene,
+      "Built-in scene (behind-cube, side-box, workbench) or scene file: collision precision/recall "
+      "against the performer's true body and reach tags");
+  cmd->add_option(
+      "--settings", a->settings,
+      "Pipeline settings JSON (vision; collision.near_miss_distance, reach.residual_threshold, ...)");
   cmd->add_option("--seed", a->seed, "Seed of the rendering noise")->capture_default_str();
   cmd->add_option("--seconds", a->seconds, "Evaluate only the first seconds (default: the whole motion)")
       ->check(CLI::NonNegativeNumber);

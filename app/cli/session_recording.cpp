@@ -2,14 +2,17 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
 #include "cli/command.h"
 #include "reachlab/ik/analytic_solver.h"
 #include "reachlab/ik/pik_solver.h"
+#include "reachlab/pipeline/collision_stage.h"
 #include "reachlab/pipeline/frame_pipeline.h"
-#include "reachlab/pipeline/runner.h"
+#include "reachlab/pipeline/scene_file.h"
+#include "reachlab/pipeline/solver_settings_json.h"
 
 namespace reachlab::cli {
 
@@ -24,34 +27,77 @@ void printProgress(const std::string& label, double fraction) {
   std::fflush(stderr);
 }
 
-RecordingSummary recordSession(std::unique_ptr<pipeline::FrameSource> source, const ik::Skeleton& skeleton,
-                               const std::string& path, const sessions::SessionWriterOptions& options,
-                               bool real_time, bool progress) {
-  const auto calibration = source->calibration();
+nlohmann::json recordingJson(const std::string& path, const RecordingSummary& r) {
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  const double file_bytes = ec ? 0.0 : static_cast<double>(bytes);
+  return {{"out", path},
+          {"frames", r.frames},
+          {"frames_written", r.stats.frames_written},
+          {"frames_dropped", r.stats.frames_dropped},
+          {"images_dropped", r.stats.images_dropped},
+          {"flushes", r.stats.flushes},
+          {"image_bytes", r.stats.image_bytes},
+          {"file_bytes", file_bytes},
+          {"wall_s", r.wall_s},
+          {"frames_per_second", r.wall_s > 0 ? r.stats.frames_written / r.wall_s : 0.0},
+          {"write_mb_per_second", r.wall_s > 0 ? file_bytes / r.wall_s / 1e6 : 0.0}};
+}
+
+ik::Scene sceneArgument(const std::string& name_or_file) {
+  try {
+    return pipeline::loadScene(name_or_file);
+  } catch (const pipeline::SceneError& e) {
+    throw InputError("--scene: " + std::string(e.what()));
+  }
+}
+
+RecordingSummary recordSession(RecordingRequest request) {
+  auto& source = request.source;
+  const auto calibration = request.calibration ? request.calibration : source->calibration();
   if (!calibration)
     throw InputError("the source '" + source->describe() + "' has no calibration to record with");
-  pipeline::PipelineSettings settings;
+  const ik::Skeleton& skeleton = request.skeleton;
+  const ik::AnalyticSettings analytic;
+  const ik::PikSettings pik;  // 5 steps, the live budget
   sessions::SessionMetadata meta;
   meta.source = source->describe();
   meta.frame_rate = source->frameRate();
   meta.calibration = *calibration;
   meta.skeleton = skeleton;
-  meta.settings_json["pipeline"] = pipeline::settingsToJson(settings);
-  meta.settings_json["pik"] = R"({"steps":5})";
+  meta.settings_json["pipeline"] = pipeline::settingsToJson(request.settings);
+  meta.settings_json["analytic"] = pipeline::analyticSettingsToJson(analytic);
+  meta.settings_json["pik"] = pipeline::pikSettingsToJson(pik);
+  if (request.scene) meta.scene_json = pipeline::sceneToJson(*request.scene);
   RecordingSummary summary;
   summary.source = meta.source;
-  auto processor = std::make_unique<pipeline::FramePipeline>(*calibration, skeleton, settings,
-                                                             std::make_unique<ik::AnalyticSolver>(skeleton),
-                                                             std::make_unique<ik::PikSolver>(skeleton));
-  sessions::SessionWriter writer(path, meta, options);
+  auto processor = std::make_unique<pipeline::FramePipeline>(
+      *calibration, skeleton, request.settings, std::make_unique<ik::AnalyticSolver>(skeleton, analytic),
+      std::make_unique<ik::PikSolver>(skeleton, pik));
+  if (request.scene) {
+    try {
+      pipeline::addCollisionStages(*processor, *request.scene, skeleton);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
+    }
+  }
+  sessions::SessionWriter writer(request.path, meta, request.writer);
   pipeline::RunnerOptions runner_options;
-  runner_options.real_time = real_time;
+  runner_options.real_time = request.real_time;
+  runner_options.max_frames = request.max_frames;
   pipeline::Runner runner(std::move(source), std::move(processor), runner_options);
-  runner.setFrameSink(writer.sink());
+  pipeline::Runner::FrameSink to_disk = writer.sink();
+  if (request.observer)
+    runner.setFrameSink([&to_disk, observer = request.observer](const pipeline::Runner::ResultPtr& r) {
+      to_disk(r);
+      observer(r);
+    });
+  else
+    runner.setFrameSink(to_disk);
   const auto t0 = std::chrono::steady_clock::now();
   runner.start();
   while (runner.waitUntilNotRunning(0.25) == pipeline::RunnerState::Running) {
-    if (progress)
+    if (request.progress)
       std::fprintf(stderr, "\r  recording: %lld frames",
                    static_cast<long long>(runner.stats().frames_processed));
   }
@@ -60,7 +106,7 @@ RecordingSummary recordSession(std::unique_ptr<pipeline::FrameSource> source, co
   summary.stats = writer.close();
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary.frames = stats.frames_processed;
-  if (progress) std::fprintf(stderr, "\n");
+  if (request.progress) std::fprintf(stderr, "\n");
   if (stats.state == pipeline::RunnerState::Failed)
     throw std::runtime_error("recording stopped: " + stats.last_message);
   if (summary.stats.failed) throw std::runtime_error(summary.stats.error);

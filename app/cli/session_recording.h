@@ -1,15 +1,37 @@
-// Recording a frame source into a session file from the CLI (`synth --out x.h5`, `track`):
-// the full FramePipeline (vision, both solvers) on the Runner, every result to a SessionWriter.
+// Recording a frame source into a session file from the CLI (`synth --out x.h5`, `track --out`):
+// the full FramePipeline (vision, both solvers, collision + reach with a scene) on the Runner,
+// every result to a SessionWriter.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "reachlab/ik/scene.h"
 #include "reachlab/ik/skeleton.h"
 #include "reachlab/pipeline/frame_source.h"
+#include "reachlab/pipeline/pipeline_settings.h"
+#include "reachlab/pipeline/runner.h"
+#include "reachlab/pipeline/stereo_calibration.h"
 #include "reachlab/sessions/session_writer.h"
 
 namespace reachlab::cli {
+
+struct RecordingRequest {
+  std::unique_ptr<pipeline::FrameSource> source;
+  std::optional<pipeline::StereoCalibration> calibration;  // default: the source's own
+  ik::Skeleton skeleton;
+  pipeline::PipelineSettings settings;  // recorded in /settings "pipeline"
+  std::optional<ik::Scene> scene;       // collision + reach stage, recorded in /scene
+  std::string path;
+  sessions::SessionWriterOptions writer;
+  bool real_time = false;
+  bool progress = false;                 // "recording: N frames" on stderr
+  std::int64_t max_frames = 0;           // 0: the whole source
+  pipeline::Runner::FrameSink observer;  // also gets every result (on the worker; must not block)
+};
 
 struct RecordingSummary {
   sessions::SessionWriterStats stats;
@@ -18,12 +40,19 @@ struct RecordingSummary {
   std::string source;
 };
 
-// Runs `source` through a FramePipeline (vision + analytic + PIK 5 steps) as fast as the
-// machine allows (or paced to real time) and records it to `path`. Throws InputError when the
-// source has no calibration, std::runtime_error when recording fails.
-RecordingSummary recordSession(std::unique_ptr<pipeline::FrameSource> source, const ik::Skeleton& skeleton,
-                               const std::string& path, const sessions::SessionWriterOptions& options,
-                               bool real_time, bool progress);
+// Runs the request's source through a FramePipeline (vision + analytic + PIK 5 steps, and the
+// collision + reach stage with a scene) as fast as the machine allows (or paced to real time)
+// and records it to request.path with every setting, the calibration, skeleton and scene.
+// Throws InputError when there is no calibration or the scene is unusable, std::runtime_error
+// when recording fails.
+RecordingSummary recordSession(RecordingRequest request);
+
+// What `synth --out` and `track --out` print about a recording: frames, drops, bytes, rates.
+nlohmann::json recordingJson(const std::string& path, const RecordingSummary& summary);
+
+// `--scene NAME|FILE` (track, evaluate, synth --out): a built-in scene or a scene file; an
+// InputError (exit 3) naming the file/field or listing the built-in names otherwise.
+ik::Scene sceneArgument(const std::string& name_or_file);
 
 // Text progress bar on stderr: "\r  label [#####.....]  45 %".
 void printProgress(const std::string& label, double fraction);

@@ -42,6 +42,9 @@ struct SynthArgs {
   bool distortion = false;
   std::string truth_format = "json";
   std::string images = "jpeg";
+  std::string scene;
+  bool real_time = false;
+  bool loop = false;
 };
 
 json vec(const Eigen::Vector3d& v) {
@@ -127,6 +130,8 @@ void runSynth(const SynthArgs& a, const GlobalOptions& global) {
   o.subject_height = a.height;
   o.frame_rate = a.fps;
   o.seconds = a.seconds;
+  o.loop = a.loop;
+  if (a.loop && a.seconds <= 0.0) throw InputError("--loop needs --seconds (how long to render)");
   o.rig.image_size = parseResolution(a.resolution);
   o.rig.distortion = a.distortion;
   o.appearance.seed = a.seed;
@@ -148,18 +153,16 @@ void runSynth(const SynthArgs& a, const GlobalOptions& global) {
 
   if (fs::path(a.out).extension() ==
       ".h5") {  // a session: the full pipeline recorded (cli/session_recording.h)
-    sessions::SessionWriterOptions w;
-    w.images = sessions::parseImageStorage(a.images);
-    const ik::Skeleton skeleton = source->trueSkeleton();
-    const auto r =
-        recordSession(std::move(source), skeleton, a.out, w, false, !global.json && isatty(STDERR_FILENO));
-    json s = {{"out", a.out},
-              {"frames", r.frames},
-              {"wall_s", r.wall_s},
-              {"frames_dropped", r.stats.frames_dropped},
-              {"images_dropped", r.stats.images_dropped},
-              {"image_bytes", r.stats.image_bytes},
-              {"file_bytes", fs::file_size(a.out)}};
+    RecordingRequest request;
+    request.writer.images = sessions::parseImageStorage(a.images);
+    request.skeleton = source->trueSkeleton();
+    request.source = std::move(source);
+    request.path = a.out;
+    request.progress = !global.json && isatty(STDERR_FILENO);
+    request.real_time = a.real_time;
+    if (!a.scene.empty()) request.scene = sceneArgument(a.scene);
+    const auto r = recordSession(std::move(request));
+    const json s = recordingJson(a.out, r);
     std::cout << (global.json ? s.dump() : "recorded " + s.dump()) << '\n';
     return;
   }
@@ -255,10 +258,16 @@ const CommandRegistration registration(10, [](CLI::App& root, const GlobalOption
   cmd->add_option("--images", a->images, "Images in a session file: none, raw, jpeg, png")
       ->check(CLI::IsMember({"none", "raw", "jpeg", "png"}))
       ->capture_default_str();
+  cmd->add_option("--scene", a->scene,
+                  "Session file only: collision + reach stage with a built-in scene or a scene file");
+  cmd->add_flag("--real-time", a->real_time,
+                "Session file only: render at the frame rate (as a camera would deliver), not as fast as "
+                "possible");
   cmd->add_option("--resolution", a->resolution, "Image size WxH (640x480, or 320x240 as in the paper)")
       ->capture_default_str();
   cmd->add_option("--seconds", a->seconds, "Length to render (default: the whole motion)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--loop", a->loop, "Repeat the motion until --seconds have been rendered");
   cmd->add_option("--seed", a->seed, "Seed of every random effect (same seed, same images)")
       ->capture_default_str();
   cmd->add_option("--skeleton-map", a->skeleton_map, "BVH joint mapping file for non-CMU skeletons")

@@ -1,13 +1,19 @@
 // `reachlab-cli track`: runs the per-frame pipeline (vision, and the IK solvers present) headless
-// on a frame source and prints a per-effector summary; on synthetic clips, the 3D error.
+// on a frame source and prints a per-effector summary; on synthetic clips, the 3D error. With
+// --scene the collision + reach stage runs too; with --out session.h5 everything is recorded
+// (the same writer as `synth --out`, images as the user chooses).
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <mutex>
 #include <sstream>
 
 #include "cli/command.h"
+#include "cli/session_recording.h"
+#include "reachlab/pipeline/collision_stage.h"
 #include "reachlab/pipeline/frame_pipeline.h"
 #include "reachlab/pipeline/frame_source_spec.h"
 #include "reachlab/pipeline/runner.h"
@@ -25,6 +31,27 @@ struct TrackOptions {
   std::string settings;
   std::int64_t frames = 0;
   double height = 1.75;
+  std::string scene;  // built-in scene name or scene file
+  std::string out;    // session file (.h5)
+  std::string images = "none";
+  bool real_time = false;
+};
+
+// Frames in which each body collided with the scene (solver postures and, on synthetic
+// sources, the true body).
+struct CollisionCounts {
+  std::int64_t frames = 0, analytic = 0, numeric = 0, truth = 0;
+  std::array<std::array<std::int64_t, ik::kReachTagCount>, 2> tags{};  // [analytic, numeric][tag]
+  void add(const FrameResult& r) {
+    ++frames;
+    analytic += r.collision_analytic.colliding() ? 1 : 0;
+    numeric += r.collision_numeric.colliding() ? 1 : 0;
+    truth += r.collision_truth.colliding() ? 1 : 0;
+    for (int side = 0; side < 2; ++side) {
+      if (r.reach.analytic[side].valid) ++tags[0][static_cast<std::size_t>(r.reach.analytic[side].tag)];
+      if (r.reach.numeric[side].valid) ++tags[1][static_cast<std::size_t>(r.reach.numeric[side].tag)];
+    }
+  }
 };
 
 nlohmann::json summaryJson(const ErrorSummary& s) {
@@ -118,24 +145,55 @@ void runTrack(const TrackOptions& o, const GlobalOptions& global) {
     }
   }
   const std::string description = source->describe();
-  auto pipeline = makeFramePipeline(calib, skeleton, settings);
-  RunnerOptions options;
-  options.real_time = false;
-  options.max_frames = o.frames;
-  Runner runner(std::move(source), std::move(pipeline), options);
+  std::optional<ik::Scene> scene;
+  if (!o.scene.empty()) scene = sceneArgument(o.scene);
   std::mutex mutex;
   TrackingEvaluation evaluation;
-  runner.setFrameSink([&](const Runner::ResultPtr& r) {
+  CollisionCounts collisions;
+  const auto observe = [&](const Runner::ResultPtr& r) {
     std::lock_guard lock(mutex);
     evaluation.add(*r);
-  });
-  runner.start();
-  RunnerState state = RunnerState::Running;
-  while ((state = runner.waitUntilNotRunning(1.0)) == RunnerState::Running) {
+    collisions.add(*r);
+  };
+  std::optional<RecordingSummary> recorded;
+  if (!o.out.empty()) {
+    if (std::filesystem::path(o.out).extension() != ".h5")
+      throw InputError("--out " + o.out + ": a session file must end in .h5");
+    RecordingRequest request;
+    request.source = std::move(source);
+    request.calibration = calib;
+    request.skeleton = skeleton;
+    request.settings = settings;
+    request.scene = scene;
+    request.path = o.out;
+    request.writer.images = sessions::parseImageStorage(o.images);
+    request.real_time = o.real_time;
+    request.max_frames = o.frames;
+    request.observer = observe;
+    request.progress = !global.json && isatty(STDERR_FILENO);
+    recorded = recordSession(std::move(request));
+  } else {
+    auto pipeline = makeFramePipeline(calib, skeleton, settings);
+    if (scene) {
+      try {
+        addCollisionStages(*pipeline, *scene, skeleton);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(e.what());
+      }
+    }
+    RunnerOptions options;
+    options.real_time = o.real_time;
+    options.max_frames = o.frames;
+    Runner runner(std::move(source), std::move(pipeline), options);
+    runner.setFrameSink(observe);
+    runner.start();
+    RunnerState state = RunnerState::Running;
+    while ((state = runner.waitUntilNotRunning(1.0)) == RunnerState::Running) {
+    }
+    const RunnerStats stats = runner.stats();
+    runner.stop();
+    if (state == RunnerState::Failed) throw std::runtime_error("track: " + stats.last_message);
   }
-  const RunnerStats stats = runner.stats();
-  runner.stop();
-  if (state == RunnerState::Failed) throw std::runtime_error("track: " + stats.last_message);
   std::lock_guard lock(mutex);
   const TrackingEvaluation::Report r = evaluation.report();
   if (global.json) {
@@ -160,9 +218,28 @@ void runTrack(const TrackOptions& o, const GlobalOptions& global) {
       out["swap_frames"] = {r.swap_frames[0], r.swap_frames[1]};
       out["cog_to_com"] = summaryJson(r.cog_to_com);
     }
+    if (scene) {
+      const auto tags = [&](std::size_t solver) {
+        return nlohmann::json{{"reachable", collisions.tags[solver][0]},
+                              {"unreachable", collisions.tags[solver][1]},
+                              {"collision", collisions.tags[solver][2]}};
+      };
+      out["scene"] = scene->name;
+      out["collision"] = {{"frames_colliding",
+                           {{"analytic", collisions.analytic},
+                            {"numeric", collisions.numeric},
+                            {"truth", collisions.truth}}}};
+      out["reach"] = {{"analytic", tags(0)}, {"numeric", tags(1)}};
+    }
+    if (recorded) out["session"] = recordingJson(o.out, *recorded);
     std::cout << out.dump() << '\n';
   } else {
     printText(description, r);
+    if (scene)
+      std::cout << "scene " << scene->name << ": colliding frames analytic " << collisions.analytic
+                << ", numeric " << collisions.numeric << ", true body " << collisions.truth << " (of "
+                << collisions.frames << ")\n";
+    if (recorded) std::cout << "recorded " << recordingJson(o.out, *recorded).dump() << "\n";
   }
 }
 
@@ -177,6 +254,14 @@ const CommandRegistration registration(30, [](CLI::App& root, const GlobalOption
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--settings", o->settings, "Pipeline settings JSON (fields absent keep their defaults)");
   cmd->add_option("--height", o->height, "Subject height, metres")->check(CLI::Range(1.0, 2.5));
+  cmd->add_option("--scene", o->scene,
+                  "Collision + reach stage with a built-in scene (behind-cube, side-box, workbench) or a "
+                  "scene file");
+  cmd->add_option("--out", o->out, "Record everything to this session file (.h5)");
+  cmd->add_option("--images", o->images, "Stereo frames in the session: none, raw, jpeg, png")
+      ->check(CLI::IsMember({"none", "raw", "jpeg", "png"}))
+      ->capture_default_str();
+  cmd->add_flag("--real-time", o->real_time, "Pace file and synthetic sources at their frame rate");
   cmd->callback([&options, o] { runTrack(*o, options); });
 });
 
