@@ -12,6 +12,7 @@
 
 #include "cli/cli_values.h"
 #include "cli/command.h"
+#include "cli/paper_tables.h"
 #include "cli/session_recording.h"
 #include "reachlab/pipeline/evaluation.h"
 #include "reachlab/pipeline/performer_motion.h"
@@ -118,19 +119,6 @@ json evaluationJson(const pipeline::EvaluationResult& r) {
       {"vision", r.vision_median_us}, {"analytic", r.analytic_median_us}, {"pik5", r.numeric_median_us}};
   return j;
 }
-
-// The paper's Table 2 (imaginary box, 320x240, error to its own vision goal), mm: "RMSE" is by
-// its text the average error norm.
-struct PaperRow {
-  const char* solver;
-  int side;  // ik::Side
-  double mean, stddev;
-};
-constexpr PaperRow kPaperTable2[] = {
-    {"pik1", 1, 103.4, 133.3},  {"pik1", 0, 108.3, 142.5},  {"pik5", 1, 4.8, 12.0},  {"pik5", 0, 5.1, 12.3},
-    {"pik10", 1, 2.6, 11.0},    {"pik10", 0, 2.3, 9.5},     {"pik20", 1, 2.5, 10.9}, {"pik20", 0, 2.3, 9.5},
-    {"analytic", 1, 2.2, 10.9}, {"analytic", 0, 2.2, 10.0},
-};
 
 std::string label(const pipeline::SolverEvaluation& s) {
   return s.steps ? "PIK + " + std::to_string(s.steps) : "Analytic IK";

@@ -4,7 +4,9 @@
 #include <iostream>
 
 #include "cli/command.h"
+#include "cli/paper_tables.h"
 #include "cli/session_cli.h"
+#include "reachlab/sessions/reanalysis.h"
 #include "reachlab/sessions/session_report.h"
 
 namespace reachlab::cli {
@@ -15,15 +17,27 @@ struct ReportArgs {
   bool csv = false;
 };
 
-void printText(const sessions::SessionReport& r) {
+// The live PIK step count of the recording (its /settings "pik"), for the recorded numeric track.
+void printText(const sessions::SessionReport& r, int recorded_pik_steps) {
   std::printf(
-      "%s: %zu frames, %.1f s\n\nTable 2 — wrist goal error (mm): paper 'RMSE' (= mean norm), std, rmse\n",
+      "%s: %zu frames, %.1f s\n\nTable 2 — wrist goal error (mm): paper 'RMSE' (= mean norm), std, rmse; "
+      "beside it the paper's values (imaginary box, 320x240)\n",
       r.path.c_str(), r.frames, r.duration_s);
+  std::printf("  %-28s %-11s %8s %8s %8s | %11s %8s\n", "track", "", "mean", "std", "rmse", "paper RMSE",
+              "std");
   for (const auto& t : r.tracks)
     for (int side = 1; side >= 0; --side) {
       const auto& e = t.wrist_goal[side];
-      std::printf("  %-28s %-5s wrist %8.2f %8.2f %8.2f  (%zu frames)\n", t.name.c_str(),
-                  side ? "right" : "left", e.mean * 1e3, e.stddev * 1e3, e.rmse * 1e3, e.count);
+      const bool analytic = t.solver == ik::SolverKind::Analytic;
+      const int steps = !analytic && t.pik_steps == 0 ? recorded_pik_steps : t.pik_steps;
+      const auto paper = paperRow(analytic, steps, side);
+      std::printf("  %-28s %-5s wrist %8.2f %8.2f %8.2f | ", t.name.c_str(), side ? "right" : "left",
+                  e.mean * 1e3, e.stddev * 1e3, e.rmse * 1e3);
+      if (paper)
+        std::printf("%11.1f %8.1f", paper->mean, paper->stddev);
+      else
+        std::printf("%11s %8s", "-", "-");
+      std::printf("  (%zu frames)\n", e.count);
     }
   bool truth = false;
   for (const auto& t : r.tracks)
@@ -68,8 +82,15 @@ void runReport(const ReportArgs& a, bool json) {
     std::cout << sessions::reportJson(report) << '\n';
   else if (a.csv)
     std::cout << sessions::reportCsv(report);
-  else if (a.plots.empty())
-    printText(report);
+  else if (a.plots.empty()) {
+    int live_steps = ik::PikSettings{}.steps;  // sessions recorded before the settings were stored
+    try {
+      live_steps = sessions::recordedSettings(*reader).pik.steps;
+    } catch (const sessions::FormatError&) {
+      // an unreadable pik setting only loses the paper column of the recorded numeric track
+    }
+    printText(report, live_steps);
+  }
 }
 
 const CommandRegistration registration(62, [](CLI::App& root, const GlobalOptions& options) {
