@@ -1,13 +1,16 @@
 // reachlab: the workstation. Plain `reachlab` starts the synthetic performer's
 // imaginary-box demo; `--demo M --frames N --screenshot out.png` runs N frames, writes a PNG
 // of the main window and quits; `--headless` runs the same pipeline without any window and
-// prints its rate (the baseline the GUI's rate is compared with).
+// prints its rate (the baseline the GUI's rate is compared with); `--report-rate` runs both on
+// the same clip in this one process, alternately, and prints the two rates.
 #include <QVTKOpenGLNativeWidget.h>
 
 #include <CLI/CLI.hpp>
 #include <QApplication>
+#include <QEventLoop>
 #include <QSurfaceFormat>
 #include <QTimer>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -15,6 +18,7 @@
 #include "gui/main_window.h"
 #include "gui/metatypes.h"
 #include "gui/pipeline_factory.h"
+#include "gui/rate_meter.h"
 #include "reachlab/pipeline/scene_file.h"
 #include "reachlab/widgets/calibration_flow.h"
 #include "reachlab/widgets/obstacle_panel.h"
@@ -39,7 +43,9 @@ struct Arguments {
   double max_display_fps = 30.0;
   std::string open_session;  // with --screenshot: grab the session window instead
   int seek = 0;
-  bool calibrate = false;                    // with --screenshot: grab the calibration window instead
+  bool calibrate = false;    // with --screenshot: grab the calibration window instead
+  bool report_rate = false;  // headless vs GUI rate, alternately, then quit
+  int rounds = 3;
   std::string scene;                         // built-in scene name or scene file
   std::vector<std::vector<double>> boxes;    // x y z sx sy sz
   std::vector<std::vector<double>> targets;  // x y z
@@ -87,30 +93,91 @@ int runHeadless(const Arguments& args) {
     std::cerr << e.what() << '\n';
     return 3;
   }
-  app::OpenedPipeline opened;
+  app::HeadlessRun run;
   try {
-    opened = app::openPipeline(requestOf(args), std::nullopt, scene);
+    run = app::runHeadless(requestOf(args), scene, args.frames);
   } catch (const std::exception& e) {
     std::cerr << "cannot open the source: " << e.what() << '\n';
     return 1;
   }
-  pipeline::Runner runner(std::move(opened.source), std::move(opened.processor),
-                          app::runnerOptionsFor(requestOf(args), args.frames));
-  using Clock = std::chrono::steady_clock;
-  std::int64_t published = 0;
-  Clock::time_point first, last;
-  runner.setFrameSink([&](const pipeline::Runner::ResultPtr&) {
-    last = Clock::now();
-    if (published++ == 0) first = last;
-  });
-  runner.start();
-  runner.waitUntilNotRunning(3600.0);
-  runner.stop();
-  const double span_s = std::chrono::duration<double>(last - first).count();
-  const double rate = published > 1 && span_s > 0 ? (published - 1) / span_s : 0.0;
-  std::printf("headless: %lld frames, %.1f frames/s (%s)\n", static_cast<long long>(published), rate,
-              runner.stats().last_message.c_str());
-  return published == args.frames ? 0 : 1;
+  std::printf("headless: %lld frames, %.1f frames/s, worker %.2f ms CPU/frame (%s)\n",
+              static_cast<long long>(run.frames), run.fps, run.cpu_ms_per_frame, run.message.c_str());
+  return run.frames == args.frames ? 0 : 1;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// --report-rate: the same clip, --frames N each time, through the headless Runner and through
+// the window, alternately (H G, G H, H G, ...) so a change in the machine's load hits both
+// alike; prints each run and the median of the per-round ratios. Runs on the GUI thread with
+// the window shown; the headless runs block it (nothing is drawn meanwhile).
+int reportRate(app::MainWindow& window, const Arguments& args) {
+  widgets::SourceRequest request = requestOf(args);
+  request.real_time = false;
+  const ik::Scene scene = window.scene();
+  std::vector<double> headless_fps, gui_fps, ratios;
+  auto headless = [&](int round) {
+    const app::HeadlessRun run = app::runHeadless(request, scene, args.frames);
+    std::printf("round %d headless: %lld frames, %.1f frames/s, worker %.2f ms CPU/frame\n", round,
+                static_cast<long long>(run.frames), run.fps, run.cpu_ms_per_frame);
+    headless_fps.push_back(run.fps);
+    return run.frames == args.frames;
+  };
+  auto gui = [&](int round) {
+    if (!window.openSource(request, args.frames)) return false;
+    QEventLoop loop;
+    const auto connection =
+        QObject::connect(&window.controller(), &app::PipelineController::runnerEvent, &loop,
+                         [&loop](const pipeline::RunnerEvent& event) {
+                           using Kind = pipeline::RunnerEvent::Kind;
+                           if (event.kind == Kind::EndOfStream || event.kind == Kind::SourceError ||
+                               event.kind == Kind::ProcessingError || event.kind == Kind::Stopped)
+                             loop.quit();
+                         });
+    loop.exec();
+    QObject::disconnect(connection);
+    const app::PipelineController& c = window.controller();
+    // Everything but the worker (GUI thread, rasteriser threads, Qt's helpers), from the
+    // worker's first frame to its last.
+    const double display_cpu_ms = c.displayCpuMs();
+    const double span_s = c.publishedRate() > 0 ? (c.framesPublished() - 1) / c.publishedRate() : 0.0;
+    // frames shown during the run, not counting the last one flushed at its end
+    const std::int64_t shown = std::max<std::int64_t>(0, c.framesShown() - 1);
+    std::printf(
+        "round %d with GUI: %lld frames, %.1f frames/s, worker %.2f ms CPU/frame; display %lld frames "
+        "(%.1f/s), %.0f %% of a core, %.1f ms wall per shown frame\n",
+        round, static_cast<long long>(c.framesPublished()), c.publishedRate(), c.workerCpuMsPerFrame(),
+        static_cast<long long>(shown), span_s > 0 ? shown / span_s : 0.0,
+        span_s > 0 ? display_cpu_ms / (10.0 * span_s) : 0.0, c.displayCostMs());
+    gui_fps.push_back(c.publishedRate());
+    return c.framesPublished() == args.frames;
+  };
+  for (int round = 1; round <= args.rounds; ++round) {
+    const bool ok = round % 2 ? headless(round) && gui(round) : gui(round) && headless(round);
+    if (!ok) {
+      std::fprintf(stderr, "round %d did not process %lld frames\n", round,
+                   static_cast<long long>(args.frames));
+      return 1;
+    }
+    ratios.push_back(headless_fps.back() > 0 ? gui_fps.back() / headless_fps.back() : 0.0);
+    std::fflush(stdout);
+  }
+  // What one displayed frame costs, with the worker idle (all threads of the process).
+  std::printf("display: %.1f ms CPU per shown frame (the last frame shown 30 times, worker idle)\n",
+              window.measureDisplayCpuMs(30));
+  for (const auto& [view, ms] : window.measureDisplayBreakdownMs(30))
+    std::printf("display: %.1f ms CPU per render of one %s view\n", ms, view.c_str());
+  std::printf(
+      "rate %s, %lld frames x %d rounds: headless %.1f frames/s, with GUI %.1f frames/s (medians); "
+      "GUI/headless %.0f %% (median of the rounds' ratios)\n",
+      args.demo.c_str(), static_cast<long long>(args.frames), args.rounds, median(headless_fps),
+      median(gui_fps), 100.0 * median(ratios));
+  return 0;
 }
 
 }  // namespace
@@ -147,7 +214,16 @@ int main(int argc, char** argv) {
   cli.add_option("--seek", args.seek, "With --open-session: show this frame of the recording");
   cli.add_flag("--calibrate", args.calibrate,
                "Open the calibration flow on the current frame (Pipeline menu)");
+  cli.add_flag("--report-rate", args.report_rate,
+               "Measure the pipeline rate on --frames N of the clip without and with the window, "
+               "alternately for --rounds rounds, print both and quit");
+  cli.add_option("--rounds", args.rounds, "With --report-rate: headless/GUI pairs to run (default 3)")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(cli, argc, argv);
+  if (args.report_rate && args.frames <= 0) {
+    std::cerr << "--report-rate needs --frames N (N > 0)\n";
+    return 2;
+  }
 
   if (args.headless) return runHeadless(args);
   if (!args.screenshot.empty() && args.frames <= 0) args.frames = 60;  // a screenshot run always ends
@@ -160,7 +236,7 @@ int main(int argc, char** argv) {
   app::registerMetatypes();
 
   app::MainWindowOptions options;
-  options.use_settings = !args.no_settings && args.screenshot.empty();
+  options.use_settings = !args.no_settings && args.screenshot.empty() && !args.report_rate;
   options.max_display_fps = args.max_display_fps;
   app::MainWindow window(options);
   if (args.side_by_side || args.truth) {
@@ -182,6 +258,16 @@ int main(int argc, char** argv) {
     std::cerr << e.what() << '\n';
   }
   window.show();
+  if (args.report_rate) {
+    if (!scene_ok) return 3;
+    int status = 0;
+    QTimer::singleShot(0, &window, [&] {
+      status = reportRate(window, args);
+      application.exit(status);
+    });
+    application.exec();
+    return status;
+  }
   const bool opened = window.openSource(requestOf(args), args.frames) && scene_ok;
   if (!scene_ok) window.showError("Cannot load the scene:", scene_error);
   using Clock = std::chrono::steady_clock;

@@ -18,10 +18,13 @@
 #include <QTimer>
 #include <QToolBar>
 #include <QVBoxLayout>
+#include <functional>
 #include <limits>
 #include <vector>
 
 #include "gui/pipeline_factory.h"
+#include "gui/rate_meter.h"
+#include "gui/rendering.h"
 #include "reachlab/ik/collision.h"
 #include "reachlab/pipeline/collision_stage.h"
 #include "reachlab/pipeline/scene_file.h"
@@ -46,6 +49,11 @@
 namespace reachlab::app {
 namespace {
 
+// How often the charts and the reach envelope are redrawn while frames stream.
+constexpr qint64 kSlowLayerIntervalMs = 250;
+constexpr qint64 kEnvelopeIntervalMs = 1000;
+constexpr qint64 kStatusIntervalMs = 1000;
+
 QString stateName(pipeline::RunnerState state) {
   switch (state) {
     case pipeline::RunnerState::Idle:
@@ -68,6 +76,7 @@ QString stateName(pipeline::RunnerState state) {
 
 MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
     : QMainWindow(parent), m_options(options), m_controller(this) {
+  configureRenderingForThisMachine();  // before the first VTK view
   setWindowTitle("ReachLab");
   setObjectName("MainWindow");
   m_controller.setMinimumDisplayInterval(options.max_display_fps > 0 ? 1.0 / options.max_display_fps : 0.0);
@@ -197,8 +206,13 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   for (auto& cloud : m_clouds) cloud = std::make_unique<ik::ReachCloud>();
 
   m_status_timer = new QTimer(this);
-  m_status_timer->setInterval(250);
-  connect(m_status_timer, &QTimer::timeout, this, &MainWindow::updateStatus);
+  // Once a second: each status change repaints the window, and with GL views in it Qt
+  // composes the whole window again (a software rasteriser's full-window redraw).
+  m_status_timer->setInterval(kStatusIntervalMs);
+  // Only when no shown frame has updated it lately: a frame updates it in its own repaint.
+  connect(m_status_timer, &QTimer::timeout, this, [this] {
+    if (!m_since_status.isValid() || m_since_status.elapsed() >= kStatusIntervalMs - 50) updateStatus();
+  });
   connect(m_status_timer, &QTimer::timeout, this, &MainWindow::pullReachCloud);
   m_status_timer->start();
 
@@ -489,12 +503,49 @@ void MainWindow::showFrame(const PipelineController::ResultPtr& result) {
   m_time_chart->append(static_cast<double>(r.index), {r.analytic.valid ? r.timings.analytic_us : nan,
                                                       r.numeric.valid ? r.timings.numeric_us : nan});
   m_stats->showPostures(r.analytic, r.numeric, analytic_error, numeric_error);
-  if (m_error_chart->isVisible()) {
+  if (m_error_chart->isVisible() &&
+      (!m_since_charts.isValid() || m_since_charts.elapsed() >= kSlowLayerIntervalMs || !streaming())) {
     m_error_chart->render();
     m_time_chart->render();
+    m_since_charts.start();
   }
   m_last_index = r.index;
+  if (!m_since_status.isValid() || m_since_status.elapsed() >= kStatusIntervalMs) updateStatus();
   emit frameShown(r.index);
+}
+
+double MainWindow::measureDisplayCpuMs(int repeats) {
+  if (!m_shown || repeats <= 0) return -1.0;
+  const PipelineController::ResultPtr frame = m_shown;
+  QApplication::processEvents();
+  const double before = RateMeter::processCpuMs();
+  for (int i = 0; i < repeats; ++i) {
+    m_since_charts.invalidate();  // every layer, as in a frame where the charts are due
+    showFrame(frame);
+    // The window is composed (and, with a software rasteriser, rasterised) when its update
+    // request is processed.
+    QApplication::processEvents();
+  }
+  return (RateMeter::processCpuMs() - before) / repeats;
+}
+
+std::vector<std::pair<std::string, double>> MainWindow::measureDisplayBreakdownMs(int repeats) {
+  std::vector<std::pair<std::string, double>> out;
+  if (!m_shown || repeats <= 0) return out;
+  auto measure = [&](const std::string& name, const std::function<void()>& render) {
+    QApplication::processEvents();
+    const double before = RateMeter::processCpuMs();
+    for (int i = 0; i < repeats; ++i) {
+      render();
+      QApplication::processEvents();
+    }
+    out.emplace_back(name, (RateMeter::processCpuMs() - before) / repeats);
+  };
+  measure("stereo", [this] { m_stereo[0]->render(); });
+  measure("3d", [this] { m_scene[0]->render(); });
+  measure("charts", [this] { m_error_chart->render(); });
+  measure("compose", [this] { m_status->update(); });
+  return out;
 }
 
 void MainWindow::setViewOptions(const widgets::ViewOptions& options) {
@@ -528,6 +579,12 @@ void MainWindow::onRunnerEvent(const pipeline::RunnerEvent& event) {
     showError("Processing error:", QString::fromStdString(event.message));
   if (event.kind == Kind::EndOfStream) {
     m_controller.flush();  // the last frame on screen, whatever the display rate
+    // And the charts up to it (while streaming they are drawn a few times a second).
+    if (m_error_chart->isVisible()) {
+      m_error_chart->render();
+      m_time_chart->render();
+    }
+    pullReachCloud();
     m_status->showMessage(QString::fromStdString(event.message), 5000);
   }
   updateStatus();
@@ -568,6 +625,7 @@ void MainWindow::clearCursor() {
 }
 
 void MainWindow::updateStatus() {
+  m_since_status.start();
   const pipeline::RunnerStats stats = m_controller.stats();
   const qint64 now = QDateTime::currentMSecsSinceEpoch();
   const double dt = m_prev_tick_ms > 0 ? (now - m_prev_tick_ms) / 1000.0 : 0.0;
@@ -719,6 +777,22 @@ void MainWindow::pullReachCloud() {
   if (!stage || !m_controller.isOpen()) return;
   const std::size_t have_a = m_clouds[0]->samples().size(), have_n = m_clouds[1]->samples().size();
   const int generation = m_cloud_generation;
+  const pipeline::RunnerState state = m_controller.stats().state;
+  if (state == pipeline::RunnerState::Finished || state == pipeline::RunnerState::Failed ||
+      state == pipeline::RunnerState::Stopped) {
+    // The worker has left its loop and runs no more commands: join it, then the stage is
+    // this thread's to read.
+    m_controller.stop();
+    const auto& a = stage->cloud(ik::SolverKind::Analytic).samples();
+    const auto& n = stage->cloud(ik::SolverKind::Numeric).samples();
+    if (a.size() == have_a && n.size() == have_n) return;
+    addReachSamples(generation,
+                    std::vector<ik::ReachSample>(
+                        a.begin() + static_cast<std::ptrdiff_t>(std::min(have_a, a.size())), a.end()),
+                    std::vector<ik::ReachSample>(
+                        n.begin() + static_cast<std::ptrdiff_t>(std::min(have_n, n.size())), n.end()));
+    return;
+  }
   // Copies only the samples the GUI does not have yet, on the worker, between frames.
   m_controller.post(
       [this, stage, have_a, have_n, generation](pipeline::FrameSource&, pipeline::FrameProcessor&) {
@@ -745,12 +819,22 @@ void MainWindow::addReachSamples(int generation, const std::vector<ik::ReachSamp
   const auto& shown = m_reach->shownSolver() == ik::SolverKind::Analytic ? analytic : numeric;
   m_scene[0]->addReachSamples(shown);
   const ik::ReachCloud& cloud = *m_clouds[static_cast<int>(m_reach->shownSolver())];
-  m_scene[0]->setEnvelope(cloud.envelope());
-  m_reach->showSummary(ik::summarizeReach(cloud, m_world_scene.targets));
+  const bool stream = streaming();
+  if (!stream || !m_since_envelope.isValid() || m_since_envelope.elapsed() >= kEnvelopeIntervalMs) {
+    m_scene[0]->setEnvelope(cloud.envelope());
+    m_since_envelope.start();
+  }
+  const ik::ReachSummary summary = ik::summarizeReach(cloud, m_world_scene.targets);
+  m_reach->showSummary(summary);
   std::vector<bool> reached;
-  for (const auto& t : ik::summarizeReach(cloud, m_world_scene.targets).targets) reached.push_back(t.reached);
+  for (const auto& t : summary.targets) reached.push_back(t.reached);
   m_scene[0]->setTargetsReached(reached);
-  m_scene[0]->render();
+  // While frames stream, the next shown frame renders the 3D view anyway.
+  if (!stream) m_scene[0]->render();
+}
+
+bool MainWindow::streaming() const {
+  return m_controller.isOpen() && m_controller.stats().state == pipeline::RunnerState::Running;
 }
 
 void MainWindow::showReach() {

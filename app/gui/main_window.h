@@ -3,6 +3,7 @@
 // lives in the widgets, the per-frame work on the worker.
 #pragma once
 
+#include <QElapsedTimer>
 #include <QMainWindow>
 #include <array>
 #include <cstdint>
@@ -89,6 +90,15 @@ class MainWindow : public QMainWindow {
   widgets::RollingChart& errorChart() { return *m_error_chart; }
   widgets::SolverStatsPanel& statsPanel() { return *m_stats; }
   std::int64_t lastShownIndex() const { return m_last_index; }
+  // Shows the frame on screen `repeats` more times, each up to the window's composed image,
+  // and returns the CPU milliseconds per showing that every thread of the process spent (run
+  // it with the worker idle: its share then is zero). What one displayed frame costs the
+  // machine; -1 when no frame has been shown yet.
+  double measureDisplayCpuMs(int repeats);
+  // The same per view: {"stereo", "3d", "charts", "compose"} -> CPU ms per render of one
+  // view (its VTK render plus the window composition it causes); "compose" is a repaint of the
+  // window with no VTK render.
+  std::vector<std::pair<std::string, double>> measureDisplayBreakdownMs(int repeats);
   // The open pipeline's solvers. They live on the worker: read or change them only inside
   // a Runner command (controller().post). Null when not in the chain.
   RetunableSolver* workerSolver(bool numeric) const { return numeric ? m_numeric_solver : m_analytic_solver; }
@@ -132,6 +142,8 @@ class MainWindow : public QMainWindow {
   void addReachSamples(int generation, const std::vector<ik::ReachSample>& analytic,
                        const std::vector<ik::ReachSample>& numeric);
   void showReach();
+  // The worker is running (not paused, finished or stopped): slow layers may wait.
+  bool streaming() const;
   void saveScreenshot();
   void restoreSettings();
   void saveSettings() const;
@@ -179,6 +191,11 @@ class MainWindow : public QMainWindow {
   QTimer* m_status_timer = nullptr;
   widgets::ImageOverlay m_overlay;  // reused per frame
   std::int64_t m_last_index = -1;
+  // The charts and the reach envelope change slowly and cost a full VTK render (a contour)
+  // each: redrawn at a few Hz while frames stream, and always once the stream stops.
+  QElapsedTimer m_since_charts;
+  QElapsedTimer m_since_envelope;
+  QElapsedTimer m_since_status;
   // For the rates in the status bar: counts at the previous status tick.
   std::int64_t m_prev_processed = 0, m_prev_shown = 0;
   double m_pipeline_fps = 0.0, m_display_fps = 0.0;

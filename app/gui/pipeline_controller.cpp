@@ -2,21 +2,15 @@
 
 #include <QMetaObject>
 #include <QTimer>
+#include <algorithm>
 
 #include "gui/metatypes.h"
 #include "gui/thread_priority.h"
 
 namespace reachlab::app {
-namespace {
-std::int64_t nowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-}  // namespace
-
 PipelineController::PipelineController(QObject* parent) : QObject(parent) {
   registerMetatypes();
+  keepStartPriority();  // before the first worker lowers the GUI thread's priority
 }
 
 PipelineController::~PipelineController() {
@@ -29,13 +23,12 @@ void PipelineController::open(std::unique_ptr<pipeline::FrameSource> source,
   close();
   auto runner = std::make_unique<pipeline::Runner>(std::move(source), std::move(processor), options);
   const int generation = ++m_generation;
-  m_published = 0;
-  m_first_publish_ns = 0;
-  m_last_publish_ns = 0;
+  m_meter.reset();
   m_shown = 0;
   m_last_shown_index = -1;
   m_last_shown.reset();
   m_pending = false;
+  m_display_cost_s = 0.0;
   m_paused = !start_now;
   // Worker thread: forward every result (recording), count, and post one delivery unless one
   // is already pending. The forward sink is copied so the GUI can replace it for the next open.
@@ -65,7 +58,8 @@ void PipelineController::open(std::unique_ptr<pipeline::FrameSource> source,
         Qt::QueuedConnection);
   });
   if (!start_now) m_runner->pause();
-  m_runner->start();
+  // Not from this (lowered) thread: the worker would inherit its nice value.
+  runAtStartPriority([this] { m_runner->start(); });
 }
 
 void PipelineController::close() {
@@ -77,9 +71,7 @@ void PipelineController::close() {
 }
 
 void PipelineController::onPublished() {
-  const std::int64_t t = nowNs();
-  if (m_published.fetch_add(1) == 0) m_first_publish_ns = t;
-  m_last_publish_ns = t;
+  m_meter.onPublished();
   if (!m_pending.exchange(true))
     QMetaObject::invokeMethod(
         this, [this] { deliver(); }, Qt::QueuedConnection);
@@ -90,11 +82,14 @@ void PipelineController::deliver() {
     m_pending = false;
     return;
   }
-  if (m_min_display_interval_s > 0.0 && m_since_display.isValid()) {
+  const double budget_interval_s =
+      m_display_budget > 0.0 && m_display_budget < 1.0 ? m_display_cost_s / m_display_budget : 0.0;
+  const double min_interval_s = std::max(m_min_display_interval_s, budget_interval_s);
+  if (min_interval_s > 0.0 && m_since_display.isValid()) {
     const double elapsed_s = m_since_display.nsecsElapsed() * 1e-9;
-    if (elapsed_s < m_min_display_interval_s) {
+    if (elapsed_s < min_interval_s) {
       // Too soon: keep the flag set (the worker posts nothing more) and come back later.
-      const int wait_ms = static_cast<int>((m_min_display_interval_s - elapsed_s) * 1000.0) + 1;
+      const int wait_ms = static_cast<int>((min_interval_s - elapsed_s) * 1000.0) + 1;
       QTimer::singleShot(wait_ms, this, [this] { deliver(); });
       return;
     }
@@ -109,6 +104,14 @@ void PipelineController::deliver() {
   m_since_display.start();
   if (m_shown % 64 == 1) lowerDisplayPriority();  // threads created since (a new GL context)
   emit frameReady(result);
+  // The cost ends when the event loop gets back here: after the paint events the renders
+  // queued (Qt composes the GL widgets into the window then). Smoothed, so one slow frame (a
+  // first render, a resize) does not stall the display.
+  QTimer::singleShot(0, this, [this, generation = m_generation] {
+    if (generation != m_generation) return;
+    const double cost_s = m_since_display.nsecsElapsed() * 1e-9;
+    m_display_cost_s = m_display_cost_s <= 0.0 ? cost_s : 0.8 * m_display_cost_s + 0.2 * cost_s;
+  });
 }
 
 void PipelineController::lowerDisplayPriority() {
@@ -128,7 +131,7 @@ void PipelineController::flush() {
 
 void PipelineController::start() {
   if (!m_runner) return;
-  m_runner->start();
+  runAtStartPriority([this] { m_runner->start(); });
   m_runner->resume();
   m_paused = false;
 }
@@ -165,12 +168,6 @@ bool PipelineController::post(pipeline::Runner::Command command) {
 
 pipeline::RunnerStats PipelineController::stats() const {
   return m_runner ? m_runner->stats() : pipeline::RunnerStats{};
-}
-
-double PipelineController::publishedRate() const {
-  const std::int64_t n = m_published.load();
-  const double span_s = (m_last_publish_ns.load() - m_first_publish_ns.load()) * 1e-9;
-  return n > 1 && span_s > 0.0 ? (n - 1) / span_s : 0.0;
 }
 
 }  // namespace reachlab::app

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "gui/rate_meter.h"
 #include "reachlab/pipeline/runner.h"
 
 namespace reachlab::app {
@@ -44,13 +45,25 @@ class PipelineController : public QObject {
   bool post(pipeline::Runner::Command command);
 
   pipeline::RunnerStats stats() const;
-  std::int64_t framesPublished() const { return m_published.load(); }
+  std::int64_t framesPublished() const { return m_meter.frames(); }
   std::int64_t framesShown() const { return m_shown; }
-  std::int64_t framesDropped() const { return std::max<std::int64_t>(0, m_published.load() - m_shown); }
-  // Worker throughput over the frames published so far: (n-1) / (t_last - t_first).
-  double publishedRate() const;
+  std::int64_t framesDropped() const { return std::max<std::int64_t>(0, m_meter.frames() - m_shown); }
+  // Worker throughput over the frames published so far: (n-1) / (t_last - t_first), and the
+  // worker's CPU time per frame over the same span (see RateMeter).
+  double publishedRate() const { return m_meter.wallRate(); }
+  double workerCpuMsPerFrame() const { return m_meter.cpuMsPerFrame(); }
+  double workerCpuMs() const { return m_meter.cpuMs(); }
+  double displayCpuMs() const { return m_meter.othersCpuMs(); }  // the rest of the process
   // The display never runs faster than this (seconds between frames; 0: as fast as results come).
   void setMinimumDisplayInterval(double seconds) { m_min_display_interval_s = seconds; }
+  // Nor does it spend more than this fraction of wall time showing frames: after a frame that
+  // took t (wall) to show, the next waits at least t / fraction - t. Wall time, not CPU: a display
+  // starved of CPU by other processes takes longer per frame and so backs off further, instead
+  // of staying runnable all the time (under group scheduling a runnable GUI thread, even at a
+  // high nice value, lowers the share of the whole process and with it the worker's). 1: off.
+  void setDisplayBudget(double fraction) { m_display_budget = fraction; }
+  // The smoothed wall time one displayed frame takes (frameReady and everything it renders).
+  double displayCostMs() const { return m_display_cost_s * 1e3; }
   // Shows the newest result now if it has not been shown (used before a screenshot).
   void flush();
 
@@ -66,14 +79,15 @@ class PipelineController : public QObject {
   std::unique_ptr<pipeline::Runner> m_runner;
   pipeline::Runner::FrameSink m_result_sink;
   std::atomic<bool> m_pending{false};
-  std::atomic<std::int64_t> m_published{0};
-  std::atomic<std::int64_t> m_first_publish_ns{0}, m_last_publish_ns{0};
+  RateMeter m_meter;
   std::int64_t m_shown = 0;
   std::int64_t m_last_shown_index = -1;
   ResultPtr m_last_shown;  // held, so a new result can never reuse its address
   int m_generation = 0;    // bumps on open(): queued calls from an older runner are ignored
   bool m_paused = false;
   double m_min_display_interval_s = 0.0;
+  double m_display_budget = 0.3;
+  double m_display_cost_s = 0.0;
   QElapsedTimer m_since_display;
   std::atomic<long> m_worker_tid{0};
 };

@@ -85,3 +85,14 @@ if(app_gui_tests)
   gtest_discover_tests(reachlab_app_gui_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST
                        PROPERTIES LABELS "app;gui" TIMEOUT 120)
 endif()
+
+# reachlab --report-rate: the headless and the windowed pipeline on the same clip, alternately,
+# both rates printed (the numbers depend on the machine; the test checks both are measured).
+add_test(NAME app.gui_report_rate COMMAND reachlab --demo arm-flex --frames 30 --report-rate --rounds 2)
+set_tests_properties(app.gui_report_rate PROPERTIES LABELS "app;gui"
+  PASS_REGULAR_EXPRESSION "round 2 headless: 30 frames.*rate arm-flex, 30 frames x 2 rounds: headless [0-9.]+ frames/s, with GUI [0-9.]+ frames/s")
+# --scene: a built-in scene by name; an unknown one fails and names the built-in scenes.
+add_test(NAME app.gui_screenshot_scene COMMAND reachlab --demo forward-reach --scene behind-cube --frames 20 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/scene.png)
+set_tests_properties(app.gui_screenshot_scene PROPERTIES LABELS "app;gui" PASS_REGULAR_EXPRESSION "with GUI: 20 frames.*wrote ")
+add_test(NAME app.gui_unknown_scene_fails COMMAND sh -c "$<TARGET_FILE:reachlab> --headless --demo arm-flex --scene no-such-scene --frames 5 2>&1 | grep -q 'behind-cube' && $<TARGET_FILE:reachlab> --headless --demo arm-flex --scene no-such-scene --frames 5; test $? -eq 3")
+set_tests_properties(app.gui_unknown_scene_fails PROPERTIES LABELS app)

@@ -1,16 +1,20 @@
 // The workstation end to end under xvfb: the real MainWindow on the synthetic performer.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <QApplication>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QSpinBox>
 #include <QTemporaryDir>
 #include <QTest>
+
+#include <cerrno>
 #include <future>
 
 #include "gui/main_window.h"
 #include "gui/retunable_solver.h"
+#include "gui/thread_priority.h"
 #include "reachlab/widgets/error_banner.h"
 #include "reachlab/widgets/obstacle_panel.h"
 #include "reachlab/widgets/pipeline_status_bar.h"
@@ -272,6 +276,41 @@ TEST(Workstation, SceneFilesAndMeshesLoadSaveAndReachTheWorker) {
   ASSERT_EQ(window.scene().obstacles.size(), 1u);
   ASSERT_TRUE(window.scene().obstacles[0].mesh);
   EXPECT_EQ(window.scene().obstacles[0].mesh->triangles.size(), 2u);
+}
+
+}  // namespace
+}  // namespace reachlab::app
+
+namespace reachlab::app {
+namespace {
+
+int niceOf(long tid) {
+  errno = 0;
+  return getpriority(PRIO_PROCESS, static_cast<id_t>(tid));
+}
+
+// The display lowers every thread but the worker; a thread inherits its creator's nice value
+// and may not lower it again. A worker started from the lowered GUI thread (the second source
+// opened) would run at the display's priority.
+TEST(Workstation, AReopenedWorkerKeepsThePriorityTheProcessStartedWith) {
+  int start_nice = 0;
+  runAtStartPriority([&] { start_nice = niceOf(currentThreadId()); });
+  MainWindow window(testOptions());
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  for (int open = 0; open < 2; ++open) {
+    ASSERT_TRUE(window.openSource(demo("arm-flex", true)));
+    QTRY_VERIFY_WITH_TIMEOUT(window.controller().framesShown() >= 2, 30000);
+    auto promise = std::make_shared<std::promise<int>>();
+    auto future = promise->get_future();
+    window.controller().post([promise](pipeline::FrameSource&, pipeline::FrameProcessor&) {
+      promise->set_value(niceOf(currentThreadId()));
+    });
+    ASSERT_EQ(future.wait_for(20s), std::future_status::ready);
+    const int worker_nice = future.get();
+    EXPECT_EQ(worker_nice, start_nice) << "open " << open;
+    EXPECT_GT(niceOf(currentThreadId()), worker_nice) << "the GUI thread runs below the worker";
+  }
 }
 
 }  // namespace
