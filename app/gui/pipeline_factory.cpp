@@ -97,13 +97,9 @@ OpenedPipeline openPipeline(const widgets::SourceRequest& request,
                    analytic->analyticSettings().trunk_hand_weight};
   auto chain = std::make_unique<pipeline::FramePipeline>(*opened.calibration, skeleton, opened.settings,
                                                          std::move(analytic), std::move(numeric));
-  // The same collision and reach stages as `reachlab-cli collide`: checks timed into
-  // collision_us, tagging into reach_us.
-  auto collision = std::make_shared<pipeline::CollisionStage>(scene, skeleton);
-  opened.collision = collision.get();
-  auto stages = pipeline::collisionPostureStages(std::move(collision));
-  chain->addPostureStage(std::move(stages.first));
-  chain->addPostureStage(std::move(stages.second));
+  // The same collision and reach stages as the CLI's --scene (checks timed into collision_us,
+  // tagging into reach_us), with the pipeline settings' thresholds. The chain keeps it alive.
+  opened.collision = pipeline::addCollisionStages(*chain, scene, skeleton).get();
   opened.processor = std::move(chain);
   return opened;
 }

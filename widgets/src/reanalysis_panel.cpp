@@ -80,7 +80,12 @@ ReanalysisPanel::ReanalysisPanel(QWidget* parent) : QWidget(parent) {
   });
   connect(m_dialog, &QProgressDialog::canceled, this, [this] { cancel(); });
   connect(m_run, &QPushButton::clicked, this, [this] { start(); });
-  setOptions(sessions::ReanalysisOptions{"reanalysis_1", true, {1, 5, 10, 20}, {}, {}, false});
+  // By field, not aggregate: ReanalysisOptions grows (vision, settings, scene).
+  sessions::ReanalysisOptions defaults;
+  defaults.name = "reanalysis_1";
+  defaults.analytic = true;
+  defaults.pik_steps = {1, 5, 10, 20};
+  setOptions(defaults);
   m_run->setEnabled(false);
 }
 
