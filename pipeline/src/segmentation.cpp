@@ -43,18 +43,155 @@ bool isSkin(const SkinSettings& skin, double b, double g, double r) {
   return m2 <= skin.max_mahalanobis * skin.max_mahalanobis;
 }
 
-cv::Mat diskKernel(int radius) {
-  if (radius <= 0) return {};
-  // Square: OpenCV runs rectangular kernels separably, several times faster than a disc.
-  return cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * radius + 1, 2 * radius + 1));
+}  // namespace
+
+void ComponentLabeller::reserve(cv::Size size) {
+  const std::size_t pixels = static_cast<std::size_t>(size.area());
+  // 8-connected components are at least one pixel apart: at most ceil(w/2) * ceil(h/2).
+  const std::size_t labels = static_cast<std::size_t>((size.width + 1) / 2) * ((size.height + 1) / 2) + 1;
+  if (m_labels.size() < pixels) m_labels.resize(pixels);
+  if (m_parent.size() < labels) m_parent.resize(labels);
+  if (m_components.size() < labels) m_components.resize(labels);
 }
 
-// Morphology on a box of a larger image: OpenCV reads the border from the pixels around the
-// box unless told not to, and around m_tmp's box they are stale (earlier frames, earlier
-// allocations): frame results then depended on the heap, run to run.
-constexpr int kIsolatedBorder = cv::BORDER_CONSTANT | cv::BORDER_ISOLATED;
+int ComponentLabeller::find(int i) {
+  while (m_parent[static_cast<std::size_t>(i)] != i) {
+    int& p = m_parent[static_cast<std::size_t>(i)];
+    p = m_parent[static_cast<std::size_t>(p)];  // path halving
+    i = p;
+  }
+  return i;
+}
 
-}  // namespace
+void ComponentLabeller::label(const cv::Mat& mask) {
+  CV_Assert(mask.type() == CV_8UC1);
+  reserve(mask.size());  // no-op once sized for the image
+  const int w = mask.cols, h = mask.rows;
+  m_stride = w;
+  m_count = 0;
+  // Pass 1: provisional labels, merged through the union-find; a root is always the smallest
+  // (first created) label of its set, so final labels follow the raster order of first pixels.
+  int next = 1;
+  m_parent[0] = 0;
+  auto unite = [this](int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return a;
+    if (a > b) std::swap(a, b);
+    m_parent[static_cast<std::size_t>(b)] = a;
+    return a;
+  };
+  for (int y = 0; y < h; ++y) {
+    const unsigned char* m = mask.ptr<unsigned char>(y);
+    int* l = m_labels.data() + static_cast<std::size_t>(y) * w;
+    const int* up = y > 0 ? l - w : nullptr;
+    for (int x = 0; x < w; ++x) {
+      if (!m[x]) {
+        l[x] = 0;
+        continue;
+      }
+      int lab = 0;
+      auto join = [&](int n) {
+        if (n) lab = lab ? unite(lab, n) : n;
+      };
+      if (x > 0) join(l[x - 1]);
+      if (up) {
+        if (x > 0) join(up[x - 1]);
+        join(up[x]);
+        if (x + 1 < w) join(up[x + 1]);
+      }
+      if (!lab) {
+        lab = next++;
+        m_parent[static_cast<std::size_t>(lab)] = lab;
+      }
+      l[x] = lab;
+    }
+  }
+  // Pass 2: roots get consecutive final labels in creation order. A label's parent is always
+  // smaller, so it is resolved before it: m_parent then holds minus the final label.
+  for (int i = 1; i < next; ++i) {
+    int& p = m_parent[static_cast<std::size_t>(i)];
+    if (p == i) {
+      p = -(++m_count);
+      m_components[static_cast<std::size_t>(m_count)] = Component{0, w, h, -1, -1, 0, 0};
+    } else {
+      p = m_parent[static_cast<std::size_t>(p)];
+    }
+  }
+  for (int y = 0; y < h; ++y) {
+    int* l = m_labels.data() + static_cast<std::size_t>(y) * w;
+    for (int x = 0; x < w; ++x) {
+      if (!l[x]) continue;
+      const int f = -m_parent[static_cast<std::size_t>(l[x])];
+      l[x] = f;
+      Component& c = m_components[static_cast<std::size_t>(f)];
+      ++c.area;
+      c.x0 = std::min(c.x0, x);
+      c.x1 = std::max(c.x1, x);
+      c.y0 = std::min(c.y0, y);
+      c.y1 = std::max(c.y1, y);
+      c.sum_x += x;
+      c.sum_y += y;
+    }
+  }
+}
+
+void BinaryMorphology::reserve(cv::Size size) {
+  const std::size_t n = static_cast<std::size_t>(std::max(size.width, size.height)) + 1;
+  if (m_prefix.size() < n) m_prefix.resize(n);
+  if (m_counts.size() < n) m_counts.resize(n);
+}
+
+// Along each row: erosion keeps a pixel when no unset pixel lies within `radius` inside the
+// image, dilation sets it when any set pixel does (prefix counts, O(1) per pixel, in place).
+void BinaryMorphology::rows(cv::Mat& image, int radius, bool erode) {
+  const int w = image.cols;
+  int* prefix = m_prefix.data();
+  for (int y = 0; y < image.rows; ++y) {
+    unsigned char* p = image.ptr<unsigned char>(y);
+    prefix[0] = 0;
+    for (int x = 0; x < w; ++x) prefix[x + 1] = prefix[x] + ((p[x] != 0) != erode);
+    if (prefix[w] == 0) continue;  // nothing to erode (all set) or dilate (all clear)
+    for (int x = 0; x < w; ++x) {
+      const int hits = prefix[std::min(w, x + radius + 1)] - prefix[std::max(0, x - radius)];
+      p[x] = erode ? (hits ? 0 : 255) : (hits ? 255 : 0);
+    }
+  }
+}
+
+// The same down the columns, from `src` into `dst`, with a running count per column.
+void BinaryMorphology::columns(const cv::Mat& src, cv::Mat& dst, int radius, bool erode) {
+  const int w = src.cols, h = src.rows;
+  int* count = m_counts.data();
+  std::fill(count, count + w, 0);
+  auto add = [&](int y, int sign) {
+    const unsigned char* p = src.ptr<unsigned char>(y);
+    for (int x = 0; x < w; ++x) count[x] += sign * ((p[x] != 0) != erode);
+  };
+  for (int y = 0; y < std::min(radius, h); ++y) add(y, 1);
+  for (int y = 0; y < h; ++y) {
+    if (y + radius < h) add(y + radius, 1);
+    if (y - radius - 1 >= 0) add(y - radius - 1, -1);
+    unsigned char* d = dst.ptr<unsigned char>(y);
+    for (int x = 0; x < w; ++x) d[x] = erode ? (count[x] ? 0 : 255) : (count[x] ? 255 : 0);
+  }
+}
+
+void BinaryMorphology::open(cv::Mat& image, cv::Mat& scratch, int radius) {
+  reserve(image.size());
+  rows(image, radius, true);
+  columns(image, scratch, radius, true);
+  rows(scratch, radius, false);
+  columns(scratch, image, radius, false);
+}
+
+void BinaryMorphology::close(cv::Mat& image, cv::Mat& scratch, int radius) {
+  reserve(image.size());
+  rows(image, radius, false);
+  columns(image, scratch, radius, false);
+  rows(scratch, radius, true);
+  columns(scratch, image, radius, true);
+}
 
 ColourClassifier::ColourClassifier() : m_lut(32 * 32 * 32, 0) {
   configure(SegmentationSettings{}, SkinSettings{});
@@ -167,8 +304,9 @@ void ImageSegmenter::configure(const PipelineSettings& settings) {
   m_seg = settings.segmentation;
   m_blob = settings.blobs;
   m_use_mog2 = m_seg.method == SegmentationMethod::BackgroundModel;
-  m_open_kernel = diskKernel(m_seg.open_radius_px);
-  m_close_kernel = diskKernel(m_seg.close_radius_px);
+  // Squares, not discs: separable, and the masks' shapes do not need round corners.
+  m_open_radius = std::max(0, m_seg.open_radius_px);
+  m_close_radius = std::max(0, m_seg.close_radius_px);
   if (m_use_mog2 && (!was_mog2 || !m_mog2)) reset();
   if (m_use_mog2) {
     m_mog2->setHistory(m_seg.mog2_history);
@@ -209,16 +347,11 @@ void ImageSegmenter::classify(const cv::Mat& bgr, const ColourClassifier& classi
   m_work &= cv::Rect(0, 0, m_raw.cols, m_raw.rows);
   if (m_work.empty()) return;
   m_tmp.create(m_raw.size(), CV_8UC1);
-  if (!m_open_kernel.empty()) {
-    cv::Mat src = m_raw(m_work), dst = m_tmp(m_work);
-    cv::morphologyEx(src, dst, cv::MORPH_OPEN, m_open_kernel, cv::Point(-1, -1), 1, kIsolatedBorder);
-    dst.copyTo(src);
-  }
-  if (!m_close_kernel.empty()) {
-    cv::Mat src = m_raw(m_work), dst = m_tmp(m_work);
-    cv::morphologyEx(src, dst, cv::MORPH_CLOSE, m_close_kernel, cv::Point(-1, -1), 1, kIsolatedBorder);
-    dst.copyTo(src);
-  }
+  // Inside the box only, with a neutral border: the pixels around the box (of m_tmp above
+  // all) are stale, and reading them once made results depend on the heap, run to run.
+  cv::Mat work = m_raw(m_work), scratch = m_tmp(m_work);
+  if (m_open_radius > 0) m_morphology.open(work, scratch, m_open_radius);
+  if (m_close_radius > 0) m_morphology.close(work, scratch, m_close_radius);
 }
 
 // The subject is the largest component (and parts nearly as large); skin-coloured things
@@ -228,29 +361,29 @@ void ImageSegmenter::keepSubjectComponents() {
   m_box = {};
   m_silhouette = m_raw;  // shares the buffer; callers copy when they publish
   if (m_work.empty()) return;
-  const cv::Mat work = m_raw(m_work);
-  const int count = cv::connectedComponentsWithStats(work, m_labels, m_stats, m_centroids, 8, CV_32S);
+  m_components.reserve(m_raw.size());
+  m_components.label(m_raw(m_work));
+  const int count = m_components.count();
   int largest = 0;
-  for (int i = 1; i < count; ++i) largest = std::max(largest, m_stats.at<int>(i, cv::CC_STAT_AREA));
+  for (int i = 1; i <= count; ++i) largest = std::max(largest, m_components.component(i).area);
   const double min_area =
       std::max(m_seg.min_part_fraction * largest, m_blob.min_area_fraction * m_raw.total());
-  for (int i = 1; i < count; ++i) {
-    const int* st = m_stats.ptr<int>(i);
-    const cv::Rect box(st[cv::CC_STAT_LEFT], st[cv::CC_STAT_TOP], st[cv::CC_STAT_WIDTH],
-                       st[cv::CC_STAT_HEIGHT]);
-    const int area = st[cv::CC_STAT_AREA];
+  for (int i = 1; i <= count; ++i) {
+    const ComponentLabeller::Component& comp = m_components.component(i);
+    const cv::Rect box = comp.box();
+    const int area = comp.area;
     if (area >= min_area && area > 0) {
-      const double* c = m_centroids.ptr<double>(i);
+      const cv::Point2d c = comp.centroid();
       m_moments.m00 += area;
-      m_moments.m10 += area * (c[0] + m_work.x);
-      m_moments.m01 += area * (c[1] + m_work.y);
+      m_moments.m10 += area * (c.x + m_work.x);
+      m_moments.m01 += area * (c.y + m_work.y);
       const cv::Rect image_box = box + m_work.tl();
       m_box = m_box.empty() ? image_box : (m_box | image_box);
       continue;
     }
     // Erase a rejected component inside its own box only: rejected parts are small.
     for (int y = box.y; y < box.y + box.height; ++y) {
-      const int* l = m_labels.ptr<int>(y);
+      const int* l = m_components.row(y);
       unsigned char* m = m_raw.ptr<unsigned char>(y + m_work.y) + m_work.x;
       for (int x = box.x; x < box.x + box.width; ++x)
         if (l[x] == i) m[x] = 0;
@@ -263,28 +396,29 @@ void ImageSegmenter::findBlobs(std::vector<SkinBlob>& blobs) {
   if (m_box.empty()) return;
   cv::Mat skin = m_skin(m_box);
   cv::bitwise_and(skin, m_silhouette(m_box), skin);
-  const int count =
-      cv::connectedComponentsWithStats(skin, m_skin_labels, m_skin_stats, m_skin_centroids, 8, CV_32S);
+  m_components.label(skin);
+  const int count = m_components.count();
   const double min_area = std::max(4.0, m_blob.min_area_fraction * m_raw.total());
   m_candidates.clear();
-  for (int i = 1; i < count; ++i) {
-    const int area = m_skin_stats.at<int>(i, cv::CC_STAT_AREA);
+  for (int i = 1; i <= count; ++i) {
+    const int area = m_components.component(i).area;
     if (area >= min_area) m_candidates.push_back({i, area});
   }
-  std::sort(m_candidates.begin(), m_candidates.end(),
-            [](const Candidate& a, const Candidate& b) { return a.area > b.area; });
+  // Equal areas in raster order: the order must not depend on the sort's implementation.
+  std::sort(m_candidates.begin(), m_candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.area != b.area ? a.area > b.area : a.label < b.label;
+  });
   const std::size_t keep =
       std::min<std::size_t>(m_candidates.size(), static_cast<std::size_t>(m_blob.max_blobs));
   for (std::size_t k = 0; k < keep; ++k) {
     const int i = m_candidates[k].label;
-    const int* st = m_skin_stats.ptr<int>(i);
-    const cv::Rect box(st[cv::CC_STAT_LEFT], st[cv::CC_STAT_TOP], st[cv::CC_STAT_WIDTH],
-                       st[cv::CC_STAT_HEIGHT]);
-    const double cx = m_skin_centroids.at<double>(i, 0), cy = m_skin_centroids.at<double>(i, 1);
+    const ComponentLabeller::Component& comp = m_components.component(i);
+    const cv::Rect box = comp.box();
+    const double cx = comp.centroid().x, cy = comp.centroid().y;
     // Central second moments over the blob's own box.
     double sxx = 0, sxy = 0, syy = 0;
     for (int y = box.y; y < box.y + box.height; ++y) {
-      const int* l = m_skin_labels.ptr<int>(y);
+      const int* l = m_components.row(y);
       const double dy = y - cy;
       for (int x = box.x; x < box.x + box.width; ++x)
         if (l[x] == i) {
@@ -294,7 +428,7 @@ void ImageSegmenter::findBlobs(std::vector<SkinBlob>& blobs) {
           syy += dy * dy;
         }
     }
-    const double n = st[cv::CC_STAT_AREA];
+    const double n = comp.area;
     sxx /= n;
     sxy /= n;
     syy /= n;

@@ -2,6 +2,7 @@
 // pixels inside it, and skin blobs with centroid, area and moment ellipse. Paper §4 steps 1-3.
 #pragma once
 
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <opencv2/video/background_segm.hpp>
 #include <string>
@@ -55,6 +56,51 @@ struct SilhouetteMoments {
   cv::Point2d centroid() const { return {m10 / m00, m01 / m00}; }
 };
 
+// 8-connected components of a binary image (non-zero = set) with their area, box and sums of
+// coordinates, into buffers sized once per image size. OpenCV's connectedComponentsWithStats
+// allocates its work arrays and output rows on every call; this runs on every frame.
+class ComponentLabeller {
+ public:
+  struct Component {
+    int area = 0;
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // inclusive bounding box
+    std::int64_t sum_x = 0, sum_y = 0;
+    cv::Rect box() const { return {x0, y0, x1 - x0 + 1, y1 - y0 + 1}; }
+    cv::Point2d centroid() const { return {double(sum_x) / area, double(sum_y) / area}; }
+  };
+  // Sizes the buffers for images up to `size` (allocates only when it grows).
+  void reserve(cv::Size size);
+  // Labels `mask` (CV_8UC1, at most the reserved size): labels 1..count() in raster order of
+  // each component's first pixel, 0 = background.
+  void label(const cv::Mat& mask);
+  int count() const { return m_count; }
+  const Component& component(int label) const { return m_components[static_cast<std::size_t>(label)]; }
+  const int* row(int y) const { return m_labels.data() + static_cast<std::size_t>(y) * m_stride; }
+
+ private:
+  int find(int i);
+  std::vector<int> m_labels, m_parent;
+  std::vector<Component> m_components;
+  int m_stride = 0, m_count = 0;
+};
+
+// Binary opening and closing by a (2r+1)^2 square inside a box of an image, separably with
+// running counts; the border is neutral (outside the box never erodes nor dilates), as
+// OpenCV's BORDER_CONSTANT with its default morphology border value and BORDER_ISOLATED, which
+// this replaces: cv::morphologyEx builds (allocates) a filter engine on every call.
+class BinaryMorphology {
+ public:
+  void reserve(cv::Size size);
+  // In place on `image` (CV_8UC1, 0/255), using `scratch` (same size and type) in between.
+  void open(cv::Mat& image, cv::Mat& scratch, int radius);
+  void close(cv::Mat& image, cv::Mat& scratch, int radius);
+
+ private:
+  void rows(cv::Mat& image, int radius, bool erode);
+  void columns(const cv::Mat& src, cv::Mat& dst, int radius, bool erode);
+  std::vector<int> m_prefix, m_counts;
+};
+
 // One image: silhouette mask, skin blobs, moments. Owns its buffers (reused from frame to
 // frame: no allocation after the first frame of a given size, except in OpenCV internals of
 // the MOG2 fallback).
@@ -79,9 +125,10 @@ class ImageSegmenter {
   BlobSettings m_blob;
   bool m_use_mog2 = false;
   cv::Ptr<cv::BackgroundSubtractorMOG2> m_mog2;
-  cv::Mat m_raw, m_skin, m_tmp, m_silhouette, m_labels, m_stats, m_centroids;
-  cv::Mat m_skin_labels, m_skin_stats, m_skin_centroids;
-  cv::Mat m_open_kernel, m_close_kernel;
+  cv::Mat m_raw, m_skin, m_tmp, m_silhouette;
+  ComponentLabeller m_components;  // the silhouette's, then the skin's (one at a time)
+  BinaryMorphology m_morphology;
+  int m_open_radius = 0, m_close_radius = 0;
   cv::Rect m_box;
   cv::Rect m_work;  // padded bounding box of the raw subject mask
   SilhouetteMoments m_moments;

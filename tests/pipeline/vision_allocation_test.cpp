@@ -1,0 +1,119 @@
+// The vision stage runs every frame on the pipeline thread: after warm-up it must not allocate
+// (ARCHITECTURE.md, per-frame code). Counted two ways, because OpenCV's Mat buffers do not go
+// through operator new: the operator new counter of tests/support (this thread; OpenCV's own
+// threads are switched off so its scratch work happens here) and a counting cv::MatAllocator
+// installed as the default for every Mat created on any thread.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
+#include <vector>
+
+#include "reachlab/pipeline/synthetic_source.h"
+#include "reachlab/pipeline/vision.h"
+#include "support/allocation_counter.h"
+
+namespace reachlab::pipeline {
+namespace {
+
+// Forwards to OpenCV's standard allocator and counts buffer allocations (any thread).
+class CountingMatAllocator final : public cv::MatAllocator {
+ public:
+  cv::UMatData* allocate(int dims, const int* sizes, int type, void* data, size_t* step, cv::AccessFlag flags,
+                         cv::UMatUsageFlags usage) const override {
+    if (!data) ++count;  // data given: a header on user memory, nothing allocated
+    cv::UMatData* u = std_->allocate(dims, sizes, type, data, step, flags, usage);
+    if (u) u->currAllocator = this;  // deallocate comes back here, then goes to std_
+    return u;
+  }
+  bool allocate(cv::UMatData* data, cv::AccessFlag flags, cv::UMatUsageFlags usage) const override {
+    return std_->allocate(data, flags, usage);
+  }
+  void deallocate(cv::UMatData* data) const override {
+    if (data) data->currAllocator = std_;
+    std_->deallocate(data);
+  }
+  mutable std::atomic<long> count{0};
+
+ private:
+  cv::MatAllocator* std_ = cv::Mat::getStdAllocator();
+};
+
+struct ScopedSettings {
+  int threads = cv::getNumThreads();
+  cv::MatAllocator* allocator = cv::Mat::getDefaultAllocator();
+  ~ScopedSettings() {
+    cv::setNumThreads(threads);
+    cv::Mat::setDefaultAllocator(allocator);
+  }
+};
+
+// Frames of a clip rendered up front (the renderer reuses its buffers, and rendering is not the
+// stage under test), both hands moving, elbows fed back as the pipeline does.
+std::vector<StereoFrame> renderClip(const std::string& motion, cv::Size size, int count) {
+  SyntheticSourceOptions options;
+  options.motion = motion;
+  options.rig.image_size = size;
+  SyntheticSource source(options);
+  std::vector<StereoFrame> frames;
+  StereoFrame f;
+  while (static_cast<int>(frames.size()) < count && source.next(f).state == SourceState::Ok) {
+    StereoFrame copy = f;
+    copy.left = f.left.clone();
+    copy.right = f.right.clone();
+    frames.push_back(std::move(copy));
+  }
+  return frames;
+}
+
+void expectNoAllocationsAfterWarmUp(cv::Size size, bool publish_images) {
+  constexpr int kWarmUp = 10, kCounted = 30;
+  const std::vector<StereoFrame> frames = renderClip("imaginary-box", size, kWarmUp + kCounted);
+  ASSERT_EQ(frames.size(), static_cast<std::size_t>(kWarmUp + kCounted));
+  SyntheticSourceOptions options;
+  options.rig.image_size = size;
+  SyntheticSource source(options);  // the same rig and skeleton
+  ScopedSettings restore;
+  cv::setNumThreads(0);  // OpenCV's parallel_for_ runs on this thread, where operator new is counted
+  // Never destroyed: a Mat OpenCV caches past this test may still name it as its allocator.
+  static CountingMatAllocator& mats = *new CountingMatAllocator;
+  cv::Mat::setDefaultAllocator(&mats);
+  const long mats_at_start = mats.count;
+  {
+    Vision vision(source.rig(), source.trueSkeleton());
+    VisionResult out;
+    ik::EffectorGoals goals;
+    for (int i = 0; i < kWarmUp; ++i) vision.process(frames[i], out, goals, publish_images);
+    const long mats_before = mats.count;
+    std::size_t news = 0;
+    int tracked = 0;
+    {
+      test::AllocationScope scope;
+      for (int i = kWarmUp; i < kWarmUp + kCounted; ++i) {
+        vision.setElbows({Eigen::Vector3d(frames[i].truth->p_W[ik::index(ik::Joint::ElbowLeft)]),
+                          Eigen::Vector3d(frames[i].truth->p_W[ik::index(ik::Joint::ElbowRight)])});
+        vision.process(frames[i], out, goals, publish_images);
+        tracked += goals.wrist_left_W && goals.wrist_right_W && goals.head_W && goals.cog_W;
+      }
+      news = scope.count();
+    }
+    EXPECT_EQ(news, 0u) << size << " publish_images " << publish_images;
+    EXPECT_EQ(mats.count - mats_before, 0) << size << " publish_images " << publish_images;
+    EXPECT_EQ(tracked, kCounted);  // the frames really exercised the whole stage
+  }
+  // The Mats built with the counting allocator are released; the hook is live (it counted the
+  // warm-up's buffers), so a zero above is not a dead counter.
+  EXPECT_GT(mats.count, mats_at_start);
+}
+
+TEST(VisionAllocation, NoAllocationPerFrameAfterWarmUp640x480) {
+  expectNoAllocationsAfterWarmUp(cv::Size(640, 480), true);
+}
+
+TEST(VisionAllocation, NoAllocationPerFrameAfterWarmUp320x240WithoutPublishedImages) {
+  expectNoAllocationsAfterWarmUp(cv::Size(320, 240), false);
+}
+
+}  // namespace
+}  // namespace reachlab::pipeline
