@@ -148,6 +148,20 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   m_recording = new widgets::RecordingPanel;
   m_recording->setMetadataProvider([this] { return recordingMetadata(); });
   m_controller.setResultSink(m_recording->sink());
+  // Worker thread, every frame: the chart values into the ring (the lock is held for a copy).
+  m_controller.setResultTap([this](const pipeline::FrameResult& r) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const auto analytic_error = widgets::wristError(r.analytic, r.goals, r.truth);
+    const auto numeric_error = widgets::wristError(r.numeric, r.goals, r.truth);
+    ChartSample c;
+    c.index = r.index;
+    c.error_mm[0] = analytic_error ? *analytic_error * 1000.0 : nan;
+    c.error_mm[1] = numeric_error ? *numeric_error * 1000.0 : nan;
+    c.time_us[0] = r.analytic.valid ? r.timings.analytic_us : nan;
+    c.time_us[1] = r.numeric.valid ? r.timings.numeric_us : nan;
+    std::lock_guard lock(m_chart_mutex);
+    m_chart_ring[m_chart_written++ % kChartRing] = c;
+  });
   auto* session_dock = new QDockWidget("Session", this);
   session_dock->setObjectName("SessionDock");
   session_dock->setWidget(m_recording);
@@ -352,6 +366,10 @@ bool MainWindow::openSource(const widgets::SourceRequest& request, std::int64_t 
     m_panel->setTuningEnabled(opened.analytic != nullptr, opened.numeric != nullptr);
     if (m_calibration)
       for (auto* scene : m_scene) scene->setCalibration(*m_calibration);
+    {
+      std::lock_guard lock(m_chart_mutex);
+      m_chart_read = m_chart_written;  // the old source's samples are not this one's
+    }
     m_controller.open(std::move(opened.source), std::move(opened.processor),
                       runnerOptionsFor(request, max_frames));
     m_banner->hide();
@@ -497,11 +515,7 @@ void MainWindow::showFrame(const PipelineController::ResultPtr& result) {
   // Comparison: errors to the truth when the source has it, else to the goals.
   const auto analytic_error = widgets::wristError(r.analytic, r.goals, r.truth);
   const auto numeric_error = widgets::wristError(r.numeric, r.goals, r.truth);
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  m_error_chart->append(static_cast<double>(r.index), {analytic_error ? *analytic_error * 1000.0 : nan,
-                                                       numeric_error ? *numeric_error * 1000.0 : nan});
-  m_time_chart->append(static_cast<double>(r.index), {r.analytic.valid ? r.timings.analytic_us : nan,
-                                                      r.numeric.valid ? r.timings.numeric_us : nan});
+  drainChartSamples();
   m_stats->showPostures(r.analytic, r.numeric, analytic_error, numeric_error);
   if (m_error_chart->isVisible() &&
       (!m_since_charts.isValid() || m_since_charts.elapsed() >= kSlowLayerIntervalMs || !streaming())) {
@@ -512,6 +526,17 @@ void MainWindow::showFrame(const PipelineController::ResultPtr& result) {
   m_last_index = r.index;
   if (!m_since_status.isValid() || m_since_status.elapsed() >= kStatusIntervalMs) updateStatus();
   emit frameShown(r.index);
+}
+
+void MainWindow::drainChartSamples() {
+  std::lock_guard lock(m_chart_mutex);
+  // The newest kChartRing at most: older ones were overwritten by a worker far ahead.
+  if (m_chart_written - m_chart_read > kChartRing) m_chart_read = m_chart_written - kChartRing;
+  for (; m_chart_read < m_chart_written; ++m_chart_read) {
+    const ChartSample& c = m_chart_ring[m_chart_read % kChartRing];
+    m_error_chart->append(static_cast<double>(c.index), {c.error_mm[0], c.error_mm[1]});
+    m_time_chart->append(static_cast<double>(c.index), {c.time_us[0], c.time_us[1]});
+  }
 }
 
 double MainWindow::measureDisplayCpuMs(int repeats) {

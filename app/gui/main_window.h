@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -194,6 +195,18 @@ class MainWindow : public QMainWindow {
   // The charts and the reach envelope change slowly and cost a full VTK render (a contour)
   // each: redrawn at a few Hz while frames stream, and always once the stream stops.
   QElapsedTimer m_since_charts;
+  // Chart samples of every processed frame, written by the worker (controller tap), drained by
+  // showFrame: a fixed ring, so the worker neither allocates nor waits for the display.
+  struct ChartSample {
+    std::int64_t index = 0;
+    double error_mm[2] = {0.0, 0.0};  // analytic, numeric (NaN: nothing to compare with)
+    double time_us[2] = {0.0, 0.0};
+  };
+  static constexpr std::size_t kChartRing = 512;
+  std::mutex m_chart_mutex;
+  std::array<ChartSample, kChartRing> m_chart_ring;
+  std::uint64_t m_chart_written = 0, m_chart_read = 0;  // guarded by m_chart_mutex
+  void drainChartSamples();
   QElapsedTimer m_since_envelope;
   QElapsedTimer m_since_status;
   // For the rates in the status bar: counts at the previous status tick.

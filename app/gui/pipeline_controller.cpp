@@ -32,7 +32,8 @@ void PipelineController::open(std::unique_ptr<pipeline::FrameSource> source,
   m_paused = !start_now;
   // Worker thread: forward every result (recording), count, and post one delivery unless one
   // is already pending. The forward sink is copied so the GUI can replace it for the next open.
-  runner->setFrameSink([this, forward = m_result_sink](const ResultPtr& result) {
+  runner->setFrameSink([this, forward = m_result_sink, tap = m_tap](const ResultPtr& result) {
+    if (tap) tap(*result);
     if (forward) forward(result);
     onPublished();
   });

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 #include "gui/rate_meter.h"
@@ -41,6 +42,10 @@ class PipelineController : public QObject {
   // Every result also goes to `sink` on the worker thread (the session recorder), so it must
   // not block. Taken by the next open(): the running worker keeps the sink it started with.
   void setResultSink(pipeline::Runner::FrameSink sink) { m_result_sink = std::move(sink); }
+  // Also called on the worker with every result, before it is published (the window's chart
+  // samples, so the charts have every frame however few the display shows). Must not block
+  // or allocate. Taken by the next open(), like the sink.
+  void setResultTap(std::function<void(const pipeline::FrameResult&)> tap) { m_tap = std::move(tap); }
   // Runs `command` on the worker at the next frame boundary; false when nothing is open.
   bool post(pipeline::Runner::Command command);
 
@@ -78,6 +83,7 @@ class PipelineController : public QObject {
 
   std::unique_ptr<pipeline::Runner> m_runner;
   pipeline::Runner::FrameSink m_result_sink;
+  std::function<void(const pipeline::FrameResult&)> m_tap;
   std::atomic<bool> m_pending{false};
   RateMeter m_meter;
   std::int64_t m_shown = 0;
