@@ -224,8 +224,11 @@ MainWindow::MainWindow(const MainWindowOptions& options, QWidget* parent)
   // composes the whole window again (a software rasteriser's full-window redraw).
   m_status_timer->setInterval(kStatusIntervalMs);
   // Only when no shown frame has updated it lately: a frame updates it in its own repaint.
+  // While frames stream the status follows the shown frames (a display that backs off
+  // under load updates it less often); the timer covers pauses, ends and a stalled display.
   connect(m_status_timer, &QTimer::timeout, this, [this] {
-    if (!m_since_status.isValid() || m_since_status.elapsed() >= kStatusIntervalMs - 50) updateStatus();
+    const qint64 due = streaming() ? 4 * kStatusIntervalMs : kStatusIntervalMs - 50;
+    if (!m_since_status.isValid() || m_since_status.elapsed() >= due) updateStatus();
   });
   connect(m_status_timer, &QTimer::timeout, this, &MainWindow::pullReachCloud);
   m_status_timer->start();
@@ -500,14 +503,20 @@ void MainWindow::showFrame(const PipelineController::ResultPtr& result) {
     if (m_view.truth_3d && r.truth) scene->setSkeleton(SkeletonSlot::Truth, r.truth->p_W);
     scene->setGoals(r.goals);
   }
-  // Collisions of this frame: the obstacle and the body segment turn red.
+  // Collisions of this frame: the obstacle and the body segment turn red (the solvers'
+  // postures, and the true body when it is shown).
   std::vector<bool> colliding(m_world_scene.obstacles.size(), false);
   for (std::size_t i = 0; i < colliding.size(); ++i)
-    colliding[i] = r.collision_analytic.obstacleColliding(i) || r.collision_numeric.obstacleColliding(i);
+    colliding[i] = r.collision_analytic.obstacleColliding(i) || r.collision_numeric.obstacleColliding(i) ||
+                   (m_view.truth_3d && r.truth && r.collision_truth.obstacleColliding(i));
   a.setObstaclesColliding(colliding);
   m_obstacles->setColliding(colliding);
   a.setSkeletonHighlight(SkeletonSlot::Analytic, widgets::collidingBones(r.collision_analytic));
   numeric_view.setSkeletonHighlight(SkeletonSlot::Numeric, widgets::collidingBones(r.collision_numeric));
+  // The true body (synthetic performer), when shown: where the solvers miss a contact.
+  if (m_view.truth_3d && r.truth)
+    for (auto* scene : m_scene)
+      scene->setSkeletonHighlight(SkeletonSlot::Truth, widgets::collidingBones(r.collision_truth));
   a.setCaption(r.truth ? QString("frame %1").arg(r.index) : QString());
   a.render();
   if (m_view.side_by_side) b.render();
