@@ -31,7 +31,7 @@ struct EvaluateArgs {
   double fps = 30.0;
   double noise = 2.0;
   bool analytic_no_cog = false;
-  bool pik_head_task = false;
+  std::string pik_hierarchy = std::string(ik::hierarchyName(ik::PikSettings{}.hierarchy));
   bool truth_goals = false;
   std::string scene;     // built-in scene or scene file: collision precision/recall and reach tags
   std::string settings;  // pipeline settings JSON (vision, collision and reach thresholds)
@@ -63,7 +63,7 @@ json evaluationJson(const pipeline::EvaluationResult& r) {
   j["seed"] = r.seed;
   j["skeleton"] = r.skeleton_source;
   j["variant"] = {{"analytic_use_cog", r.analytic_use_cog},
-                  {"pik_head_task", r.pik_head_task},
+                  {"pik_hierarchy", std::string(ik::hierarchyName(r.pik_hierarchy))},
                   {"goals_from_truth", r.goals_from_truth}};
   j["vision"] = {
       {"head_mm", errorJson(r.vision_head)},
@@ -129,8 +129,9 @@ void printText(const pipeline::EvaluationResult& r) {
               static_cast<long long>(r.frames), r.image_width, r.image_height,
               static_cast<unsigned long long>(r.seed));
   std::printf("solvers' skeleton: %s\n", r.skeleton_source.c_str());
-  std::printf("variant: analytic %s CoG, PIK %s head task, solver goals from %s\n\n",
-              r.analytic_use_cog ? "with" : "without", r.pik_head_task ? "with" : "without",
+  std::printf("variant: analytic %s CoG, PIK %s task hierarchy, solver goals from %s\n\n",
+              r.analytic_use_cog ? "with" : "without",
+              std::string(ik::hierarchyName(r.pik_hierarchy)).c_str(),
               r.goals_from_truth ? "GROUND TRUTH (diagnosis)" : "vision");
   std::printf(
       "(a) Table 2 layout: wrist error to the vision goal, mm (ours: mean = the paper's \"RMSE\" column)\n");
@@ -195,7 +196,7 @@ void runEvaluate(const EvaluateArgs& a, const GlobalOptions& global) {
   o.source.appearance.seed = a.seed;
   o.source.appearance.noise_sigma = a.noise;
   o.analytic.use_cog = !a.analytic_no_cog;
-  o.pik_head_task = a.pik_head_task;
+  o.pik_hierarchy = a.pik_hierarchy == "paper" ? ik::PikHierarchy::Paper : ik::PikHierarchy::ReachLab;
   o.goals_from_truth = a.truth_goals;
   if (!a.scene.empty()) o.scene = sceneArgument(a.scene);
   if (!a.settings.empty()) {
@@ -257,7 +258,11 @@ const CommandRegistration registration(61, [](CLI::App& root, const GlobalOption
   cmd->add_flag(
       "--analytic-no-cog", a->analytic_no_cog,
       "Diagnosis: analytic trunk without the silhouette CoG (paper's hand-attraction-only variant)");
-  cmd->add_flag("--pik-head-task", a->pik_head_task, "Diagnosis: PIK also follows the vision head goal");
+  cmd->add_option("--pik-hierarchy", a->pik_hierarchy,
+                  "PIK task hierarchy: paper (Table 1, to reproduce Table 2) or reachlab (adds the vision "
+                  "head goal and the thorax facing two-handed work)")
+      ->check(CLI::IsMember({"paper", "reachlab"}))
+      ->capture_default_str();
   cmd->add_flag("--truth-goals", a->truth_goals,
                 "Diagnosis: solvers get the true head, wrists and CoM instead of the vision goals");
   cmd->callback([a, &options] { runEvaluate(*a, options); });

@@ -8,7 +8,23 @@
 namespace reachlab::ik {
 namespace {
 
-constexpr int kComLevel = 0, kWristLevel = 1, kShoulderLevel = 2;
+// Solver levels. Paper: CoM 0, wrists 1, shoulders 2. ReachLab inserts a trunk level between
+// the wrists and the shoulders, holding the head goal and the thorax facing, so its shoulders
+// sit on level 3. Below the wrists, not beside them: the rigid model head cannot follow a real
+// head exactly (people level the eyes as they lean), and at the wrists' level that residual
+// pulled the wrists 1.5–3 mm off their goals on truth goals; one shared level costs the same
+// as two separate ones would in accuracy (measured) and keeps a level free for extra tasks.
+// Extra tasks keep the Paper numbering (PikExtraTask::level: 2 = the shoulders' level),
+// mapped by solverLevel().
+constexpr int kComLevel = 0, kWristLevel = 1, kTrunkLevel = 2;
+
+int shoulderLevel(PikHierarchy hierarchy) {
+  return hierarchy == PikHierarchy::ReachLab ? kTrunkLevel + 1 : kTrunkLevel;
+}
+
+int solverLevel(PikHierarchy hierarchy, int paper_level) {
+  return hierarchy == PikHierarchy::ReachLab && paper_level >= 2 ? paper_level + 1 : paper_level;
+}
 
 void checkTask(const PikTaskSettings& task, const char* name) {
   if (!(task.damping > 0.0 && std::isfinite(task.damping)))
@@ -31,6 +47,10 @@ bool finiteGoal(const std::optional<Eigen::Vector3d>& goal) {
 }
 
 }  // namespace
+
+std::string_view hierarchyName(PikHierarchy hierarchy) {
+  return hierarchy == PikHierarchy::Paper ? "paper" : "reachlab";
+}
 
 BodyVector defaultJointWeights() {
   BodyVector w = BodyVector::Ones();
@@ -69,6 +89,28 @@ PikSolver::PikSolver(const Skeleton& skeleton, const PikSettings& settings)
   m_ik.setRankTolerance(settings.rank_tolerance);
   m_com_task = m_ik.addTask(taskConfig(kComLevel, 2, settings.com));
   for (int s = 0; s < 2; ++s) m_wrist_task[s] = m_ik.addTask(taskConfig(kWristLevel, 3, settings.wrist));
+  const bool reachlab = settings.hierarchy == PikHierarchy::ReachLab;
+  if (settings.hierarchy != PikHierarchy::Paper && !reachlab)
+    throw std::invalid_argument("PikSettings: hierarchy must be paper or reachlab");
+  const int kShoulderLevel = shoulderLevel(settings.hierarchy);
+  if (reachlab) {
+    checkTask(settings.head, "head");
+    const PikFacingSettings& f = settings.facing;
+    if (!(f.min_forward >= 0.0 && f.full_forward > f.min_forward && std::isfinite(f.full_forward)))
+      throw std::invalid_argument("PikSettings: facing needs 0 <= min_forward < full_forward (metres)");
+    if (!(f.min_separation > 0.0 && std::isfinite(f.min_separation)))
+      throw std::invalid_argument("PikSettings: facing.min_separation must be positive (metres)");
+    if (!(f.damping > 0.0 && std::isfinite(f.damping) && f.max_error > 0.0))
+      throw std::invalid_argument(
+          "PikSettings: facing.damping and facing.max_error must be positive (radians)");
+    // The head's horizontal position only: it tells the trunk's lean. Its height mostly tells
+    // how far the real neck bent, which the rigid model head cannot copy; with all 3 rows the
+    // trunk was driven into S-curves against its limits (back one way, thorax the other) to
+    // lower the head, worse shoulders and elbows and 4–8x more clamped joints per step.
+    m_head_task = m_ik.addTask(taskConfig(kTrunkLevel, 2, settings.head));
+    m_facing_task = m_ik.addTask(taskConfig(kTrunkLevel, 1, {f.damping, f.max_error}));
+    m_ik.jacobian(m_facing_task).setZero();
+  }
   for (int s = 0; s < 2; ++s)
     m_shoulder_task[s] = m_ik.addTask(taskConfig(kShoulderLevel, 3, settings.shoulder));
   for (const PikExtraTask& extra : settings.extra_tasks) {
@@ -79,14 +121,21 @@ PikSolver::PikSolver(const Skeleton& skeleton, const PikSettings& settings)
       throw std::invalid_argument("PikSettings: extra task level must lie in 0.." +
                                   std::to_string(kMaxPriorityLevels - 1));
     checkTask(extra.task, "extra_tasks[].task");
-    m_extra.push_back({extra, m_ik.addTask(taskConfig(extra.level, 3, extra.task))});
+    PikExtraTask mapped = extra;
+    mapped.level = solverLevel(settings.hierarchy, extra.level);
+    m_extra.push_back({mapped, m_ik.addTask(taskConfig(mapped.level, 3, extra.task))});
   }
   m_level_slot.fill(-1);
   auto use = [&](int level) { m_level_slot[level] = 0; };
   use(kComLevel), use(kWristLevel), use(kShoulderLevel);
+  if (reachlab) use(kTrunkLevel);
   for (const ExtraTaskState& extra : m_extra) use(extra.config.level);
   for (int level = 0; level < kMaxIkLevels; ++level)
     if (m_level_slot[level] == 0) m_level_slot[level] = m_level_count++;
+  if (m_level_count > kMaxPriorityLevels)  // SolverStats reports at most that many levels
+    throw std::invalid_argument("PikSettings: the tasks use " + std::to_string(m_level_count) +
+                                " priority levels, at most " + std::to_string(kMaxPriorityLevels) +
+                                " are supported");
   m_delta.setZero();
   m_jacobian.setZero();
   reset();
@@ -134,6 +183,24 @@ double PikSolver::computeErrors(const EffectorGoals& goals) {
     e = m_model.skeleton().rest(shoulderOf(side)) - m_kin.position(shoulderOf(side));
     sum += e.norm();  // in the stall test, not in convergence: shoulders yield to the wrists
   }
+  if (m_head_task >= 0) {
+    m_ik.setActive(m_head_task, goals.head_W.has_value());
+    if (goals.head_W) {
+      auto& e = m_ik.error(m_head_task);
+      e = (*goals.head_W - m_kin.position(Joint::Head)).head<2>();
+      sum += e.norm();  // in the stall test only: the rigid model head cannot always reach it
+    }
+  }
+  if (m_facing_task >= 0) {
+    const double weight = facingWeight(goals);
+    m_ik.setActive(m_facing_task, weight > 0.0);
+    if (weight > 0.0) {
+      const Eigen::Vector3d forward = m_kin.R_W[index(Joint::Thorax)].col(0);
+      const double e = std::remainder(m_facing_yaw - std::atan2(forward.y(), forward.x()), 2.0 * M_PI);
+      m_ik.error(m_facing_task)[0] = weight * e;
+      sum += std::abs(weight * e);  // a preference: in the stall test, not in convergence
+    }
+  }
   for (const ExtraTaskState& extra : m_extra) {
     const bool from_vision = extra.config.joint == Joint::Head;
     const bool active = !from_vision || goals.head_W.has_value();
@@ -150,6 +217,28 @@ double PikSolver::computeErrors(const EffectorGoals& goals) {
   return sum;
 }
 
+double PikSolver::facingWeight(const EffectorGoals& goals) {
+  if (!goals.wrist_left_W || !goals.wrist_right_W) return 0.0;
+  const PikFacingSettings& f = m_settings.facing;
+  const Eigen::Vector2d across = (*goals.wrist_left_W - *goals.wrist_right_W).head<2>();
+  const double separation = across.norm();
+  if (!(separation >= f.min_separation)) return 0.0;
+  // Facing direction: the horizontal perpendicular of right → left hand, pointing forward
+  // (+x when the hands are side by side in front of a subject facing the cameras).
+  const Eigen::Vector2d facing(across.y() / separation, -across.x() / separation);
+  // "In front" along the thorax's current forward axis: a hand hanging at the side of a
+  // subject who reaches with the other one is not in front, whatever the hands' line says.
+  const Eigen::Vector3d thorax_x = m_kin.R_W[index(Joint::Thorax)].col(0);
+  const Eigen::Vector2d ahead = thorax_x.head<2>().normalized();
+  const Eigen::Vector2d neck = m_kin.position(Joint::Neck).head<2>();
+  const double forward = std::min((goals.wrist_left_W->head<2>() - neck).dot(ahead),
+                                  (goals.wrist_right_W->head<2>() - neck).dot(ahead));
+  if (!(forward > f.min_forward)) return 0.0;
+  m_facing_yaw = std::atan2(facing.y(), facing.x());
+  const double x = std::min(1.0, (forward - f.min_forward) / (f.full_forward - f.min_forward));
+  return x * x * (3.0 - 2.0 * x);  // smoothstep: no jump when a hand comes forward
+}
+
 void PikSolver::computeJacobians() {
   comJacobian(m_model, m_kin, m_jacobian);
   m_ik.jacobian(m_com_task) = m_jacobian.topRows<2>();
@@ -161,6 +250,22 @@ void PikSolver::computeJacobians() {
     }
     pointJacobian(m_model, m_kin, shoulderOf(side), m_jacobian);
     m_ik.jacobian(m_shoulder_task[s]) = m_jacobian;
+  }
+  if (m_head_task >= 0 && m_ik.active(m_head_task)) {
+    pointJacobian(m_model, m_kin, Joint::Head, m_jacobian);
+    m_ik.jacobian(m_head_task) = m_jacobian.topRows<2>();
+  }
+  if (m_facing_task >= 0 && m_ik.active(m_facing_task)) {
+    // d heading / dθ of the thorax's forward axis f: each trunk dof turns f at a_d × f, and the
+    // heading atan2(f_y, f_x) changes by (f_x ḟ_y − f_y ḟ_x) / (f_x² + f_y²). Exact for any
+    // lean; the twist dof dominates, the foot and back add what their lean does to the yaw.
+    const Eigen::Vector3d f = m_kin.R_W[index(Joint::Thorax)].col(0);
+    const double horizontal2 = std::max(f.head<2>().squaredNorm(), 1e-6);
+    auto& J = m_ik.jacobian(m_facing_task);
+    for (int d = 0; d <= dofIndex(BodyDof::ThoraxTwist); ++d) {
+      const Eigen::Vector3d fdot = m_kin.axis_W[d].cross(f);
+      J(0, d) = (f.x() * fdot.y() - f.y() * fdot.x()) / horizontal2;
+    }
   }
   for (const ExtraTaskState& extra : m_extra) {
     if (!m_ik.active(extra.id)) continue;

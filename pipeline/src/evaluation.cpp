@@ -87,7 +87,7 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
   PipelineSettings settings = options.settings;
   settings.solvers.mode = SolverMode::Both;
   ik::PikSettings pik_settings;
-  if (options.pik_head_task) pik_settings.extra_tasks.push_back(ik::PikExtraTask{});
+  pik_settings.hierarchy = options.pik_hierarchy;
   ik::PikSettings live_settings = pik_settings;
   live_settings.steps = options.live_pik_steps;
   FramePipeline pipeline(source.rig(), skeleton, settings,
@@ -111,7 +111,7 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
   r.image_height = options.source.rig.image_size.height;
   r.seed = options.source.appearance.seed;
   r.analytic_use_cog = options.analytic.use_cog;
-  r.pik_head_task = options.pik_head_task;
+  r.pik_hierarchy = options.pik_hierarchy;
   r.goals_from_truth = options.goals_from_truth;
   std::optional<ik::AnalyticSolver> truth_analytic;
   if (options.goals_from_truth) truth_analytic.emplace(skeleton, options.analytic);

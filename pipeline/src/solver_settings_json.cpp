@@ -117,6 +117,13 @@ ik::AnalyticSettings analyticSettingsFromJson(const std::string& text) {
 
 std::string pikSettingsToJson(const ik::PikSettings& s) {
   json j;
+  j["hierarchy"] = std::string(ik::hierarchyName(s.hierarchy));
+  j["head"] = taskJson(s.head);
+  j["facing"] = {{"min_forward", s.facing.min_forward},
+                 {"full_forward", s.facing.full_forward},
+                 {"min_separation", s.facing.min_separation},
+                 {"damping", s.facing.damping},
+                 {"max_error", s.facing.max_error}};
   j["steps"] = s.steps;
   j["tolerance"] = s.tolerance;
   j["stall_threshold"] = s.stall_threshold;
@@ -162,6 +169,18 @@ ik::PikSettings pikSettingsFromJson(const std::string& text) {
   }
   ik::PikSettings s;
   ObjectReader r(root, "");
+  // Index order of ik::PikHierarchy. A file without the key gets the current default.
+  r.choice("hierarchy", s.hierarchy, std::array<const char*, 2>{"paper", "reachlab"});
+  readTask(r, "head", s.head);
+  if (const json* o = r.object("facing")) {
+    ObjectReader f(*o, "facing");
+    f.number("min_forward", s.facing.min_forward, -kInf, kInf);
+    f.number("full_forward", s.facing.full_forward, -kInf, kInf);
+    f.number("min_separation", s.facing.min_separation, -kInf, kInf);
+    f.number("damping", s.facing.damping, -kInf, kInf);
+    f.number("max_error", s.facing.max_error, -kInf, kInf);
+    f.finish();
+  }
   r.integer("steps", s.steps, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
   r.number("tolerance", s.tolerance, -kInf, kInf);
   r.number("stall_threshold", s.stall_threshold, -kInf, kInf);

@@ -31,14 +31,17 @@ std::vector<EffectorGoals> trackingGoals(const BodyModel& model, int frames) {
     EffectorGoals g;
     g.wrist_left_W = kin.position(Joint::WristLeft);
     g.wrist_right_W = kin.position(Joint::WristRight);
+    g.head_W = kin.position(Joint::Head);  // used by the ReachLab hierarchy only
     goals.push_back(g);
   }
   return goals;
 }
 
 // Every step runs: tolerance 0 and no stall test, so `steps` iterations are always done.
+// Second argument: the PikHierarchy (0 paper, 1 ReachLab).
 void BM_PikSteps(benchmark::State& state) {
   PikSettings settings;
+  settings.hierarchy = static_cast<PikHierarchy>(state.range(1));
   settings.tolerance = 0.0;
   settings.stall_threshold = 0.0;
   PikSolver solver(defaultSkeleton(1.75), settings);
@@ -51,7 +54,10 @@ void BM_PikSteps(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * steps);  // items = PIK iterations
 }
-BENCHMARK(BM_PikSteps)->Arg(1)->Arg(5)->Arg(10)->Arg(20)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PikSteps)
+    ->ArgsProduct({{1, 5, 10, 20}, {0, 1}})
+    ->ArgNames({"steps", "hierarchy"})
+    ->Unit(benchmark::kMicrosecond);
 
 // FK + the three Jacobians alone, for the cost split.
 void BM_PikKinematics(benchmark::State& state) {

@@ -69,10 +69,65 @@ void printDistribution(const char* name, const std::vector<CaseRun>& runs, int b
               pct(final_error, 0.5), pct(final_error, 0.95), pct(final_error, 0.995), final_error.back());
 }
 
-PikSettings measurementSettings() {
+// Issue 3's acceptance is of the paper's method (Table 1 stack); the ReachLab stack is measured
+// below with its own bounds.
+PikSettings measurementSettings(PikHierarchy hierarchy = PikHierarchy::Paper) {
   PikSettings settings;
+  settings.hierarchy = hierarchy;
   settings.stall_threshold = 0.0;
   return settings;
+}
+
+std::vector<CaseRun> trackingRuns(PikSolver& solver) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> perturb(-0.1, 0.1);
+  std::vector<CaseRun> runs;
+  for (int c = 0; c < kCases; ++c) {
+    const BodyVector truth = randomBalancedAngles(solver.model(), rng);
+    BodyKinematics kin;
+    forwardKinematics(solver.model(), truth, kin);
+    const EffectorGoals goals = wristGoalsOf(kin);
+    BodyVector start = truth;
+    for (int d = 0; d < kBodyDofs; ++d) start[d] += perturb(rng);
+    solver.setJointAngles(start);
+    runs.push_back(runCase(solver, goals, 5));
+  }
+  return runs;
+}
+
+std::vector<CaseRun> coldRuns(PikSolver& solver) {
+  std::mt19937 rng(5);
+  std::vector<CaseRun> runs;
+  for (int c = 0; c < kCases; ++c) {
+    const BodyVector truth = randomBalancedAngles(solver.model(), rng);
+    BodyKinematics kin;
+    forwardKinematics(solver.model(), truth, kin);
+    solver.reset();
+    runs.push_back(runCase(solver, wristGoalsOf(kin), 20));
+  }
+  return runs;
+}
+
+std::ptrdiff_t converged(const std::vector<CaseRun>& runs) {
+  return std::count_if(runs.begin(), runs.end(), [](const CaseRun& r) { return r.iterations_to_1mm > 0; });
+}
+
+// ReachLab adds the true head goal of each random posture (a trunk level below the wrists) and
+// the thorax facing. Moving the trunk to a random lean in the wrists' null space costs wrist
+// accuracy to second order, so cold starts from the rest posture to extreme trunk postures
+// converge more slowly (measured: 99.0 % tracking, 92.6 % cold, against 99.8 / 96.1 % for the
+// paper's stack); on the built-in motions the reachable wrists stay within 1 mm
+// (tests/pipeline/pik_hierarchy_truth_test.cpp). These bounds guard that cost.
+TEST(PikConvergence, ReachLabHierarchyTrackingAndColdStart) {
+  PikSolver solver(defaultSkeleton(1.75), measurementSettings(PikHierarchy::ReachLab));
+  const std::vector<CaseRun> tracking = trackingRuns(solver);
+  printDistribution("reachlab tracking", tracking, 5);
+  EXPECT_GE(converged(tracking), 0.985 * kCases);
+  const std::vector<CaseRun> cold = coldRuns(solver);
+  printDistribution("reachlab cold", cold, 20);
+  EXPECT_GE(converged(cold), 0.90 * kCases);
+  for (const std::vector<CaseRun>* runs : {&tracking, &cold})
+    for (const CaseRun& r : *runs) EXPECT_LT(r.com_after_first, 1e-3);
 }
 
 TEST(PikConvergence, TrackingStartReachesOneMillimetreWithinFiveIterations) {

@@ -120,6 +120,24 @@ TEST(SolverSettingsJson, PikSettingsRoundTripExactly) {
   EXPECT_EQ(pikSettingsFromJson("{}").steps, 5);  // the paper's compromise
 }
 
+TEST(SolverSettingsJson, PikHierarchyRoundTripsAndDefaultsToReachLab) {
+  ik::PikSettings s;
+  s.hierarchy = ik::PikHierarchy::Paper;
+  s.head.max_error_norm = 0.02;
+  s.facing.min_forward = 0.1;
+  s.facing.max_error = 0.05;
+  const ik::PikSettings t = pikSettingsFromJson(pikSettingsToJson(s));
+  EXPECT_EQ(t.hierarchy, ik::PikHierarchy::Paper);
+  EXPECT_EQ(t.head.max_error_norm, 0.02);
+  EXPECT_EQ(t.facing.min_forward, 0.1);
+  EXPECT_EQ(t.facing.max_error, 0.05);
+  EXPECT_EQ(pikSettingsFromJson(R"({"hierarchy": "reachlab"})").hierarchy, ik::PikHierarchy::ReachLab);
+  EXPECT_EQ(pikSettingsFromJson("{}").hierarchy, ik::PikHierarchy::ReachLab);
+  EXPECT_NE(pikErrorOf(R"({"hierarchy": "table1"})").find("hierarchy"), std::string::npos);
+  EXPECT_NE(pikErrorOf(R"({"facing": {"min_separation": -1}})").find("facing.min_separation"),
+            std::string::npos);
+}
+
 TEST(SolverSettingsJson, BadPikInputNamesTheField) {
   EXPECT_NE(pikErrorOf(R"({"stepz": 5})").find("stepz"), std::string::npos);
   EXPECT_NE(pikErrorOf(R"({"steps": 0})").find("steps"), std::string::npos);

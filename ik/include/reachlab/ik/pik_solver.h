@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <string_view>
 #include <vector>
 
 #include "reachlab/ik/body_model.h"
@@ -34,15 +35,50 @@ struct PikObserverSettings {
 // (they are level-2 tasks already).
 struct PikExtraTask {
   Joint joint = Joint::Head;
-  int level = 1;  // 0 = CoM level, 1 = wrists, 2 = shoulders, 3.. below them
+  // 0 = CoM level, 1 = wrists, 2 = shoulders, 3.. below them, whatever the hierarchy (the
+  // ReachLab facing level sits between 1 and 2 and takes no extra tasks).
+  int level = 1;
   PikTaskSettings task{0.03, 0.1};
   bool counts_for_convergence = true;  // its error must reach the tolerance for "converged"
+};
+
+// Which task hierarchy the solver stacks (PikSettings::hierarchy).
+enum class PikHierarchy : int {
+  // Paper Table 1: CoM (x, y) over the foot > wrists > shoulders to their calibration
+  // location > joint-space attraction to the rest posture. Head goal unused.
+  Paper = 0,
+  // ReachLab default: CoM > wrists > trunk: the vision head goal's (x, y) (1–3 mm accurate;
+  // the paper leaves it unused) and the thorax facing two-handed work (twist toward the perpendicular of
+  // the hands, only while both hands work in front) > shoulders to calibration > rest
+  // attraction. The head fixes the trunk's lean and the facing task its twist, neither of
+  // which the paper's goals observe: with truth goals its shoulders stay at their calibration
+  // spots while the performer leans or turns (docs/results.md, "PIK task hierarchy").
+  ReachLab = 1,
+};
+std::string_view hierarchyName(PikHierarchy hierarchy);  // "paper", "reachlab"
+
+// The ReachLab thorax-facing task: when both wrist goals lie in front of the neck by at least
+// `min_forward` (full weight from `full_forward`) and at least `min_separation` apart, the
+// thorax twist is attracted to the yaw of the horizontal perpendicular of left − right wrist
+// (the paper's analytic IK orients its trunk by the same hand vector, §5.1).
+struct PikFacingSettings {
+  double min_forward = 0.12;     // metres in front of the neck, along the facing direction
+  double full_forward = 0.25;    // metres: full weight from here
+  double min_separation = 0.15;  // metres between the wrists, horizontally
+  double damping = 0.1;          // λ of the 1-row twist task, radians
+  double max_error = 0.1;        // radians per step
 };
 
 // Foot 1, back and thorax 0.1, arms 1 (BodyDof order).
 BodyVector defaultJointWeights();
 
 struct PikSettings {
+  PikHierarchy hierarchy = PikHierarchy::ReachLab;
+  // ReachLab: the vision head goal's horizontal (x, y) on the trunk level. Not counted for
+  // convergence (the rigid model head cannot always reach it), so the early stop still means
+  // "wrists and CoM met".
+  PikTaskSettings head{0.03, 0.1};
+  PikFacingSettings facing;   // ReachLab: thorax twist toward two-handed work
   int steps = 5;              // convergence steps per frame (paper compares 1, 5, 10, 20)
   double tolerance = 0.0005;  // metres: converged when CoM (x, y), wrists and counted extras are within
   // Early stop when the summed error changes by less than this between steps (the paper's
@@ -116,6 +152,9 @@ class PikSolver final : public PostureSolver {
   // Fills every active task's error from m_kin; returns the summed counted error and sets
   // m_worst_counted (the largest counted error norm).
   double computeErrors(const EffectorGoals& goals);
+  // 0 when the ReachLab facing task is off for these goals, else its weight in (0, 1];
+  // sets m_facing_yaw.
+  double facingWeight(const EffectorGoals& goals);
   void computeJacobians();
   void computeOptimisation(const EffectorGoals& goals);
   void correctBalance();
@@ -129,9 +168,12 @@ class PikSolver final : public PostureSolver {
   int m_com_task = -1;
   std::array<int, 2> m_wrist_task{};
   std::array<int, 2> m_shoulder_task{};
+  int m_head_task = -1;    // ReachLab only
+  int m_facing_task = -1;  // ReachLab only
   std::vector<ExtraTaskState> m_extra;
   std::array<int, kMaxIkLevels> m_level_slot{};  // level → stats slot, −1 when unused
   int m_level_count = 0;
+  double m_facing_yaw = 0.0;  // radians: the world heading the facing task turns the thorax to
   double m_worst_counted = 0.0;
   double m_counted_sum = 0.0;
   std::array<bool, 2> m_observer_fired{};

@@ -12,6 +12,7 @@
 
 #include "reachlab/ik/analytic_solver.h"
 #include "reachlab/ik/comparison_metrics.h"
+#include "reachlab/ik/pik_solver.h"
 #include "reachlab/ik/posture.h"
 #include "reachlab/ik/reach.h"
 #include "reachlab/ik/scene.h"
@@ -27,10 +28,10 @@ struct EvaluationOptions {
   int live_pik_steps = 5;          // the budget of the PIK inside the FramePipeline (one of pik_steps)
   std::optional<ik::Scene> scene;  // collision precision/recall and reach tags when given
   // Solver variants for diagnosis (defaults: the live configuration). analytic.use_cog false is
-  // the paper's "hand attraction only" trunk; pik_head_task adds PikExtraTask Joint::Head (the
-  // vision head goal at the wrists' level) to every PIK.
+  // the paper's "hand attraction only" trunk; pik_hierarchy Paper is Table 1's task stack
+  // (no head goal, no thorax facing) for every PIK.
   ik::AnalyticSettings analytic;
-  bool pik_head_task = false;
+  ik::PikHierarchy pik_hierarchy = ik::PikSettings{}.hierarchy;
   // Diagnosis: the evaluated solvers get the true head, wrists and CoM (as the CoG) instead of
   // the vision goals, separating IK error from vision error. Vision still runs (with its own
   // analytic elbow feedback) and is scored as usual.
@@ -65,8 +66,9 @@ struct EvaluationResult {
   std::int64_t frames = 0;
   int image_width = 0, image_height = 0;
   std::uint64_t seed = 0;
-  std::string skeleton_source;                          // how the solvers' skeleton was obtained
-  bool analytic_use_cog = true, pik_head_task = false;  // the solver variant evaluated
+  std::string skeleton_source;   // how the solvers' skeleton was obtained
+  bool analytic_use_cog = true;  // the solver variant evaluated
+  ik::PikHierarchy pik_hierarchy = ik::PikHierarchy::ReachLab;
   bool goals_from_truth = false;
   // Vision goals against the true head centre and wrist joint centres, metres.
   ik::ErrorStatistics vision_head;

@@ -1,0 +1,98 @@
+// PIK task hierarchies on the built-in motions with ground-truth goals (no rendering, no
+// vision): what the solver itself makes of perfect head and wrist goals, per motion, against
+// the performer's true joints. Separates solver error from vision error (issue 10).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include "pik_truth_run.h"
+
+namespace reachlab {
+namespace {
+
+using ik::ComparedPoint;
+using testing::MotionErrors;
+using testing::printRow;
+using testing::rmsMm;
+using testing::runMotion;
+
+double worstMm(const MotionErrors& e, ComparedPoint left, ComparedPoint right) {
+  return std::max(rmsMm(e, left), rmsMm(e, right));
+}
+
+// Both hierarchies on every built-in motion, printed for the report, computed once.
+const std::map<std::string, std::array<MotionErrors, 2>>& allRuns() {
+  static const auto runs = [] {
+    std::map<std::string, std::array<MotionErrors, 2>> r;
+    std::printf("truth goals, PIK 5 steps, RMS mm: head wrL wrR elbL elbR shL shR com | goal-wrist\n");
+    for (const std::string& motion : pipeline::builtinMotionNames()) {
+      for (ik::PikHierarchy h : {ik::PikHierarchy::Paper, ik::PikHierarchy::ReachLab}) {
+        ik::PikSettings settings;
+        settings.hierarchy = h;
+        const MotionErrors e = runMotion(motion, settings);
+        printRow(motion, std::string(ik::hierarchyName(h)), e);
+        r[motion][static_cast<std::size_t>(h)] = e;
+      }
+    }
+    return r;
+  }();
+  return runs;
+}
+
+const MotionErrors& run(const std::string& motion, ik::PikHierarchy h) {
+  return allRuns().at(motion)[static_cast<std::size_t>(h)];
+}
+
+// The paper's Table 1 stack must stay what it was (Table 2 reproduction): on the two-handed
+// box, shoulders pinned to their calibration spots keep the thorax from twisting with the
+// performer, which costs ~10 cm at shoulders and elbows. These are the values measured before
+// the ReachLab hierarchy existed (docs/results.md); a change here changed the paper solver.
+TEST(PikHierarchyTruth, PaperHierarchyIsUnchangedOnTheBox) {
+  const MotionErrors& e = run("imaginary-box", ik::PikHierarchy::Paper);
+  EXPECT_NEAR(rmsMm(e, ComparedPoint::ShoulderLeft), 102.3, 1.0);
+  EXPECT_NEAR(rmsMm(e, ComparedPoint::ElbowRight), 113.2, 1.5);
+  EXPECT_NEAR(rmsMm(e, ComparedPoint::Head), 37.6, 1.0);
+  EXPECT_LT(1e3 * e.wrist_goal.rmse(), 1.0);
+}
+
+// ReachLab on the box: the facing task turns the thorax with the hands, so the shoulders
+// follow the performer's 40° chest turn (Paper: 102 mm), the head goal holds the lean, and the
+// wrists stay on their goals. The elbows (≈ 115 mm either way) swing out to the sides around
+// the box while the rest attraction keeps them along the trunk: that swivel needs an elbow
+// observation, not a trunk task, and is not asserted here.
+TEST(PikHierarchyTruth, ReachLabFollowsTheTwistOfTheBox) {
+  const MotionErrors& e = run("imaginary-box", ik::PikHierarchy::ReachLab);
+  EXPECT_EQ(e.invalid_postures, 0);
+  EXPECT_LT(worstMm(e, ComparedPoint::ShoulderLeft, ComparedPoint::ShoulderRight), 30.0);
+  EXPECT_LT(rmsMm(e, ComparedPoint::Head), 25.0);
+  EXPECT_LT(1e3 * e.wrist_goal_reachable.rmse(), 1.0);
+  EXPECT_GT(e.max_thorax_twist, 0.4);  // the performer turns its chest by up to 40° (0.70 rad)
+  EXPECT_LT(run("imaginary-box", ik::PikHierarchy::Paper).max_thorax_twist, 0.1);
+}
+
+// On every motion ReachLab keeps the reachable wrists on their goals (issue 10: ≤ 1 mm),
+// brings the head closer than the paper's stack does and the shoulders no farther (+5 mm of
+// slack). Elbows within issue 10's 60 mm where no elbow observation is needed (the box and the
+// elbow sweep move the elbow independently of the hands).
+TEST(PikHierarchyTruth, ReachLabIsNoWorseThanThePaperOnAnyMotion) {
+  for (const std::string& motion : pipeline::builtinMotionNames()) {
+    const MotionErrors& paper = run(motion, ik::PikHierarchy::Paper);
+    const MotionErrors& ours = run(motion, ik::PikHierarchy::ReachLab);
+    EXPECT_EQ(ours.invalid_postures, 0) << motion;
+    EXPECT_LT(1e3 * ours.wrist_goal_reachable.rmse(), 1.0) << motion;
+    EXPECT_LT(rmsMm(ours, ComparedPoint::Head), rmsMm(paper, ComparedPoint::Head)) << motion;
+    EXPECT_LT(rmsMm(ours, ComparedPoint::Head), 25.0) << motion;
+    EXPECT_LT(worstMm(ours, ComparedPoint::ShoulderLeft, ComparedPoint::ShoulderRight),
+              worstMm(paper, ComparedPoint::ShoulderLeft, ComparedPoint::ShoulderRight) + 5.0)
+        << motion;
+    if (motion != "imaginary-box" && motion != "elbow-sweep") {
+      EXPECT_LT(worstMm(ours, ComparedPoint::ElbowLeft, ComparedPoint::ElbowRight), 60.0) << motion;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace reachlab
