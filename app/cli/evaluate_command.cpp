@@ -72,7 +72,13 @@ json evaluationJson(const pipeline::EvaluationResult& r) {
       {"lost_frames",
        {{"head", r.lost_frames[0]}, {"wrist_left", r.lost_frames[1]}, {"wrist_right", r.lost_frames[2]}}},
       {"frames_with_a_lost_goal", r.frames_with_a_lost_goal},
-      {"swap_frames", r.swap_frames}};
+      {"swap_frames", r.swap_frames},
+      // Hands crossing or at the face, reported apart (also in the totals above).
+      {"merged_frames",
+       {{"frames", r.merged_frames},
+        {"head_mm", errorJson(r.vision_head_merged)},
+        {"wrist_left_mm", errorJson(r.vision_wrist_merged[0])},
+        {"wrist_right_mm", errorJson(r.vision_wrist_merged[1])}}}};
   for (const pipeline::SolverEvaluation& s : r.solvers) {
     json solver;
     solver["goal"] = {{"wrist_left_mm", errorJson(s.goal[0])}, {"wrist_right_mm", errorJson(s.goal[1])}};
@@ -162,6 +168,12 @@ void printText(const pipeline::EvaluationResult& r) {
       "  lost goals (frames): head %zu, left wrist %zu, right wrist %zu; frames with a lost goal %zu; "
       "left/right swapped %zu\n",
       r.lost_frames[0], r.lost_frames[1], r.lost_frames[2], r.frames_with_a_lost_goal, r.swap_frames);
+  std::printf(
+      "  vision over the %zu merged frames (hands crossing / at the face), RMS mm: head %.1f, left wrist "
+      "%.1f, "
+      "right wrist %.1f\n",
+      r.merged_frames, 1e3 * r.vision_head_merged.rmse(), 1e3 * r.vision_wrist_merged[0].rmse(),
+      1e3 * r.vision_wrist_merged[1].rmse());
   if (r.has_scene) {
     std::printf("\n(c) collision with scene '%s' (%zu obstacles): true body colliding in %zu frames\n",
                 r.scene_name.c_str(), r.obstacles, r.truth_colliding_frames);

@@ -9,6 +9,7 @@
 #include "reachlab/ik/collision.h"
 #include "reachlab/ik/pik_solver.h"
 #include "reachlab/pipeline/frame_pipeline.h"
+#include "reachlab/pipeline/tracking_evaluation.h"
 
 namespace reachlab::pipeline {
 namespace {
@@ -168,9 +169,13 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
     // Vision against the truth.
     const std::array<ik::Joint, 2> wrist_joint = {ik::Joint::WristLeft, ik::Joint::WristRight};
     bool lost = false;
-    if (vision_goals.head_W)
-      r.vision_head.add((*vision_goals.head_W - truth.p_W[ik::index(ik::Joint::Head)]).norm());
-    else {
+    const bool merged = isCloseFrame(truth, TrackingEvaluation::kCloseDistance);
+    if (merged) ++r.merged_frames;
+    if (vision_goals.head_W) {
+      const double err = (*vision_goals.head_W - truth.p_W[ik::index(ik::Joint::Head)]).norm();
+      r.vision_head.add(err);
+      if (merged) r.vision_head_merged.add(err);
+    } else {
       ++r.lost_frames[0];
       lost = true;
     }
@@ -188,6 +193,7 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
       const double own = (*goal - truth.p_W[ik::index(wrist_joint[s])]).norm();
       const double other = (*goal - truth.p_W[ik::index(wrist_joint[1 - s])]).norm();
       r.vision_wrist[s].add(own);
+      if (merged) r.vision_wrist_merged[s].add(own);
       if (other < own && true_separation > r.swap_min_separation) swapped = true;
     }
     if (lost) ++r.frames_with_a_lost_goal;

@@ -222,6 +222,51 @@ BodyPosture elbowSweep(const PerformerModel& m, double t) {
   return q;
 }
 
+// Both hands cross in front of the chest (the left forearm in front of the right, so the
+// forearms pass at different depths and the right hand goes behind the left one), uncross,
+// then the right hand goes to the right ear as if taking a phone call and comes down again:
+// the 2D merges of hand with hand and hand with face that vision must survive without swaps.
+// Targets are relative to the rest geometry (shoulders, head centre), so the motion scales
+// with the performer; the arms go there along straight lines blended from the hanging pose,
+// the phone path with a forward arc so the hand passes in front of the body.
+BodyPosture handsCrossFace(const PerformerModel& m, double t) {
+  BodyPosture q;
+  const double k = m.height / 1.75;
+  const double cross = envelope(t, 0.5, 2.0, 3.0, 4.4);
+  const double phone = envelope(t, 4.8, 6.0, 7.0, 8.4);
+  std::array<V, 2> shoulder_W;
+  for (int s = 0; s < 2; ++s) shoulder_W[s] = m.rest_origin_W[index(Bone::UpperArmLeft) + s];
+  const V head_W = m.rest_origin_W[index(Bone::Head)] + m.head_centre_B;
+  const double a = m.length(Bone::UpperArmLeft), b = m.length(Bone::ForearmLeft);
+  for (int s = 0; s < 2; ++s) {
+    const double sign = s == 0 ? 1.0 : -1.0;
+    // The hanging arm of buildOnce, as a wrist target and elbow hint.
+    const V down(0.0, sign * std::sin(0.08), -std::cos(0.08));
+    const V hang_wrist = a * down + b * (AngleAxisd(-10.0 * kDeg, V::UnitY()) * down);
+    const V hang_hint = down - 0.2 * V::UnitX();
+    // Crossed: each wrist just past the body's midline, the left one further forward.
+    const V mid_W(shoulder_W[s].x(), 0.0, shoulder_W[s].z());
+    const V crossed =
+        (mid_W - shoulder_W[s]) + k * V(s == 0 ? 0.38 : 0.25, -sign * 0.05, s == 0 ? -0.22 : -0.30);
+    const V crossed_hint(0.45, sign * 0.55, -0.7);
+    V wrist = hang_wrist + cross * (crossed - hang_wrist);
+    V hint = hang_hint + cross * (crossed_hint - hang_hint);
+    if (s == kRight && phone > 0.0) {
+      // Wrist below and in front of the jaw, elbow forward and down, forearm up and back: the
+      // hand lies on the right cheek.
+      const V jaw = (head_W - shoulder_W[s]) + k * V(0.11, -0.10, -0.16);
+      wrist = hang_wrist + phone * (jaw - hang_wrist) + k * 0.22 * std::sin(M_PI * phone) * V::UnitX();
+      hint = hang_hint + phone * (V(0.5, -0.4, -0.75) - hang_hint);
+    }
+    ArmPosture arm;
+    arm.hang = false;
+    arm.wrist_C = wrist;
+    arm.elbow_hint_C = hint;
+    q.arm[s] = arm;
+  }
+  return q;
+}
+
 class ProceduralMotion final : public PerformerMotion {
  public:
   using Posture = BodyPosture (*)(const PerformerModel&, double);
@@ -264,9 +309,15 @@ const std::vector<std::string>& builtinMotionNames() {
   return names;
 }
 
+const std::vector<std::string>& pendingMotionNames() {
+  static const std::vector<std::string> names = {"hands-cross-face"};
+  return names;
+}
+
 bool isBuiltinMotion(std::string_view name) {
-  const auto& names = builtinMotionNames();
-  return std::find(names.begin(), names.end(), name) != names.end();
+  for (const auto* names : {&builtinMotionNames(), &pendingMotionNames()})
+    if (std::find(names->begin(), names->end(), name) != names->end()) return true;
+  return false;
 }
 
 std::unique_ptr<PerformerMotion> makeBuiltinMotion(std::string_view name, const PerformerModel& model) {
@@ -281,8 +332,10 @@ std::unique_ptr<PerformerMotion> makeBuiltinMotion(std::string_view name, const 
   if (n == "imaginary-box") return std::make_unique<ProceduralMotion>(n, 5.5, imaginaryBox, model);
   if (n == "forward-reach") return std::make_unique<ProceduralMotion>(n, 6.0, forwardReach, model);
   if (n == "elbow-sweep") return std::make_unique<ProceduralMotion>(n, 6.0, elbowSweep, model);
+  if (n == "hands-cross-face") return std::make_unique<ProceduralMotion>(n, 9.0, handsCrossFace, model);
   std::string known;
-  for (const auto& k : builtinMotionNames()) known += (known.empty() ? "" : ", ") + k;
+  for (const auto* names : {&builtinMotionNames(), &pendingMotionNames()})
+    for (const auto& k : *names) known += (known.empty() ? "" : ", ") + k;
   throw std::invalid_argument("unknown motion '" + n + "': the built-in motions are " + known +
                               " (or give a .bvh file)");
 }

@@ -23,6 +23,17 @@ ErrorSummary summarise(std::vector<double> e) {
   return s;
 }
 
+bool isCloseFrame(const GroundTruth& t, double close_distance_m) {
+  const Eigen::Vector3d& head = t.p_W[ik::index(ik::Joint::Head)];
+  const Eigen::Vector3d& wl = t.p_W[ik::index(ik::Joint::WristLeft)];
+  const Eigen::Vector3d& wr = t.p_W[ik::index(ik::Joint::WristRight)];
+  bool close = (wl - wr).norm() < close_distance_m || (wl - head).norm() < close_distance_m ||
+               (wr - head).norm() < close_distance_m;
+  for (const auto& e : t.effector_visible)
+    if (!e[0] || !e[1]) close = true;
+  return close;
+}
+
 void TrackingEvaluation::add(const FrameResult& r) {
   ++m_counts.frames;
   for (std::size_t e = 0; e < kEffectorCount; ++e)
@@ -34,10 +45,7 @@ void TrackingEvaluation::add(const FrameResult& r) {
   const Eigen::Vector3d& head = t.p_W[ik::index(ik::Joint::Head)];
   const Eigen::Vector3d& wl = t.p_W[ik::index(ik::Joint::WristLeft)];
   const Eigen::Vector3d& wr = t.p_W[ik::index(ik::Joint::WristRight)];
-  bool close = (wl - wr).norm() < kCloseDistance || (wl - head).norm() < kCloseDistance ||
-               (wr - head).norm() < kCloseDistance;
-  for (const auto& e : t.effector_visible)
-    if (!e[0] || !e[1]) close = true;
+  const bool close = isCloseFrame(t, kCloseDistance);
   if (close) ++m_counts.close_frames;
   auto record = [&](std::size_t k, const std::optional<Eigen::Vector3d>& goal, const Eigen::Vector3d& truth) {
     if (!goal) {

@@ -118,7 +118,9 @@ TEST(BuiltinMotions, KeepLengthsFeetViewAndBalance) {
   const PerformerModel m = makePerformerModel(1.75);
   const StereoCalibration rig = makeStereoRig();
   const PerformerPose rest = restPose(m);
-  for (const std::string& name : builtinMotionNames()) {
+  std::vector<std::string> names = builtinMotionNames();
+  names.insert(names.end(), pendingMotionNames().begin(), pendingMotionNames().end());
+  for (const std::string& name : names) {
     const auto motion = makeBuiltinMotion(name, m);
     ASSERT_GT(motion->duration(), 1.0) << name;
     PerformerPose pose;
@@ -215,8 +217,15 @@ TEST(SyntheticSource, ProjectedGroundTruthMatchesSkinBlobCentroids) {
             const cv::Point2d px =
                 v == 0 ? projectLeft(source.rig(), centres[e]) : projectRight(source.rig(), centres[e]);
             double best = 1e9;
+            int best_area = 0;
             for (const Blob& b : blobs)
-              if (b.area > 10) best = std::min(best, cv::norm(b.centroid - px));
+              if (b.area > 10 && cv::norm(b.centroid - px) < best) {
+                best = cv::norm(b.centroid - px);
+                best_area = b.area;
+              }
+            // A blob much larger than the part is the part merged with another one in the
+            // image (hands crossing, a hand on the face): its centroid is rightly elsewhere.
+            if (best_area > 1.25 * vis.projected_area_px[e]) continue;
             EXPECT_LT(best, 2.5) << name << " frame " << i << " view " << v << " effector " << e
                                  << " distortion " << distortion;
             ++checked;

@@ -80,6 +80,12 @@ struct EvaluationResult {
   // true wrists are more than `swap_min_separation` apart: left and right labels swapped.
   std::size_t swap_frames = 0;
   double swap_min_separation = 0.10;
+  // The same vision errors over the merged frames alone (hands crossing, a hand at the face:
+  // a true wrist within TrackingEvaluation::kCloseDistance of the other wrist or the head, or
+  // an effector hidden in a view, see isCloseFrame); they are in the totals above as well.
+  std::size_t merged_frames = 0;
+  ik::ErrorStatistics vision_head_merged;
+  std::array<ik::ErrorStatistics, 2> vision_wrist_merged;
   std::vector<SolverEvaluation> solvers;  // analytic first, then PIK in pik_steps order
   bool has_scene = false;
   std::string scene_name;

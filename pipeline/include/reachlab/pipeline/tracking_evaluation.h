@@ -21,6 +21,9 @@ ErrorSummary summarise(std::vector<double> errors);
 // true wrist joint centres. A frame is "close" when a hand is within close_distance_m of the
 // other hand or of the head (hands crossing, touching the face) or truth says an effector is
 // hidden in a view; those frames are reported apart as well as in the totals.
+// The "close" (merged) criterion below, for one frame's truth.
+bool isCloseFrame(const GroundTruth& truth, double close_distance_m = 0.18);
+
 class TrackingEvaluation {
  public:
   static constexpr double kCloseDistance = 0.18;
