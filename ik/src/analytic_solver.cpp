@@ -74,6 +74,14 @@ struct AnalyticSolver::ArmFrame {
   std::array<double, kEntries> K{}, P{}, Q{};
 };
 
+// The observed-elbow term of the swivel cost. With e(ψ) = cos ψ u + sin ψ v and the observed
+// elbow o (shoulder-relative), |elbow(ψ) − o|² = const − 2 l1 sin α (cos ψ o·u + sin ψ o·v), so
+// the term is weight · (r − cos ψ cu − sin ψ cv) with cu = o·u, cv = o·v, r = |(cu, cv)| (zero at
+// its best ψ) and weight = confidence · 2 l1 sin α / σ².
+struct AnalyticSolver::ElbowTerm {
+  double cu = 0.0, cv = 0.0, r = 0.0, weight = 0.0;
+};
+
 struct AnalyticSolver::ArmSolution {
   AnalyticArmState state;
   int clamped = 0;
@@ -114,6 +122,8 @@ std::string validateAnalyticSettings(const AnalyticSettings& s) {
     return bad("limit_penalty", s.limit_penalty, "a finite number >= 0");
   if (!(s.reach_tolerance > 0.0 && std::isfinite(s.reach_tolerance)))
     return bad("reach_tolerance", s.reach_tolerance, "metres > 0");
+  if (!(s.elbow_goal_sigma > 0.0 && std::isfinite(s.elbow_goal_sigma)))
+    return bad("elbow_goal_sigma", s.elbow_goal_sigma, "metres > 0");
   const MassDistribution& m = s.masses;
   for (const auto& [field, value] : {std::pair{"masses.lower_body", m.lower_body},
                                      std::pair{"masses.back", m.back}, std::pair{"masses.thorax", m.thorax}})
@@ -321,6 +331,12 @@ void swivelCosts(const CostModel& m, const std::array<double, kEntries>& K,
   }
 }
 
+// Kept apart from swivelCosts so that without an elbow goal the search is bit-identical.
+void addElbowCosts(double cu, double cv, double r, double weight, const double* __restrict cos_psi,
+                   const double* __restrict sin_psi, double* __restrict out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) out[i] += weight * (r - cos_psi[i] * cu - sin_psi[i] * cv);
+}
+
 }  // namespace
 
 double AnalyticSolver::swivelCost(Side side, const Eigen::Vector3d& goal_T, double psi) const {
@@ -335,10 +351,14 @@ double AnalyticSolver::searchSwivel(Side side, const Eigen::Vector3d& goal_T) co
   return searchSwivel(side, armFrame(side, goal_T), nullptr);
 }
 
-double AnalyticSolver::searchSwivel(Side, const ArmFrame& fr, double* best_cost) const {
+double AnalyticSolver::searchSwivel(Side, const ArmFrame& fr, double* best_cost,
+                                    const ElbowTerm* elbow) const {
   const CostModel cost = costModel(m_settings);
   const std::size_t coarse = m_coarse_cos.size();
   swivelCosts(cost, fr.K, fr.P, fr.Q, m_coarse_cos.data(), m_coarse_sin.data(), m_coarse_cost.data(), coarse);
+  if (elbow)
+    addElbowCosts(elbow->cu, elbow->cv, elbow->r, elbow->weight, m_coarse_cos.data(), m_coarse_sin.data(),
+                  m_coarse_cost.data(), coarse);
   // The coarse local minima (on the circle), best first: near the Euler gimbal lock the cost
   // has two narrow basins about π apart, and the best coarse sample can sit in the shallower one.
   constexpr int kMaxMinima = 4;
@@ -381,6 +401,9 @@ double AnalyticSolver::searchSwivel(Side, const ArmFrame& fr, double* best_cost)
     }
     swivelCosts(cost, fr.K, fr.P, fr.Q, m_fine_cand_cos.data(), m_fine_cand_sin.data(), m_fine_cost.data(),
                 2 * fine);
+    if (elbow)
+      addElbowCosts(elbow->cu, elbow->cv, elbow->r, elbow->weight, m_fine_cand_cos.data(),
+                    m_fine_cand_sin.data(), m_fine_cost.data(), 2 * fine);
     for (std::size_t j = 0; j < 2 * fine; ++j) {
       if (m_fine_cost[j] < best) {
         best = m_fine_cost[j];
@@ -396,11 +419,20 @@ double AnalyticSolver::searchSwivel(Side, const ArmFrame& fr, double* best_cost)
   return psi;
 }
 
-AnalyticSolver::ArmSolution AnalyticSolver::solveArm(Side side, const Eigen::Vector3d& goal_T) const {
+AnalyticSolver::ArmSolution AnalyticSolver::solveArm(Side side, const Eigen::Vector3d& goal_T,
+                                                     const ElbowGoal* elbow_T) const {
   const int s = static_cast<int>(side);
   const ArmFrame fr = armFrame(side, goal_T);
   ArmSolution out;
-  out.state.swivel = searchSwivel(side, fr, nullptr);
+  ElbowTerm term;
+  if (elbow_T) {
+    const double sigma = m_settings.elbow_goal_sigma;
+    term.cu = elbow_T->p_W.dot(fr.u);
+    term.cv = elbow_T->p_W.dot(fr.v);
+    term.r = std::hypot(term.cu, term.cv);
+    term.weight = elbow_T->confidence * 2.0 * m_skeleton.upper_arm_length[s] * fr.sin_alpha / (sigma * sigma);
+  }
+  out.state.swivel = searchSwivel(side, fr, nullptr, elbow_T ? &term : nullptr);
   const Eigen::Vector3d e = std::cos(out.state.swivel) * fr.u + std::sin(out.state.swivel) * fr.v;
   const Eigen::Vector3d a = fr.cos_alpha * fr.n + fr.sin_alpha * e;
   const Eigen::Vector3d f = e.cross(fr.n);
@@ -469,7 +501,7 @@ const Posture& AnalyticSolver::solve(const EffectorGoals& goals) {
     return m_posture;
   };
   if (!finite(goals.head_W) || !finite(goals.wrist_left_W) || !finite(goals.wrist_right_W) ||
-      !finite(goals.cog_W))
+      !finite(goals.cog_W) || !validElbowGoal(goals.elbow_left) || !validElbowGoal(goals.elbow_right))
     return finish(SolveStatus::InvalidInput);
 
   // Kept to undo the frame should arithmetic ever produce a non-finite joint.
@@ -512,8 +544,13 @@ const Posture& AnalyticSolver::solve(const EffectorGoals& goals) {
     const Side side = static_cast<Side>(s);
     const std::optional<Eigen::Vector3d>& goal = s == 0 ? goals.wrist_left_W : goals.wrist_right_W;
     if (goal) {
-      const Eigen::Vector3d goal_T = m_R_WT.transpose() * (*goal - m_posture.p_W[index(shoulderOf(side))]);
-      const ArmSolution solution = solveArm(side, goal_T);
+      const Eigen::Vector3d& shoulder_W = m_posture.p_W[index(shoulderOf(side))];
+      const Eigen::Vector3d goal_T = m_R_WT.transpose() * (*goal - shoulder_W);
+      // The observed elbow, when given, in the same shoulder-relative trunk axes.
+      const std::optional<ElbowGoal>& elbow = s == 0 ? goals.elbow_left : goals.elbow_right;
+      std::optional<ElbowGoal> elbow_T;
+      if (elbow) elbow_T = ElbowGoal{m_R_WT.transpose() * (elbow->p_W - shoulder_W), elbow->confidence};
+      const ArmSolution solution = solveArm(side, goal_T, elbow_T ? &*elbow_T : nullptr);
       m_arm[s] = solution.state;
       m_posture.stats.clamped_joints += solution.clamped;
     }

@@ -123,7 +123,23 @@ PikSolver::PikSolver(const Skeleton& skeleton, const PikSettings& settings)
     checkTask(extra.task, "extra_tasks[].task");
     PikExtraTask mapped = extra;
     mapped.level = solverLevel(settings.hierarchy, extra.level);
-    m_extra.push_back({mapped, m_ik.addTask(taskConfig(mapped.level, 3, extra.task))});
+    m_extra.push_back({mapped, m_ik.addTask(taskConfig(mapped.level, 3, extra.task)), -1});
+  }
+  if (settings.elbow_goals) {
+    if (settings.elbow_level < 0 || settings.elbow_level >= kMaxPriorityLevels)
+      throw std::invalid_argument("PikSettings: elbow_level must lie in 0.." +
+                                  std::to_string(kMaxPriorityLevels - 1));
+    checkTask(settings.elbow, "elbow");
+    if (!(settings.elbow_tolerance >= 0.0))
+      throw std::invalid_argument("PikSettings: elbow_tolerance must be >= 0 metres");
+    for (int s = 0; s < 2; ++s) {
+      PikExtraTask task;
+      task.joint = elbowOf(static_cast<Side>(s));
+      task.level = solverLevel(settings.hierarchy, settings.elbow_level);  // paper numbering, as extras
+      task.task = settings.elbow;
+      task.counts_for_convergence = false;
+      m_extra.push_back({task, m_ik.addTask(taskConfig(task.level, 3, task.task)), s});
+    }
   }
   m_level_slot.fill(-1);
   auto use = [&](int level) { m_level_slot[level] = 0; };
@@ -201,7 +217,20 @@ double PikSolver::computeErrors(const EffectorGoals& goals) {
       sum += std::abs(weight * e);  // a preference: in the stall test, not in convergence
     }
   }
+  m_elbow_pending = false;
   for (const ExtraTaskState& extra : m_extra) {
+    if (extra.elbow_side >= 0) {
+      const std::optional<ElbowGoal>& goal = extra.elbow_side == 0 ? goals.elbow_left : goals.elbow_right;
+      m_ik.setActive(extra.id, goal.has_value());
+      if (!goal) continue;
+      auto& e = m_ik.error(extra.id);
+      e = goal->p_W - m_kin.position(extra.config.joint);
+      const double norm = e.norm();
+      sum += norm;
+      if (norm > m_settings.elbow_tolerance) m_elbow_pending = true;
+      e *= goal->confidence;
+      continue;
+    }
     const bool from_vision = extra.config.joint == Joint::Head;
     const bool active = !from_vision || goals.head_W.has_value();
     m_ik.setActive(extra.id, active);
@@ -345,7 +374,7 @@ const Posture& PikSolver::solve(const EffectorGoals& goals, int max_steps) {
     return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   };
   if (!finiteGoal(goals.head_W) || !finiteGoal(goals.wrist_left_W) || !finiteGoal(goals.wrist_right_W) ||
-      !finiteGoal(goals.cog_W)) {
+      !finiteGoal(goals.cog_W) || !validElbowGoal(goals.elbow_left) || !validElbowGoal(goals.elbow_right)) {
     m_posture.stats.status = SolveStatus::InvalidInput;
     m_posture.stats.iterations = 0;
     m_posture.stats.solve_time_us = elapsed();
@@ -355,7 +384,7 @@ const Posture& PikSolver::solve(const EffectorGoals& goals, int max_steps) {
   double sum = computeErrors(goals);
   SolveStatus status = SolveStatus::MaxSteps;
   int iterations = 0;
-  if (m_worst_counted <= m_settings.tolerance) status = SolveStatus::Converged;
+  if (m_worst_counted <= m_settings.tolerance && !m_elbow_pending) status = SolveStatus::Converged;
   while (status != SolveStatus::Converged && iterations < max_steps) {
     computeJacobians();
     computeOptimisation(goals);
@@ -385,7 +414,7 @@ const Posture& PikSolver::solve(const EffectorGoals& goals, int max_steps) {
     correctBalance();
     sum = computeErrors(goals);
     ++iterations;
-    if (m_worst_counted <= m_settings.tolerance) {
+    if (m_worst_counted <= m_settings.tolerance && !m_elbow_pending) {
       status = SolveStatus::Converged;
     } else if (std::abs(previous - sum) < m_settings.stall_threshold) {
       break;  // the error sum reached a constant value

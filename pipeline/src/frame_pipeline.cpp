@@ -72,6 +72,12 @@ void FramePipeline::process(const StereoFrame& frame, FrameResult& result) {
                                                      : nullptr;
   if (elbows)
     m_vision.setElbows({elbows->position(ik::Joint::ElbowLeft), elbows->position(ik::Joint::ElbowRight)});
+  // The elbow cue's circles hang from these shoulders: PIK first, its shoulders were measured
+  // 2-46 mm from the truth on elbow-sweep where the analytic trunk put them 50-160 mm off.
+  const ik::Posture* shoulders = result.numeric.valid ? &result.numeric : elbows;
+  if (shoulders)
+    m_vision.setShoulders(
+        {shoulders->position(ik::Joint::ShoulderLeft), shoulders->position(ik::Joint::ShoulderRight)});
 
   for (auto& stage : m_stages) {
     const Clock::time_point a = Clock::now();

@@ -81,6 +81,14 @@ void read(const json& j, PipelineSettings& s) {
     r.number("joint_inset_m", s.wrists.joint_inset_m, 0.0, 0.2);
     r.finish();
   }
+  if (const json* o = root.object("elbows")) {
+    ObjectReader r(*o, "elbows");
+    r.boolean("enabled", s.elbows.enabled);
+    r.number("probe_m", s.elbows.probe_m, 0.01, 0.5);
+    r.number("min_confidence", s.elbows.min_confidence, 0.0, 1.0);
+    r.number("smoothing", s.elbows.smoothing, 0.01, 1.0);
+    r.finish();
+  }
   if (const json* o = root.object("cog")) {
     ObjectReader r(*o, "cog");
     r.boolean("enabled", s.cog.enabled);
@@ -137,6 +145,10 @@ json write(const PipelineSettings& s) {
                  {"use_major_axis", s.wrists.use_major_axis},
                  {"min_elongation", s.wrists.min_elongation},
                  {"joint_inset_m", s.wrists.joint_inset_m}};
+  j["elbows"] = {{"enabled", s.elbows.enabled},
+                 {"probe_m", s.elbows.probe_m},
+                 {"min_confidence", s.elbows.min_confidence},
+                 {"smoothing", s.elbows.smoothing}};
   j["cog"] = {{"enabled", s.cog.enabled}};
   j["solvers"] = {{"mode", kSolverModeNames[static_cast<std::size_t>(s.solvers.mode)]}};
   j["collision"] = {{"near_miss_distance", s.collision.near_miss_distance}};

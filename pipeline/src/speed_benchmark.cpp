@@ -174,9 +174,12 @@ Samples visionPass(const SpeedBenchmarkOptions& options, cv::Size size, Samples*
     SourceStatus status;
     timeOnce(render, [&] { status = source.next(frame); });
     if (status.state != SourceState::Ok) throw std::runtime_error("benchmark source: " + status.message);
-    if (frame.truth)
+    if (frame.truth) {
       vision.setElbows({frame.truth->p_W[ik::index(ik::Joint::ElbowLeft)],
                         frame.truth->p_W[ik::index(ik::Joint::ElbowRight)]});
+      vision.setShoulders({frame.truth->p_W[ik::index(ik::Joint::ShoulderLeft)],
+                           frame.truth->p_W[ik::index(ik::Joint::ShoulderRight)]});
+    }
     timeOnce(vision_us, [&] { vision.process(frame, result, frame_goals); });
     if (i < options.warmup) {
       vision_us = Samples{};

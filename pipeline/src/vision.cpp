@@ -41,6 +41,7 @@ void Vision::applySettings(const PipelineSettings& settings) {
   validateSettings(settings);
   m_settings = settings;
   m_classifier.configure(settings.segmentation, settings.skin);
+  m_elbow_cue.configure(settings.elbows);
   for (auto& s : m_segmenters) s.configure(settings);
   for (auto& t : m_tracks)
     t.kalman.configure(settings.tracking3d.process_noise_accel, settings.tracking3d.measurement_noise_m);
@@ -49,6 +50,11 @@ void Vision::applySettings(const PipelineSettings& settings) {
 void Vision::setElbows(const std::array<Eigen::Vector3d, 2>& elbow_W) {
   for (int s = 0; s < 2; ++s)
     if (elbow_W[s].allFinite()) m_elbow_W[s] = elbow_W[s];
+}
+
+void Vision::setShoulders(const std::array<Eigen::Vector3d, 2>& shoulder_W) {
+  for (int s = 0; s < 2; ++s)
+    if (shoulder_W[s].allFinite()) m_shoulder_W[s] = shoulder_W[s];
 }
 
 void Vision::reset() {
@@ -61,6 +67,8 @@ void Vision::reset() {
   }
   m_elbow_W[0] = m_skeleton.rest(ik::Joint::ElbowLeft);
   m_elbow_W[1] = m_skeleton.rest(ik::Joint::ElbowRight);
+  m_shoulder_W = {m_skeleton.rest(ik::Joint::ShoulderLeft), m_skeleton.rest(ik::Joint::ShoulderRight)};
+  m_elbow_cue.reset();
   m_wrist_offset_valid = {false, false};
   m_hand_length = {0.0, 0.0};
   for (auto& s : m_segmenters) s.reset();
@@ -403,6 +411,8 @@ void Vision::process(const StereoFrame& frame, VisionResult& out, ik::EffectorGo
   } else {
     out.wrist_found = {false, false};
   }
+  cueElbows(m_elbow_cue, {&m_segmenters[0].silhouette(), &m_segmenters[1].silhouette()}, m_calib, m_skeleton,
+            m_shoulder_W, m_elbow_W, out, goals);
 
   out.cog_found = false;
   for (int v = 0; v < 2; ++v) {

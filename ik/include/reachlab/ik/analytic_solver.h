@@ -49,6 +49,11 @@ struct AnalyticSettings {
   // A wrist farther than this from its goal after the solve reports Unreachable (metres).
   double reach_tolerance = 1e-4;
   MassDistribution masses;
+  // Observed elbow (EffectorGoals::elbow_*, the silhouette cue): the swivel cost gains
+  // confidence · |elbow(ψ) − observed|² / σ², minus its minimum over ψ. σ in metres: small
+  // against the elbow's circle (radius up to ~0.25 m) so a confident cue decides the swivel,
+  // while the limit penalty still keeps the shoulder inside its range.
+  double elbow_goal_sigma = 0.05;
 };
 
 // Empty when the settings are usable, else a message naming the first bad field.
@@ -96,9 +101,12 @@ class AnalyticSolver final : public PostureSolver {
  private:
   struct ArmFrame;
   struct ArmSolution;
+  struct ElbowTerm;
   ArmFrame armFrame(Side side, const Eigen::Vector3d& goal_T) const;
-  double searchSwivel(Side side, const ArmFrame& frame, double* best_cost) const;
-  ArmSolution solveArm(Side side, const Eigen::Vector3d& goal_T) const;
+  double searchSwivel(Side side, const ArmFrame& frame, double* best_cost,
+                      const ElbowTerm* elbow = nullptr) const;
+  // elbow_T: the observed elbow relative to the shoulder in the trunk's calibration axes.
+  ArmSolution solveArm(Side side, const Eigen::Vector3d& goal_T, const ElbowGoal* elbow_T = nullptr) const;
   void placeArm(Side side);
   void placeTrunk();
 

@@ -113,7 +113,18 @@ struct PikSettings {
   double backtrack_increase = 0.0;
   PikObserverSettings observer;
   std::vector<PikExtraTask> extra_tasks;
-  BodyModelOptions body;  // joint limits and mass distribution
+  // Observed elbows (EffectorGoals::elbow_*, the silhouette cue): one point task per elbow on
+  // elbow_level — the lowest task level, below the shoulders, above the rest attraction —
+  // with its error scaled by the goal's confidence. Rows are dropped while a goal is absent,
+  // so without elbow goals the solve is unchanged. The error cap is small because the elbow
+  // moves in the wrists' null space (second-order wrist drift grows with its square); the
+  // swivel then settles over a few frames. A present elbow goal is "converged" within
+  // elbow_tolerance (the cue is not exact: the early stop must not skip the null-space steps).
+  bool elbow_goals = true;
+  int elbow_level = 3;
+  PikTaskSettings elbow{0.05, 0.03};
+  double elbow_tolerance = 0.02;  // metres
+  BodyModelOptions body;          // joint limits and mass distribution
 };
 
 class PikSolver final : public PostureSolver {
@@ -148,6 +159,7 @@ class PikSolver final : public PostureSolver {
   struct ExtraTaskState {
     PikExtraTask config;
     int id = -1;
+    int elbow_side = -1;  // >= 0: follows that side's EffectorGoals elbow goal (elbow_goals)
   };
   // Fills every active task's error from m_kin; returns the summed counted error and sets
   // m_worst_counted (the largest counted error norm).
@@ -176,6 +188,7 @@ class PikSolver final : public PostureSolver {
   double m_facing_yaw = 0.0;  // radians: the world heading the facing task turns the thorax to
   double m_worst_counted = 0.0;
   double m_counted_sum = 0.0;
+  bool m_elbow_pending = false;  // an elbow goal farther than elbow_tolerance
   std::array<bool, 2> m_observer_fired{};
   IkStepReport m_step_report;
   PointJacobian m_jacobian;

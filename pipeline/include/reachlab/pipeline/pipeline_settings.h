@@ -75,6 +75,18 @@ struct WristSettings {
   double joint_inset_m = 0.02;  // visible skin edge to wrist joint centre, metres
 };
 
+// The silhouette elbow cue (elbow_cue.h): the elbow on its circle about the shoulder–wrist
+// axis that the silhouettes of both views support, handed to the solvers as a soft goal.
+struct ElbowCueSettings {
+  bool enabled = true;
+  // How far outside the elbow joint centre, away from the shoulder–wrist axis, the cue expects
+  // background: the elbow's radius (sleeve included) plus a margin, metres.
+  double probe_m = 0.075;
+  double min_confidence = 0.25;  // below this no elbow goal is given
+  // Weight of the new measurement in the exponential smoothing of the 3D elbow (1 = none).
+  double smoothing = 0.6;
+};
+
 struct CogSettings {
   bool enabled = true;
 };
@@ -96,6 +108,7 @@ struct PipelineSettings {
   Tracking2DSettings tracking2d;
   Tracking3DSettings tracking3d;
   WristSettings wrists;
+  ElbowCueSettings elbows;
   CogSettings cog;
   SolverSettings solvers;
   ik::CollisionSettings collision;

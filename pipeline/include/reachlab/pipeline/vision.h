@@ -7,6 +7,7 @@
 
 #include "reachlab/ik/goals.h"
 #include "reachlab/ik/skeleton.h"
+#include "reachlab/pipeline/elbow_cue.h"
 #include "reachlab/pipeline/pipeline_settings.h"
 #include "reachlab/pipeline/segmentation.h"
 #include "reachlab/pipeline/stereo_calibration.h"
@@ -31,6 +32,9 @@ class Vision {
   // Elbow positions (world, metres, indexed by ik::Side) of the last IK posture; the wrist
   // line of the next frame goes through them.
   void setElbows(const std::array<Eigen::Vector3d, 2>& elbow_W);
+  // Shoulder positions (world, by ik::Side) of the last IK posture: the elbow cue's circles
+  // are about the next frame's shoulder–wrist lines from them.
+  void setShoulders(const std::array<Eigen::Vector3d, 2>& shoulder_W);
 
   // One stereo pair (BGR, both of the calibration's image size). Fills `out` and `goals`
   // (absent goals: effector lost, wrist not found, CoG off). Never throws for image content;
@@ -81,6 +85,8 @@ class Vision {
   std::array<std::vector<SkinBlob>, 2> m_blobs;
   std::array<Track, kEffectorCount> m_tracks;
   std::array<Eigen::Vector3d, 2> m_elbow_W;
+  std::array<Eigen::Vector3d, 2> m_shoulder_W;
+  ElbowCue m_elbow_cue;
   std::array<Eigen::Vector3d, 2> m_wrist_offset_W;  // wrist - hand centre, last measured
   std::array<bool, 2> m_wrist_offset_valid{};
   std::array<double, 2> m_hand_length{};  // longest hand major axis seen, metres

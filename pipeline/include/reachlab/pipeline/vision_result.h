@@ -60,8 +60,10 @@ struct ViewOverlay {
   std::vector<SkinBlob> blobs;            // skin blobs inside the silhouette
   std::array<cv::Point2d, 2> wrist_px{};  // wrist points found on the hand ellipses [L, R]
   std::array<bool, 2> wrist_found{};
-  std::array<cv::Point2d, 2> elbow_px{};  // the elbow hints used for the wrists [L, R]
-  cv::Point2d cog_px;                     // silhouette centroid (m10/m00, m01/m00)
+  std::array<cv::Point2d, 2> elbow_px{};      // the elbow hints used for the wrists [L, R]
+  std::array<cv::Point2d, 2> elbow_cue_px{};  // the silhouette elbow cue (elbow_cue.h) [L, R]
+  std::array<bool, 2> elbow_cue_found{};
+  cv::Point2d cog_px;  // silhouette centroid (m10/m00, m01/m00)
   bool cog_found = false;
 };
 
@@ -73,6 +75,11 @@ struct VisionResult {
   std::array<Eigen::Vector3d, 2> wrist_W{};
   std::array<bool, 2> wrist_found{};
   std::array<std::array<cv::Point2d, 2>, 2> wrist_px_reprojected{};  // [side][view]
+  // The silhouette elbow cue per side (elbow_cue.h): found = handed to the solvers as a goal;
+  // the confidence is kept also when it stayed below the threshold.
+  std::array<Eigen::Vector3d, 2> elbow_W{};
+  std::array<bool, 2> elbow_found{};
+  std::array<double, 2> elbow_confidence{};
   Eigen::Vector3d cog_W = Eigen::Vector3d::Zero();
   bool cog_found = false;
   std::array<cv::Point2d, 2> cog_px_reprojected{};  // [view]
