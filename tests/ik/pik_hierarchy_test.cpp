@@ -13,6 +13,7 @@ namespace {
 PikSettings settingsFor(PikHierarchy h) {
   PikSettings s;
   s.hierarchy = h;
+  s.elbow_goals = false;  // the observed-elbow level (below the shoulders) is counted apart below
   return s;
 }
 
@@ -41,6 +42,12 @@ TEST(PikHierarchy, NamesAndLevels) {
     s.extra_tasks.push_back(elbow);
     EXPECT_EQ(PikSolver(skeleton, s).posture().stats.level_count, h == PikHierarchy::Paper ? 3 : 4);
     s.extra_tasks.back().level = 3;
+    EXPECT_EQ(PikSolver(skeleton, s).posture().stats.level_count, h == PikHierarchy::Paper ? 4 : 5);
+  }
+  // The observed-elbow tasks add one level below the shoulders in both stacks.
+  for (PikHierarchy h : {PikHierarchy::Paper, PikHierarchy::ReachLab}) {
+    PikSettings s = settingsFor(h);
+    s.elbow_goals = true;
     EXPECT_EQ(PikSolver(skeleton, s).posture().stats.level_count, h == PikHierarchy::Paper ? 4 : 5);
   }
   PikSettings bad = settingsFor(PikHierarchy::ReachLab);
