@@ -34,6 +34,8 @@ struct CollideArgs {
   std::string resolution = "320x240";
   int pik_steps = 5;
   std::string write_scene;
+  std::string analytic_trunk =
+      ik::kAnalyticTrunkModelNames[static_cast<std::size_t>(ik::AnalyticSettings{}.trunk_model)];
 };
 
 // Frame-by-frame confusion counts of one solver's collision flag against the truth's.
@@ -178,7 +180,10 @@ void runCollide(const CollideArgs& a, const GlobalOptions& global) {
     stage->setSkeleton(skeleton);
     ik::PikSettings pik;
     pik.steps = a.pik_steps;
-    auto analytic = std::make_unique<ik::AnalyticSolver>(skeleton);
+    ik::AnalyticSettings analytic_settings;
+    analytic_settings.trunk_model =
+        a.analytic_trunk == "paper" ? ik::AnalyticTrunkModel::Paper : ik::AnalyticTrunkModel::Balanced;
+    auto analytic = std::make_unique<ik::AnalyticSolver>(skeleton, analytic_settings);
     auto numeric = std::make_unique<ik::PikSolver>(skeleton, pik);
     pipeline::FramePipeline pipe(source->rig(), skeleton, {}, vision ? std::move(analytic) : nullptr,
                                  vision ? std::move(numeric) : nullptr);
@@ -314,6 +319,10 @@ const CommandRegistration registration(40, [](CLI::App& root, const GlobalOption
   cmd->add_option("--resolution", a->resolution, "Rendered image size WxH")->capture_default_str();
   cmd->add_option("--pik-steps", a->pik_steps, "Numeric IK steps per frame")
       ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  cmd->add_option("--analytic-trunk", a->analytic_trunk,
+                  "Analytic trunk model: balanced (lower body, back and thorax) or paper (rigid trunk, 5.1)")
+      ->check(CLI::IsMember({"balanced", "paper"}))
       ->capture_default_str();
   cmd->add_option("--write-scene", a->write_scene, "Also write the scene as a JSON file");
   cmd->callback([&options, a] { runCollide(*a, options); });

@@ -32,6 +32,8 @@ struct EvaluateArgs {
   double noise = 2.0;
   bool analytic_no_cog = false;
   std::string pik_hierarchy = std::string(ik::hierarchyName(ik::PikSettings{}.hierarchy));
+  std::string analytic_trunk =
+      ik::kAnalyticTrunkModelNames[static_cast<std::size_t>(ik::AnalyticSettings{}.trunk_model)];
   bool truth_goals = false;
   std::string scene;     // built-in scene or scene file: collision precision/recall and reach tags
   std::string settings;  // pipeline settings JSON (vision, collision and reach thresholds)
@@ -62,9 +64,11 @@ json evaluationJson(const pipeline::EvaluationResult& r) {
   j["image_size"] = {r.image_width, r.image_height};
   j["seed"] = r.seed;
   j["skeleton"] = r.skeleton_source;
-  j["variant"] = {{"analytic_use_cog", r.analytic_use_cog},
-                  {"pik_hierarchy", std::string(ik::hierarchyName(r.pik_hierarchy))},
-                  {"goals_from_truth", r.goals_from_truth}};
+  j["variant"] = {
+      {"analytic_use_cog", r.analytic_use_cog},
+      {"analytic_trunk", ik::kAnalyticTrunkModelNames[static_cast<std::size_t>(r.analytic_trunk)]},
+      {"pik_hierarchy", std::string(ik::hierarchyName(r.pik_hierarchy))},
+      {"goals_from_truth", r.goals_from_truth}};
   j["vision"] = {
       {"head_mm", errorJson(r.vision_head)},
       {"wrist_left_mm", errorJson(r.vision_wrist[0])},
@@ -135,7 +139,8 @@ void printText(const pipeline::EvaluationResult& r) {
               static_cast<long long>(r.frames), r.image_width, r.image_height,
               static_cast<unsigned long long>(r.seed));
   std::printf("solvers' skeleton: %s\n", r.skeleton_source.c_str());
-  std::printf("variant: analytic %s CoG, PIK %s task hierarchy, solver goals from %s\n\n",
+  std::printf("variant: analytic %s trunk %s CoG, PIK %s task hierarchy, solver goals from %s\n\n",
+              ik::kAnalyticTrunkModelNames[static_cast<std::size_t>(r.analytic_trunk)],
               r.analytic_use_cog ? "with" : "without",
               std::string(ik::hierarchyName(r.pik_hierarchy)).c_str(),
               r.goals_from_truth ? "GROUND TRUTH (diagnosis)" : "vision");
@@ -209,6 +214,8 @@ void runEvaluate(const EvaluateArgs& a, const GlobalOptions& global) {
   o.source.appearance.noise_sigma = a.noise;
   o.analytic.use_cog = !a.analytic_no_cog;
   o.pik_hierarchy = a.pik_hierarchy == "paper" ? ik::PikHierarchy::Paper : ik::PikHierarchy::ReachLab;
+  o.analytic.trunk_model =
+      a.analytic_trunk == "paper" ? ik::AnalyticTrunkModel::Paper : ik::AnalyticTrunkModel::Balanced;
   o.goals_from_truth = a.truth_goals;
   if (!a.scene.empty()) o.scene = sceneArgument(a.scene);
   if (!a.settings.empty()) {
@@ -274,6 +281,12 @@ const CommandRegistration registration(61, [](CLI::App& root, const GlobalOption
                   "PIK task hierarchy: paper (Table 1, to reproduce Table 2) or reachlab (adds the vision "
                   "head goal and the thorax facing two-handed work)")
       ->check(CLI::IsMember({"paper", "reachlab"}))
+      ->capture_default_str();
+  cmd->add_option(
+         "--analytic-trunk", a->analytic_trunk,
+         "Analytic trunk model: balanced (lower body, back and thorax balance head and CoG) or paper "
+         "(one rigid trunk along head - CoG, paper 5.1)")
+      ->check(CLI::IsMember({"balanced", "paper"}))
       ->capture_default_str();
   cmd->add_flag("--truth-goals", a->truth_goals,
                 "Diagnosis: solvers get the true head, wrists and CoM instead of the vision goals");

@@ -61,6 +61,34 @@ Eigen::Matrix3d trunkAxes(const Eigen::Vector3d& up, const Eigen::Vector3d& righ
   return F;
 }
 
+// Rotation by the rotation vector (v.x, v.y, 0): a tilt about a horizontal axis, radians.
+Eigen::Matrix3d tilt(const Eigen::Vector2d& v) {
+  const double angle = v.norm();
+  if (angle < 1e-12) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, Eigen::Vector3d(v.x() / angle, v.y() / angle, 0.0)).toRotationMatrix();
+}
+
+// How far the hands are from mirror images of each other across the trunk axis (through the
+// head, along `up`): their height difference along the axis and the difference of their
+// distances from it, metres. Near 0 for a bimanual task, whose hand-to-hand vector then is
+// the thorax's lateral axis; large when one hand reaches alone.
+double handAsymmetry(const Eigen::Vector3d& left, const Eigen::Vector3d& right, const Eigen::Vector3d& head,
+                     const Eigen::Vector3d& up) {
+  const Eigen::Vector3d l = left - head, r = right - head;
+  const double height = (r - l).dot(up);
+  const double radial = (r - r.dot(up) * up).norm() - (l - l.dot(up) * up).norm();
+  return std::sqrt(height * height + radial * radial);
+}
+
+// The arm's centre of mass from Winter's segments (upper arm 2.8 % of the body at 43.6 % from
+// the shoulder, forearm 1.6 % at 43 % from the elbow, hand 0.6 % at the wrist), as
+// shoulder + kArmElbowWeight·(elbow − shoulder) + kArmWristWeight·(wrist − shoulder); the
+// split within the arm does not depend on the arm's share of the body (BalanceMasses::arm).
+constexpr double kArmElbowWeight = (0.028 * 0.436 + 0.016 * (1.0 - 0.43)) / 0.05;
+constexpr double kArmWristWeight = (0.016 * 0.43 + 0.006) / 0.05;
+constexpr int kBalanceIterations = 12;
+constexpr double kBalanceTolerance = 1e-7;  // radians: stop when a step is this small
+
 }  // namespace
 
 // Everything about one arm and one goal that does not depend on the swivel angle: the swivel
@@ -95,6 +123,36 @@ std::string validateAnalyticSettings(const AnalyticSettings& s) {
   };
   if (!(s.trunk_hand_weight >= 0.0 && s.trunk_hand_weight <= 1.0))
     return bad("trunk_hand_weight", s.trunk_hand_weight, "a number in [0, 1]");
+  if (!(s.trunk_model == AnalyticTrunkModel::Paper || s.trunk_model == AnalyticTrunkModel::Balanced))
+    return bad("trunk_model", static_cast<int>(s.trunk_model), "paper (0) or balanced (1)");
+  if (!(s.hand_symmetry_scale > 0.0 && std::isfinite(s.hand_symmetry_scale)))
+    return bad("hand_symmetry_scale", s.hand_symmetry_scale, "metres > 0");
+  if (!(s.neck_lean >= 0.0 && s.neck_lean <= 1.0))
+    return bad("neck_lean", s.neck_lean, "a fraction in [0, 1]");
+  if (!(s.support_weight >= 0.0 && s.support_weight <= 1.0))
+    return bad("support_weight", s.support_weight, "a fraction in [0, 1]");
+  {
+    const BalanceMasses& b = s.balance_masses;
+    for (const auto& [field, value] :
+         {std::pair{"balance_masses.lower_body", b.lower_body}, std::pair{"balance_masses.back", b.back},
+          std::pair{"balance_masses.thorax", b.thorax}, std::pair{"balance_masses.head", b.head}})
+      if (!(value >= 0.0 && value <= 1.0)) return bad(field, value, "a mass fraction in [0, 1]");
+    if (!(b.arm >= 0.0 && b.arm <= 0.2))
+      return bad("balance_masses.arm", b.arm, "a mass fraction of one arm in [0, 0.2]");
+    if (!(b.lower_body_forward >= -0.1 && b.lower_body_forward <= 0.1))
+      return bad("balance_masses.lower_body_forward", b.lower_body_forward,
+                 "a fraction of the height in [-0.1, 0.1]");
+    const double sum = b.lower_body + b.back + b.thorax + b.head + 2.0 * b.arm;
+    if (!(std::fabs(sum - 1.0) <= 1e-3))
+      return bad("balance_masses.lower_body", b.lower_body,
+                 "fractions that with both arms sum to 1 (the measured CoG is the whole body's)");
+    for (const auto& [field, value] : {std::pair{"balance_masses.lower_body_fraction", b.lower_body_fraction},
+                                       std::pair{"balance_masses.back_fraction", b.back_fraction},
+                                       std::pair{"balance_masses.thorax_fraction", b.thorax_fraction}})
+      if (!(value >= 0.0 && value <= 1.0)) return bad(field, value, "a fraction in [0, 1]");
+  }
+  if (!(s.max_trunk_tilt > 0.0 && s.max_trunk_tilt <= 1.5))
+    return bad("max_trunk_tilt", s.max_trunk_tilt, "radians in (0, 1.5]");
   if (!(s.swivel_coarse_step >= 1e-4 && s.swivel_coarse_step <= kPi))
     return bad("swivel_coarse_step", s.swivel_coarse_step, "radians in [1e-4, pi]");
   if (!(s.swivel_fine_step >= 1e-5 && s.swivel_fine_step <= s.swivel_coarse_step))
@@ -197,11 +255,42 @@ AnalyticSolver::AnalyticSolver(const Skeleton& skeleton, const AnalyticSettings&
   m_fine_cand_cos.assign(2 * m_fine_cos.size(), 0.0);
   m_fine_cand_sin.assign(2 * m_fine_cos.size(), 0.0);
   m_fine_cost.assign(2 * m_fine_cos.size(), 0.0);
+
+  // The balanced trunk's chord-method step: the residual's Jacobian at the calibration posture
+  // by central differences, inverted once. The residual is smooth and its Jacobian shrinks only
+  // with the cosine of the tilts, so the fixed step converges over the whole tilt range.
+  {
+    const double h = 1e-6;
+    ArmMassInput arms;  // the calibration arms, wrists held in the world as by goals
+    for (int s = 0; s < 2; ++s) {
+      const Side side = static_cast<Side>(s);
+      arms.elbow_from_shoulder[s] = skeleton.rest(elbowOf(side)) - skeleton.rest(shoulderOf(side));
+      arms.wrist[s] = skeleton.rest(wristOf(side));
+      arms.wrist_in_world[s] = true;
+    }
+    Eigen::Matrix4d J;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector4d dx = h * Eigen::Vector4d::Unit(k);
+      J.col(k) = -(balanceResidual(dx, head, com, arms) - balanceResidual(-dx, head, com, arms)) / (2.0 * h);
+    }
+    const Eigen::Matrix2d J_head = J.block<2, 2>(0, 2);
+    if (std::fabs(J.determinant()) < 1e-8 || std::fabs(J_head.determinant()) < 1e-6)
+      throw std::invalid_argument(
+          "AnalyticSolver: the skeleton's trunk cannot place head and CoM independently (degenerate "
+          "foot, back, thorax or head rest positions)");
+    m_balance_step = J.inverse();
+    m_head_only_step = J_head.inverse();
+  }
   reset();
 }
 
 void AnalyticSolver::reset() {
   m_R_WT.setIdentity();
+  m_R_lower.setIdentity();
+  m_R_back.setIdentity();
+  m_R_neck.setIdentity();
+  m_balance_x.setZero();
+  m_twist = 0.0;
   m_head_W = m_skeleton.rest(Joint::Head);
   for (AnalyticArmState& arm : m_arm) arm = AnalyticArmState{};
   m_posture = Posture{};
@@ -209,7 +298,9 @@ void AnalyticSolver::reset() {
   placeTrunk();
   placeArm(Side::Left);
   placeArm(Side::Right);
-  m_posture.com_W = centreOfMass(m_posture.p_W, m_settings.masses);
+  m_posture.com_W = m_settings.trunk_model == AnalyticTrunkModel::Balanced
+                        ? balancedCom(m_posture.p_W)
+                        : centreOfMass(m_posture.p_W, m_settings.masses);
   m_posture.valid = true;
   m_posture.stats = SolverStats{};
 }
@@ -462,13 +553,190 @@ AnalyticSolver::ArmSolution AnalyticSolver::solveArm(Side side, const Eigen::Vec
 }
 
 void AnalyticSolver::placeTrunk() {
+  // The chain from the foot (lower body, back, thorax carrying the shoulders, neck → head), then
+  // translated so the head sits on m_head_W. With one rotation for all four (paper) this is the
+  // rigid body turned about the head.
+  const auto rest = [&](Joint joint) -> const Eigen::Vector3d& { return m_skeleton.rest(joint); };
+  std::array<Eigen::Vector3d, kJointCount>& p = m_posture.p_W;
+  p[index(Joint::Foot)] = rest(Joint::Foot);
+  p[index(Joint::Back)] = p[index(Joint::Foot)] + m_R_lower * (rest(Joint::Back) - rest(Joint::Foot));
+  p[index(Joint::Thorax)] = p[index(Joint::Back)] + m_R_back * (rest(Joint::Thorax) - rest(Joint::Back));
+  for (Joint joint : {Joint::Neck, Joint::ShoulderLeft, Joint::ShoulderRight})
+    p[index(joint)] = p[index(Joint::Thorax)] + m_R_WT * (rest(joint) - rest(Joint::Thorax));
+  p[index(Joint::Head)] = p[index(Joint::Neck)] + m_R_neck * (rest(Joint::Head) - rest(Joint::Neck));
+  const Eigen::Vector3d shift = m_head_W - p[index(Joint::Head)];
   for (Joint joint : {Joint::Foot, Joint::Back, Joint::Thorax, Joint::Neck, Joint::Head, Joint::ShoulderLeft,
-                      Joint::ShoulderRight}) {
-    m_posture.p_W[index(joint)] = m_head_W + m_R_WT * m_rest_from_head[index(joint)];
+                      Joint::ShoulderRight})
+    p[index(joint)] += shift;
+  p[index(Joint::Head)] = m_head_W;  // exactly, whatever the rounding of the chain
+  m_posture.R_W[index(Joint::Foot)] = Eigen::Quaterniond(m_R_lower);
+  m_posture.R_W[index(Joint::Back)] = Eigen::Quaterniond(m_R_back);
+  m_posture.R_W[index(Joint::Thorax)] = Eigen::Quaterniond(m_R_WT);
+  const Eigen::Quaterniond q_neck(m_R_neck);
+  for (Joint joint : {Joint::Neck, Joint::Head}) m_posture.R_W[index(joint)] = q_neck;
+}
+
+void AnalyticSolver::balancedTrunk(const Eigen::Vector4d& x,
+                                   std::array<Eigen::Vector3d, kJointCount>& p) const {
+  const auto rest = [&](Joint joint) -> const Eigen::Vector3d& { return m_skeleton.rest(joint); };
+  const Eigen::Vector2d thorax_tilt = x.tail<2>();
+  // The hips move back over the ankles without tilting the pelvis (knees and ankles take the
+  // legs' tilt), so the back bends half of the thorax's lean from the vertical.
+  const Eigen::Matrix3d R_lower = tilt(x.head<2>()), R_back = tilt(0.5 * thorax_tilt),
+                        R_thorax = tilt(thorax_tilt), R_neck = tilt(m_settings.neck_lean * thorax_tilt);
+  p[index(Joint::Foot)] = rest(Joint::Foot);
+  p[index(Joint::Back)] = p[index(Joint::Foot)] + R_lower * (rest(Joint::Back) - rest(Joint::Foot));
+  p[index(Joint::Thorax)] = p[index(Joint::Back)] + R_back * (rest(Joint::Thorax) - rest(Joint::Back));
+  for (Joint joint : {Joint::Neck, Joint::ShoulderLeft, Joint::ShoulderRight})
+    p[index(joint)] = p[index(Joint::Thorax)] + R_thorax * (rest(joint) - rest(Joint::Thorax));
+  p[index(Joint::Head)] = p[index(Joint::Neck)] + R_neck * (rest(Joint::Head) - rest(Joint::Neck));
+}
+
+Eigen::Vector3d AnalyticSolver::balancedCom(const std::array<Eigen::Vector3d, kJointCount>& p) const {
+  const BalanceMasses& m = m_settings.balance_masses;
+  const auto along = [&](Joint from, Joint to, double fraction) -> Eigen::Vector3d {
+    return p[index(from)] + fraction * (p[index(to)] - p[index(from)]);
+  };
+  const Eigen::Vector3d lower = along(Joint::Foot, Joint::Back, m.lower_body_fraction) +
+                                (m.lower_body_forward * m_skeleton.subject_height) * m_rest_forward;
+  Eigen::Vector3d com = m.lower_body * lower + m.back * along(Joint::Back, Joint::Thorax, m.back_fraction) +
+                        m.thorax * along(Joint::Thorax, Joint::Neck, m.thorax_fraction) +
+                        m.head * p[index(Joint::Head)];
+  for (Side side : {Side::Left, Side::Right}) {
+    const Eigen::Vector3d& shoulder = p[index(shoulderOf(side))];
+    com += m.arm * (shoulder + kArmElbowWeight * (p[index(elbowOf(side))] - shoulder) +
+                    kArmWristWeight * (p[index(wristOf(side))] - shoulder));
   }
-  const Eigen::Quaterniond q(m_R_WT);
-  for (Joint joint : {Joint::Foot, Joint::Back, Joint::Thorax, Joint::Neck, Joint::Head})
-    m_posture.R_W[index(joint)] = q;
+  return com / (m.lower_body + m.back + m.thorax + m.head + 2.0 * m.arm);
+}
+
+Eigen::Vector4d AnalyticSolver::balanceResidual(const Eigen::Vector4d& x, const Eigen::Vector3d& head_W,
+                                                const Eigen::Vector3d& cog_W,
+                                                const ArmMassInput& arms) const {
+  std::array<Eigen::Vector3d, kJointCount> p;
+  balancedTrunk(x, p);
+  for (int s = 0; s < 2; ++s) {
+    const Side side = static_cast<Side>(s);
+    const Eigen::Vector3d& shoulder = p[index(shoulderOf(side))];
+    p[index(elbowOf(side))] = shoulder + arms.elbow_from_shoulder[s];
+    p[index(wristOf(side))] =
+        arms.wrist_in_world[s] ? arms.wrist[s] : Eigen::Vector3d(shoulder + arms.wrist[s]);
+  }
+  Eigen::Vector4d r;
+  r.head<2>() = (head_W - p[index(Joint::Head)]).head<2>();
+  r.tail<2>() = (cog_W - balancedCom(p)).head<2>();
+  return r;
+}
+
+SolveStatus AnalyticSolver::solveTrunkPaper(const EffectorGoals& goals) {
+  SolveStatus status = SolveStatus::Converged;
+  if (!m_settings.use_cog) {
+    m_R_WT.setIdentity();
+  } else if (goals.head_W && goals.cog_W) {
+    Eigen::Vector3d up = *goals.head_W - *goals.cog_W;
+    const Eigen::Vector3d right_now = m_R_WT * m_rest_right;
+    bool degenerate = up.norm() < 1e-6;
+    if (!degenerate) {
+      up.normalize();
+      Eigen::Vector3d lateral = (1.0 - m_settings.trunk_hand_weight) * right_now;
+      if (goals.wrist_left_W && goals.wrist_right_W) {
+        Eigen::Vector3d hands = *goals.wrist_right_W - *goals.wrist_left_W;
+        hands.z() = 0.0;
+        if (hands.norm() > 1e-6) lateral += m_settings.trunk_hand_weight * hands.normalized();
+      }
+      lateral -= lateral.dot(up) * up;
+      if (lateral.norm() < 1e-6) {  // hands opposite to the body axis, or a pure-hand vector along L
+        lateral = right_now - right_now.dot(up) * up;
+        degenerate = lateral.norm() < 1e-6;
+      }
+      if (!degenerate) m_R_WT = trunkAxes(up, lateral.normalized()) * m_rest_axes.transpose();
+    }
+    if (degenerate) status = SolveStatus::Singular;  // previous orientation kept
+  }
+  m_R_lower = m_R_WT;
+  m_R_back = m_R_WT;
+  m_R_neck = m_R_WT;
+  if (goals.head_W) m_head_W = *goals.head_W;
+  return status;
+}
+
+SolveStatus AnalyticSolver::solveTrunkBalanced(const EffectorGoals& goals) {
+  if (!goals.head_W) return SolveStatus::Converged;  // the trunk stays where it was
+  const bool with_cog = m_settings.use_cog && goals.cog_W.has_value();
+  // The arms' share of the CoG: the wrists at their goals, the elbows held relative to the
+  // shoulder from the previous arm solution (a frame's lag on 2 % of the body mass). An arm
+  // without a goal keeps its posture relative to the trunk.
+  ArmMassInput arms;
+  for (int s = 0; s < 2; ++s) {
+    const Side side = static_cast<Side>(s);
+    const Eigen::Vector3d& shoulder = m_posture.p_W[index(shoulderOf(side))];
+    arms.elbow_from_shoulder[s] = m_posture.p_W[index(elbowOf(side))] - shoulder;
+    const std::optional<Eigen::Vector3d>& wrist = s == 0 ? goals.wrist_left_W : goals.wrist_right_W;
+    arms.wrist_in_world[s] = wrist.has_value();
+    arms.wrist[s] = wrist ? *wrist : Eigen::Vector3d(m_posture.p_W[index(wristOf(side))] - shoulder);
+  }
+  Eigen::Vector3d cog = with_cog ? *goals.cog_W : Eigen::Vector3d::Zero();
+  const double support = m_settings.support_weight;
+  // Along the calibration forward axis only: the frontal stereo pair measures the silhouette
+  // centroid's depth poorly and area-weighted; its lateral position it sees well.
+  const Eigen::Vector3d forward(m_rest_forward.x(), m_rest_forward.y(), 0.0);
+  cog -= (support * (cog - m_skeleton.rest(Joint::Foot)).dot(forward) / forward.squaredNorm()) * forward;
+  Eigen::Vector4d x = m_balance_x;
+  if (!with_cog) x.head<2>().setZero();  // no CoG: the lower body stands upright
+  bool converged = false, at_limit = false;
+  for (int iteration = 0; iteration < kBalanceIterations && !converged; ++iteration) {
+    const Eigen::Vector4d r = balanceResidual(x, *goals.head_W, cog, arms);
+    Eigen::Vector4d step = Eigen::Vector4d::Zero();
+    if (with_cog)
+      step = m_balance_step * r;
+    else
+      step.tail<2>() = m_head_only_step * r.head<2>();
+    x += step;
+    at_limit = false;
+    for (int k = 0; k < 4; k += 2) {
+      const double angle = x.segment<2>(k).norm();
+      if (angle > m_settings.max_trunk_tilt) {
+        x.segment<2>(k) *= m_settings.max_trunk_tilt / angle;
+        at_limit = true;
+      }
+    }
+    converged = !(step.squaredNorm() > kBalanceTolerance * kBalanceTolerance);
+  }
+  if (!x.allFinite()) return SolveStatus::Singular;  // previous trunk kept
+  m_balance_x = x;
+
+  // Twist of the thorax about its own axis, filtered as the paper's weighted mean: each frame
+  // the twist moves by the fraction w toward a target, the hands' direction while they mirror
+  // each other, no twist (the feet stay planted) as they stop doing so. Without both hands
+  // there is no evidence either way and the twist is kept. Kept as an angle from the untwisted
+  // tilt, so a tilt changing direction does not turn the thorax.
+  const Eigen::Matrix3d R_thorax = tilt(x.tail<2>());
+  const Eigen::Vector3d up = R_thorax * m_rest_up;
+  if (goals.wrist_left_W && goals.wrist_right_W) {
+    Eigen::Vector3d hands = *goals.wrist_right_W - *goals.wrist_left_W;
+    hands -= hands.dot(up) * up;
+    double target = 0.0;
+    if (hands.norm() > 1e-6) {
+      const double a = handAsymmetry(*goals.wrist_left_W, *goals.wrist_right_W, *goals.head_W, up) /
+                       m_settings.hand_symmetry_scale;
+      const Eigen::Vector3d untwisted = R_thorax * m_rest_right;
+      // Hands crossed over (more than a quarter turn) are not a trunk twist.
+      const double to_hands =
+          std::clamp(std::atan2(untwisted.cross(hands).dot(up), untwisted.dot(hands)), -0.5 * kPi, 0.5 * kPi);
+      target = std::exp(-a * a) * to_hands;
+    }
+    m_twist += m_settings.trunk_hand_weight * (target - m_twist);
+  }
+  m_R_lower = tilt(x.head<2>());
+  m_R_back = tilt(0.5 * x.tail<2>());
+  m_R_WT = Eigen::AngleAxisd(m_twist, up).toRotationMatrix() * R_thorax;
+  // The head turns with the thorax and leans less (balancedTrunk).
+  m_R_neck = tilt(m_settings.neck_lean * x.tail<2>()) * tilt(x.tail<2>()).transpose() * m_R_WT;
+  m_head_W = *goals.head_W;
+  // At the tilt limit the head and CoG are not both met (the head is, by the shift: the foot
+  // leaves its place); without convergence the fit stopped short.
+  if (at_limit) return SolveStatus::Unreachable;
+  return converged ? SolveStatus::Converged : SolveStatus::MaxSteps;
 }
 
 void AnalyticSolver::placeArm(Side side) {
@@ -509,32 +777,12 @@ const Posture& AnalyticSolver::solve(const EffectorGoals& goals) {
   const Eigen::Vector3d previous_head_W = m_head_W;
   const std::array<AnalyticArmState, 2> previous_arm = m_arm;
 
-  SolveStatus status = SolveStatus::Converged;
-  // Trunk (§5.1).
-  if (!m_settings.use_cog) {
-    m_R_WT.setIdentity();
-  } else if (goals.head_W && goals.cog_W) {
-    Eigen::Vector3d up = *goals.head_W - *goals.cog_W;
-    const Eigen::Vector3d right_now = m_R_WT * m_rest_right;
-    bool degenerate = up.norm() < 1e-6;
-    if (!degenerate) {
-      up.normalize();
-      Eigen::Vector3d lateral = (1.0 - m_settings.trunk_hand_weight) * right_now;
-      if (goals.wrist_left_W && goals.wrist_right_W) {
-        Eigen::Vector3d hands = *goals.wrist_right_W - *goals.wrist_left_W;
-        hands.z() = 0.0;
-        if (hands.norm() > 1e-6) lateral += m_settings.trunk_hand_weight * hands.normalized();
-      }
-      lateral -= lateral.dot(up) * up;
-      if (lateral.norm() < 1e-6) {  // hands opposite to the body axis, or a pure-hand vector along L
-        lateral = right_now - right_now.dot(up) * up;
-        degenerate = lateral.norm() < 1e-6;
-      }
-      if (!degenerate) m_R_WT = trunkAxes(up, lateral.normalized()) * m_rest_axes.transpose();
-    }
-    if (degenerate) status = SolveStatus::Singular;  // previous orientation kept
-  }
-  if (goals.head_W) m_head_W = *goals.head_W;
+  const Eigen::Matrix3d previous_R_lower = m_R_lower, previous_R_back = m_R_back, previous_R_neck = m_R_neck;
+  const Eigen::Vector4d previous_balance_x = m_balance_x;
+  const double previous_twist = m_twist;
+
+  SolveStatus status = m_settings.trunk_model == AnalyticTrunkModel::Paper ? solveTrunkPaper(goals)
+                                                                           : solveTrunkBalanced(goals);
   placeTrunk();
 
   // Arms (§5.2), in the trunk's calibration axes relative to the shoulder.
@@ -559,17 +807,28 @@ const Posture& AnalyticSolver::solve(const EffectorGoals& goals) {
       unreachable = true;
   }
   if (unreachable && status == SolveStatus::Converged) status = SolveStatus::Unreachable;
-  m_posture.com_W = centreOfMass(m_posture.p_W, m_settings.masses);
+  // The balanced trunk's CoM is the whole body's (the one it put on the CoG); the paper's trunk
+  // reports the numeric body's trunk-only CoM.
+  m_posture.com_W = m_settings.trunk_model == AnalyticTrunkModel::Balanced
+                        ? balancedCom(m_posture.p_W)
+                        : centreOfMass(m_posture.p_W, m_settings.masses);
   bool all_finite = m_posture.com_W.allFinite();
   for (const Eigen::Vector3d& p : m_posture.p_W) all_finite = all_finite && p.allFinite();
   if (!all_finite) {
     m_R_WT = previous_R_WT;
+    m_R_lower = previous_R_lower;
+    m_R_back = previous_R_back;
+    m_R_neck = previous_R_neck;
+    m_balance_x = previous_balance_x;
+    m_twist = previous_twist;
     m_head_W = previous_head_W;
     m_arm = previous_arm;
     placeTrunk();
     placeArm(Side::Left);
     placeArm(Side::Right);
-    m_posture.com_W = centreOfMass(m_posture.p_W, m_settings.masses);
+    m_posture.com_W = m_settings.trunk_model == AnalyticTrunkModel::Balanced
+                          ? balancedCom(m_posture.p_W)
+                          : centreOfMass(m_posture.p_W, m_settings.masses);
     return finish(SolveStatus::Singular);
   }
   m_posture.valid = true;

@@ -113,6 +113,7 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
   r.seed = options.source.appearance.seed;
   r.analytic_use_cog = options.analytic.use_cog;
   r.pik_hierarchy = options.pik_hierarchy;
+  r.analytic_trunk = options.analytic.trunk_model;
   r.goals_from_truth = options.goals_from_truth;
   std::optional<ik::AnalyticSolver> truth_analytic;
   if (options.goals_from_truth) truth_analytic.emplace(skeleton, options.analytic);

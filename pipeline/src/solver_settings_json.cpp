@@ -54,7 +54,22 @@ std::array<const char*, ik::kJointCount> jointNames() {
 std::string analyticSettingsToJson(const ik::AnalyticSettings& s) {
   json j;
   j["use_cog"] = s.use_cog;
+  j["trunk_model"] = ik::kAnalyticTrunkModelNames[static_cast<std::size_t>(s.trunk_model)];
   j["trunk_hand_weight"] = s.trunk_hand_weight;
+  j["hand_symmetry_scale"] = s.hand_symmetry_scale;
+  j["neck_lean"] = s.neck_lean;
+  j["support_weight"] = s.support_weight;
+  j["max_trunk_tilt"] = s.max_trunk_tilt;
+  const ik::BalanceMasses& b = s.balance_masses;
+  j["balance_masses"] = {{"lower_body", b.lower_body},
+                         {"lower_body_fraction", b.lower_body_fraction},
+                         {"lower_body_forward", b.lower_body_forward},
+                         {"back", b.back},
+                         {"back_fraction", b.back_fraction},
+                         {"thorax", b.thorax},
+                         {"thorax_fraction", b.thorax_fraction},
+                         {"head", b.head},
+                         {"arm", b.arm}};
   j["swivel_coarse_step"] = s.swivel_coarse_step;
   j["swivel_fine_step"] = s.swivel_fine_step;
   j["swivel_fine_half_range"] = s.swivel_fine_half_range;
@@ -84,7 +99,26 @@ ik::AnalyticSettings analyticSettingsFromJson(const std::string& text) {
   ObjectReader r(root, "");
   r.boolean("use_cog", s.use_cog);
   // Ranges are left to validateAnalyticSettings, the one place that knows them.
+  r.choice("trunk_model", s.trunk_model, ik::kAnalyticTrunkModelNames);
   r.number("trunk_hand_weight", s.trunk_hand_weight, -kInf, kInf);
+  r.number("hand_symmetry_scale", s.hand_symmetry_scale, -kInf, kInf);
+  r.number("neck_lean", s.neck_lean, -kInf, kInf);
+  r.number("support_weight", s.support_weight, -kInf, kInf);
+  r.number("max_trunk_tilt", s.max_trunk_tilt, -kInf, kInf);
+  if (const json* masses = r.object("balance_masses")) {
+    ObjectReader m(*masses, "balance_masses");
+    ik::BalanceMasses& b = s.balance_masses;
+    m.number("lower_body", b.lower_body, -kInf, kInf);
+    m.number("lower_body_fraction", b.lower_body_fraction, -kInf, kInf);
+    m.number("lower_body_forward", b.lower_body_forward, -kInf, kInf);
+    m.number("back", b.back, -kInf, kInf);
+    m.number("back_fraction", b.back_fraction, -kInf, kInf);
+    m.number("thorax", b.thorax, -kInf, kInf);
+    m.number("thorax_fraction", b.thorax_fraction, -kInf, kInf);
+    m.number("head", b.head, -kInf, kInf);
+    m.number("arm", b.arm, -kInf, kInf);
+    m.finish();
+  }
   r.number("swivel_coarse_step", s.swivel_coarse_step, -kInf, kInf);
   r.number("swivel_fine_step", s.swivel_fine_step, -kInf, kInf);
   r.number("swivel_fine_half_range", s.swivel_fine_half_range, -kInf, kInf);

@@ -45,6 +45,19 @@ TEST(AnalyticSolverBadArg, EachBadFieldIsNamed) {
   expectRejected([](AnalyticSettings& s) { s.reach_tolerance = 0; }, "reach_tolerance");
   expectRejected([](AnalyticSettings& s) { s.masses.lower_body = -0.5; }, "masses.lower_body");
   expectRejected([](AnalyticSettings& s) { s.masses.thorax_fraction = 2; }, "masses.thorax_fraction");
+  expectRejected([](AnalyticSettings& s) { s.trunk_model = static_cast<AnalyticTrunkModel>(7); },
+                 "trunk_model");
+  expectRejected([](AnalyticSettings& s) { s.hand_symmetry_scale = 0; }, "hand_symmetry_scale");
+  expectRejected([](AnalyticSettings& s) { s.neck_lean = 1.5; }, "neck_lean");
+  expectRejected([](AnalyticSettings& s) { s.support_weight = -0.1; }, "support_weight");
+  expectRejected([](AnalyticSettings& s) { s.max_trunk_tilt = 2.0; }, "max_trunk_tilt");
+  expectRejected([](AnalyticSettings& s) { s.balance_masses.arm = 0.3; }, "balance_masses.arm");
+  expectRejected([](AnalyticSettings& s) { s.balance_masses.head = 0.2; },
+                 "balance_masses.lower_body");  // sum != 1
+  expectRejected([](AnalyticSettings& s) { s.balance_masses.lower_body_forward = 0.5; },
+                 "balance_masses.lower_body_forward");
+  expectRejected([](AnalyticSettings& s) { s.balance_masses.back_fraction = -0.1; },
+                 "balance_masses.back_fraction");
 }
 
 TEST(AnalyticSolverBadArg, RejectsAnUnusableSkeleton) {

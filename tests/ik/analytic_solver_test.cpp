@@ -34,9 +34,15 @@ double elbowFlexionOf(const Posture& p, Side side) {
   return angleBetween(upper, fore);
 }
 
+AnalyticSettings paperTrunk() {
+  AnalyticSettings settings;
+  settings.trunk_model = AnalyticTrunkModel::Paper;
+  return settings;
+}
+
 TEST(AnalyticSolver, ResetGivesTheCalibrationPostureAndItsCentreOfMass) {
   const Skeleton sk = defaultSkeleton(1.75);
-  AnalyticSolver solver(sk);
+  AnalyticSolver solver(sk, paperTrunk());
   const Posture& p = solver.posture();
   EXPECT_TRUE(p.valid);
   EXPECT_EQ(p.solver, SolverKind::Analytic);
@@ -55,7 +61,7 @@ TEST(AnalyticSolver, ResetGivesTheCalibrationPostureAndItsCentreOfMass) {
 // land on the goal and the elbow take exactly the law-of-cosines flexion.
 TEST(AnalyticSolver, ReachableGoalsAreMetWithTheLawOfCosinesElbow) {
   const Skeleton sk = defaultSkeleton(1.75);
-  AnalyticSettings settings;
+  AnalyticSettings settings = paperTrunk();
   settings.use_cog = false;  // trunk in calibration orientation: it follows the head only
   AnalyticSolver solver(sk, settings);
   std::mt19937 rng(11);
@@ -144,7 +150,7 @@ TEST(AnalyticSolver, SwivelSearchFindsTheGlobalMinimumOfItsCost) {
 TEST(AnalyticSolver, TrunkAxesAreRecoveredFromHeadCogAndHands) {
   const Skeleton sk = defaultSkeleton(1.75);
   for (double weight : {1.0, 0.5}) {
-    AnalyticSettings settings;
+    AnalyticSettings settings = paperTrunk();
     settings.trunk_hand_weight = weight;
     AnalyticSolver solver(sk, settings);
     const Eigen::Vector3d rest_com = solver.posture().com_W;
@@ -182,7 +188,7 @@ TEST(AnalyticSolver, TrunkAxesAreRecoveredFromHeadCogAndHands) {
 // Any trunk rotation, lateral bending included: the longitudinal axis is exactly head − CoG.
 TEST(AnalyticSolver, LongitudinalAxisFollowsHeadMinusCog) {
   const Skeleton sk = defaultSkeleton(1.8);
-  AnalyticSolver solver(sk);
+  AnalyticSolver solver(sk, paperTrunk());
   const Eigen::Vector3d rest_com = solver.posture().com_W;
   const Eigen::Vector3d rest_up = (sk.rest(Joint::Head) - rest_com).normalized();
   std::mt19937 rng(3);
@@ -198,7 +204,7 @@ TEST(AnalyticSolver, LongitudinalAxisFollowsHeadMinusCog) {
 
 TEST(AnalyticSolver, WithoutCogTheTrunkKeepsItsCalibrationOrientation) {
   const Skeleton sk = defaultSkeleton();
-  AnalyticSettings settings;
+  AnalyticSettings settings = paperTrunk();
   settings.use_cog = false;
   AnalyticSolver solver(sk, settings);
   EffectorGoals goals;
@@ -216,7 +222,8 @@ TEST(AnalyticSolver, TranslatingAllInputsTranslatesThePosture) {
   std::mt19937 rng(8);
   std::uniform_real_distribution<double> box(-0.6, 0.6);
   for (int trial = 0; trial < 200; ++trial) {
-    AnalyticSolver a(sk), b(sk);
+    // The paper's trunk has no floor; the balanced one keeps its foot on it.
+    AnalyticSolver a(sk, paperTrunk()), b(sk, paperTrunk());
     const Eigen::Vector3d t(3 * box(rng), 3 * box(rng), box(rng));
     EffectorGoals g;
     g.head_W = sk.rest(Joint::Head) + 0.2 * Eigen::Vector3d(box(rng), box(rng), box(rng));
@@ -267,7 +274,7 @@ TEST(AnalyticSolver, UnreachableGoalStretchesTheArmTowardIt) {
 
 TEST(AnalyticSolver, DegenerateInputsGiveAStatusAndNoNaN) {
   const Skeleton sk = defaultSkeleton();
-  AnalyticSolver solver(sk);
+  AnalyticSolver solver(sk, paperTrunk());
   // Hand on the shoulder: closer than the fully flexed arm can fold.
   EffectorGoals on_shoulder;
   on_shoulder.wrist_left_W = sk.rest(Joint::ShoulderLeft);

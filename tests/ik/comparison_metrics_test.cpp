@@ -23,7 +23,11 @@ void keep(const std::optional<T>& value) {
 
 Posture solvedPosture(std::mt19937& rng) {
   static const Skeleton sk = defaultSkeleton();
-  AnalyticSolver solver(sk);
+  // The paper's rigid trunk: its back → neck axis stays perpendicular to the shoulders, which
+  // the trunk-angle test below relies on (the balanced trunk bends the back less than the thorax).
+  AnalyticSettings settings;
+  settings.trunk_model = AnalyticTrunkModel::Paper;
+  AnalyticSolver solver(sk, settings);
   std::uniform_real_distribution<double> box(-0.3, 0.3);
   EffectorGoals g;
   g.head_W = sk.rest(Joint::Head) + 0.2 * Eigen::Vector3d(box(rng), box(rng), box(rng));

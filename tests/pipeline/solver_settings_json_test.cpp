@@ -32,7 +32,23 @@ TEST(SolverSettingsJson, AnalyticSettingsRoundTripExactly) {
   s.reach_tolerance = 2e-4;
   s.masses.lower_body_fraction = 0.65;
   s.masses.back = 0.3;
+  s.trunk_model = ik::AnalyticTrunkModel::Paper;
+  s.hand_symmetry_scale = 0.12;
+  s.neck_lean = 0.6;
+  s.support_weight = 0.3;
+  s.max_trunk_tilt = 0.8;
+  s.balance_masses.lower_body_forward = 0.01;
+  s.balance_masses.head = 0.071;  // with thorax 0.226 the fractions still sum to 1
+  s.balance_masses.thorax = 0.226;
   const ik::AnalyticSettings t = analyticSettingsFromJson(analyticSettingsToJson(s));
+  EXPECT_EQ(t.trunk_model, s.trunk_model);
+  EXPECT_EQ(t.hand_symmetry_scale, s.hand_symmetry_scale);
+  EXPECT_EQ(t.neck_lean, s.neck_lean);
+  EXPECT_EQ(t.support_weight, s.support_weight);
+  EXPECT_EQ(t.max_trunk_tilt, s.max_trunk_tilt);
+  EXPECT_EQ(t.balance_masses.lower_body_forward, s.balance_masses.lower_body_forward);
+  EXPECT_EQ(t.balance_masses.head, s.balance_masses.head);
+  EXPECT_EQ(t.balance_masses.thorax, s.balance_masses.thorax);
   EXPECT_EQ(t.use_cog, s.use_cog);
   EXPECT_EQ(t.trunk_hand_weight, s.trunk_hand_weight);
   EXPECT_EQ(t.swivel_coarse_step, s.swivel_coarse_step);
@@ -49,8 +65,10 @@ TEST(SolverSettingsJson, AnalyticSettingsRoundTripExactly) {
   EXPECT_EQ(t.masses.back, s.masses.back);
   // Every field is written (a session must record all of them).
   const auto j = nlohmann::json::parse(analyticSettingsToJson(s));
-  EXPECT_EQ(j.size(), 12u);
+  EXPECT_EQ(j.size(), 18u);
   EXPECT_EQ(j["masses"].size(), 6u);
+  EXPECT_EQ(j["balance_masses"].size(), 9u);
+  EXPECT_EQ(j["trunk_model"], "paper");
 }
 
 TEST(SolverSettingsJson, AbsentFieldsKeepThePaperDefaults) {
@@ -72,6 +90,8 @@ TEST(SolverSettingsJson, BadInputNamesTheField) {
   EXPECT_NE(errorOf(R"({"shoulder_limits": {"min": [-1, -1]}})").find("shoulder_limits.min"),
             std::string::npos);
   EXPECT_NE(errorOf(R"({"masses": {"legs": 0.5}})").find("masses.legs"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"trunk_model": "rigid"})").find("trunk_model"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"balance_masses": {"head": 0.5}})").find("balance_masses"), std::string::npos);
   EXPECT_NE(errorOf(R"({"masses": {"back_fraction": 1.5}})").find("masses.back_fraction"), std::string::npos);
   EXPECT_NE(errorOf(R"([1, 2])").find("expected a JSON object"), std::string::npos);
   EXPECT_NE(errorOf("{\"use_cog\": tru").find("not valid JSON"), std::string::npos);

@@ -26,13 +26,69 @@ struct ShoulderEulerLimits {
   std::array<double, 3> max = {1.0, 1.5707963267948966, 1.6};
 };
 
+// How the trunk and lower body are placed from the head, CoG and hand goals.
+enum class AnalyticTrunkModel : int {
+  // Paper §5.1: one rigid body, longitudinal axis L = normalise(head − CoG), lateral axis from
+  // the hands, translated so the head sits on the head goal.
+  Paper = 0,
+  // The IK body's own trunk: the lower body tilts at the virtual foot (kept on the floor at its
+  // calibration place), the back and thorax lean above it and the neck leans less (the eyes
+  // stay level), so that the head lies on the head goal and the whole-body CoM (BalanceMasses,
+  // arms included) on the CoG. The hands turn the thorax only while they are mirror images of
+  // each other across the trunk (a bimanual task): one hand reaching alone says nothing about
+  // the trunk's twist.
+  Balanced,
+};
+inline constexpr std::array<const char*, 2> kAnalyticTrunkModelNames = {"paper", "balanced"};
+
+// The balanced trunk's whole-body mass model, fractions of the body mass (Winter's segment
+// table: pelvis + thighs + legs + feet, abdomen, thorax, head + neck, upper arm + forearm +
+// hand). The measured CoG is the whole body's, so the arms and head must be in it: without
+// them a raised arm or a bowed head reads as a trunk lean. Each mass point lies at the given
+// fraction of its segment (foot → back, back → thorax, thorax → neck); the head's is the head
+// centre, the arms' follow Winter's segment CoMs along shoulder → elbow → wrist.
+struct BalanceMasses {
+  double lower_body = 0.464;
+  double lower_body_fraction = 0.70;  // the legs' tilt about the ankles moves their CoM 0.7× the hips
+  // The lower body's mass point lies this far (fraction of the subject height) ahead of the
+  // foot → back line, in the calibration forward direction: the feet reach forward of the
+  // ankles (Winter: the foot's CoM ≈ 4 % of the height ahead of the ankle) and relaxed knees
+  // stand a little forward of the hip–ankle line.
+  double lower_body_forward = 0.0165;
+  double back = 0.139;
+  double back_fraction = 0.5;
+  double thorax = 0.216;
+  double thorax_fraction = 0.5;
+  double head = 0.081;
+  double arm = 0.05;  // each arm
+};
+
 struct AnalyticSettings {
   // Trunk orientation from head and CoG (§5.1). Off: the paper's "hand attraction only"
-  // variant, where the trunk keeps its calibration orientation and only follows the head.
+  // variant, where the trunk keeps its calibration orientation and only follows the head
+  // (Balanced: the lower body stays upright and the back and thorax lean to the head).
   bool use_cog = true;
+  AnalyticTrunkModel trunk_model = AnalyticTrunkModel::Balanced;
   // Transversal axis T = normalise(w·Ĥ + (1 − w)·lateral), Ĥ the unit horizontal right-hand −
   // left-hand vector, lateral the current body lateral axis (pointing to the subject's right).
   double trunk_hand_weight = 0.5;
+  // Balanced: the hands' weight w is scaled by exp(−(a / scale)²), a the hands' asymmetry across
+  // the trunk (difference of their heights along the trunk axis and of their distances from it),
+  // metres.
+  double hand_symmetry_scale = 0.08;
+  // Balanced: the neck → head segment leans by this fraction of the thorax's lean (people keep
+  // the eyes level when they bend; 1 = head rigid on the thorax, as the paper's trunk).
+  double neck_lean = 0.45;
+  // Balanced: where the whole-body CoM is put along the calibration forward axis, between the
+  // measured CoG (0) and the support point, the virtual foot (1: static balance, as the numeric
+  // IK's CoM task); sideways the CoG is used as measured. The frontal stereo pair sees the
+  // silhouette centroid's depth poorly, and the centroid weighs the body by its image area, not
+  // its mass: leaning or holding the arms in front moves it 5–7 cm ahead of the true CoM, which
+  // a standing person keeps over the feet.
+  double support_weight = 0.8;
+  // Balanced: largest tilt of the lower body or of the thorax from upright, radians.
+  double max_trunk_tilt = 1.0;
+  BalanceMasses balance_masses;
   double swivel_coarse_step = 0.1;      // radians, over the full turn
   double swivel_fine_step = 0.01;       // radians, around the best coarse sample
   double swivel_fine_half_range = 0.1;  // radians: refine within [S − h, S + h]
@@ -109,6 +165,26 @@ class AnalyticSolver final : public PostureSolver {
   ArmSolution solveArm(Side side, const Eigen::Vector3d& goal_T, const ElbowGoal* elbow_T = nullptr) const;
   void placeArm(Side side);
   void placeTrunk();
+  // The trunk solves: each sets m_R_lower, m_R_back, m_R_WT, m_R_neck and m_head_W and returns
+  // Converged or Singular (degenerate input: previous trunk kept).
+  SolveStatus solveTrunkPaper(const EffectorGoals& goals);
+  SolveStatus solveTrunkBalanced(const EffectorGoals& goals);
+  // Balanced: where the arms' mass sits during the trunk fit. Each elbow is held relative to
+  // its shoulder; each wrist is either fixed in the world (its goal) or held relative to the
+  // shoulder (no goal: the arm keeps its posture relative to the trunk).
+  struct ArmMassInput {
+    std::array<Eigen::Vector3d, 2> elbow_from_shoulder{};
+    std::array<Eigen::Vector3d, 2> wrist{};  // world, or relative to the shoulder
+    std::array<bool, 2> wrist_in_world{};
+  };
+  // Balanced: the trunk joints (foot to shoulders, before the head shift) for the lower-body tilt
+  // x.head(2) and the thorax tilt x.tail(2) (rotation vectors about horizontal axes, radians).
+  void balancedTrunk(const Eigen::Vector4d& x, std::array<Eigen::Vector3d, kJointCount>& p) const;
+  // Balanced: the whole-body CoM (BalanceMasses) of joint positions p (all joints read).
+  Eigen::Vector3d balancedCom(const std::array<Eigen::Vector3d, kJointCount>& p) const;
+  // Balanced: the head's and the CoM's horizontal misses (world x, y; head then CoM), metres.
+  Eigen::Vector4d balanceResidual(const Eigen::Vector4d& x, const Eigen::Vector3d& head_W,
+                                  const Eigen::Vector3d& cog_W, const ArmMassInput& arms) const;
 
   Skeleton m_skeleton;
   AnalyticSettings m_settings;
@@ -125,7 +201,16 @@ class AnalyticSolver final : public PostureSolver {
   // Workspace of the search (costs, fine candidates): one solver object per thread.
   mutable std::vector<double> m_coarse_cost, m_fine_cand_cos, m_fine_cand_sin, m_fine_cost;
 
-  Eigen::Matrix3d m_R_WT = Eigen::Matrix3d::Identity();  // trunk rotation rel. calibration
+  Eigen::Matrix3d m_R_WT = Eigen::Matrix3d::Identity();     // thorax (and head) rel. calibration
+  Eigen::Matrix3d m_R_lower = Eigen::Matrix3d::Identity();  // foot → back segment
+  Eigen::Matrix3d m_R_back = Eigen::Matrix3d::Identity();   // back → thorax segment
+  Eigen::Matrix3d m_R_neck = Eigen::Matrix3d::Identity();   // neck → head segment
+  // Balanced: the inverse of the residual's Jacobian in the calibration posture (chord-method
+  // Newton steps), for the full fit and for the head-only fit (no CoG).
+  Eigen::Matrix4d m_balance_step = Eigen::Matrix4d::Zero();
+  Eigen::Matrix2d m_head_only_step = Eigen::Matrix2d::Zero();
+  Eigen::Vector4d m_balance_x = Eigen::Vector4d::Zero();  // last tilts, the warm start
+  double m_twist = 0.0;  // balanced: thorax twist about its axis from the untwisted tilt, radians
   Eigen::Vector3d m_head_W = Eigen::Vector3d::Zero();
   std::array<AnalyticArmState, 2> m_arm{};
   Posture m_posture;

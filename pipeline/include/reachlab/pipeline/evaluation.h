@@ -69,6 +69,7 @@ struct EvaluationResult {
   std::string skeleton_source;   // how the solvers' skeleton was obtained
   bool analytic_use_cog = true;  // the solver variant evaluated
   ik::PikHierarchy pik_hierarchy = ik::PikHierarchy::ReachLab;
+  ik::AnalyticTrunkModel analytic_trunk = ik::AnalyticTrunkModel::Balanced;
   bool goals_from_truth = false;
   // Vision goals against the true head centre and wrist joint centres, metres.
   ik::ErrorStatistics vision_head;

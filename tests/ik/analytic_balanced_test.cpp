@@ -1,0 +1,258 @@
+// The balanced analytic trunk (AnalyticTrunkModel::Balanced): lower body tilting at the foot,
+// back and thorax above it, neck leaning less, placed so the head is on its goal and the
+// whole-body CoM on the CoG.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "ik/analytic_test_support.h"
+#include "reachlab/ik/analytic_solver.h"
+
+namespace reachlab::ik {
+namespace {
+
+using testing::angleBetween;
+
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::Matrix3d tiltOf(const Eigen::Vector2d& v) {
+  const double angle = v.norm();
+  if (angle < 1e-15) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, Eigen::Vector3d(v.x(), v.y(), 0.0) / angle).toRotationMatrix();
+}
+
+// An independent forward model of the balanced body, written from the documented model (not
+// from the solver's code): the legs tilt by `lower` about the foot, the back bends half the
+// thorax's tilt, the thorax tilts by `thorax`, the neck by neck_lean · thorax; arms hang as
+// calibrated, carried by the thorax.
+struct BalancedBody {
+  std::array<Eigen::Vector3d, kJointCount> p;
+  Eigen::Vector3d com;
+};
+
+BalancedBody balancedBody(const Skeleton& sk, const AnalyticSettings& s, const Eigen::Vector2d& lower,
+                          const Eigen::Vector2d& thorax) {
+  BalancedBody b;
+  auto rest = [&](Joint j) { return sk.rest(j); };
+  auto& p = b.p;
+  const Eigen::Matrix3d R3 = tiltOf(thorax);
+  p[index(Joint::Foot)] = rest(Joint::Foot);
+  p[index(Joint::Back)] = rest(Joint::Foot) + tiltOf(lower) * (rest(Joint::Back) - rest(Joint::Foot));
+  p[index(Joint::Thorax)] =
+      p[index(Joint::Back)] + tiltOf(0.5 * thorax) * (rest(Joint::Thorax) - rest(Joint::Back));
+  for (Joint j : {Joint::Neck, Joint::ShoulderLeft, Joint::ShoulderRight, Joint::ElbowLeft, Joint::ElbowRight,
+                  Joint::WristLeft, Joint::WristRight})
+    p[index(j)] = p[index(Joint::Thorax)] + R3 * (rest(j) - rest(Joint::Thorax));
+  p[index(Joint::Head)] =
+      p[index(Joint::Neck)] + tiltOf(s.neck_lean * thorax) * (rest(Joint::Head) - rest(Joint::Neck));
+  const BalanceMasses& m = s.balance_masses;
+  const auto along = [&](Joint a, Joint c, double f) -> Eigen::Vector3d {
+    return p[index(a)] + f * (p[index(c)] - p[index(a)]);
+  };
+  Eigen::Vector3d com = m.lower_body * (along(Joint::Foot, Joint::Back, m.lower_body_fraction) +
+                                        m.lower_body_forward * sk.subject_height * Eigen::Vector3d::UnitX()) +
+                        m.back * along(Joint::Back, Joint::Thorax, m.back_fraction) +
+                        m.thorax * along(Joint::Thorax, Joint::Neck, m.thorax_fraction) +
+                        m.head * p[index(Joint::Head)];
+  // Winter's arm: upper arm 2.8 % at 43.6 % from the shoulder, forearm 1.6 % at 43 % from the
+  // elbow, hand 0.6 % at the wrist.
+  for (Side side : {Side::Left, Side::Right}) {
+    const Eigen::Vector3d &sh = p[index(shoulderOf(side))], &el = p[index(elbowOf(side))],
+                          &wr = p[index(wristOf(side))];
+    const Eigen::Vector3d arm =
+        (0.028 * (sh + 0.436 * (el - sh)) + 0.016 * (el + 0.43 * (wr - el)) + 0.006 * wr) / 0.05;
+    com += m.arm * arm;
+  }
+  b.com = com;
+  return b;
+}
+
+// Head and CoG made by a known balanced posture: the solver recovers that posture (joints to a
+// micrometre) with the foot on its calibration place, the CoM on the CoG.
+TEST(AnalyticBalancedTrunk, RecoversTheBalancedPostureThatMadeHeadAndCog) {
+  const Skeleton sk = defaultSkeleton(1.75);
+  AnalyticSettings settings;  // the default is the balanced trunk
+  ASSERT_EQ(settings.trunk_model, AnalyticTrunkModel::Balanced);
+  settings.support_weight = 0.0;  // the CoG as measured
+  AnalyticSolver solver(sk, settings);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> legs(-0.15, 0.15), bend(-0.2, 0.7), side(-0.4, 0.4);
+  double worst = 0.0, worst_com = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector2d lower(legs(rng), legs(rng));
+    const Eigen::Vector2d thorax(side(rng), bend(rng));  // rotation vector: about x (lateral), y (flexion)
+    const BalancedBody truth = balancedBody(sk, settings, lower, thorax);
+    EffectorGoals goals;
+    goals.head_W = truth.p[index(Joint::Head)];
+    goals.cog_W = truth.com;
+    solver.reset();
+    // No wrist goals: the arms hang relative to the thorax. The fit holds the elbows where the
+    // previous frame had them, so a few frames of the same goals settle the arms' share.
+    for (int frame = 0; frame < 6; ++frame) solver.solve(goals);
+    const Posture& p = solver.posture();
+    EXPECT_EQ(p.stats.status, SolveStatus::Converged);
+    for (Joint j : {Joint::Foot, Joint::Back, Joint::Thorax, Joint::Neck, Joint::Head, Joint::ShoulderLeft,
+                    Joint::ShoulderRight, Joint::ElbowLeft, Joint::WristRight})
+      worst = std::max(worst, (p.position(j) - truth.p[index(j)]).norm());
+    worst_com = std::max(worst_com, (p.com_W - truth.com).norm());
+    EXPECT_LT((p.position(Joint::Head) - *goals.head_W).norm(), 1e-12);
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(worst_com, 1e-6);
+}
+
+// Whatever head and CoG (in a plausible range) and wrists: the head is on its goal, the
+// reported whole-body CoM projects on the CoG and the foot stays on its calibration place.
+TEST(AnalyticBalancedTrunk, CentreOfMassProjectsOnTheCogAndTheFootStays) {
+  const Skeleton sk = defaultSkeleton(1.8);
+  AnalyticSettings settings;
+  settings.support_weight = 0.0;  // the CoG as measured
+  AnalyticSolver solver(sk, settings);
+  const Eigen::Vector3d rest_com = solver.posture().com_W;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst_com = 0.0, worst_foot = 0.0;
+  int unreachable = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    EffectorGoals g;
+    g.head_W = sk.rest(Joint::Head) + Eigen::Vector3d(0.25 * u(rng), 0.2 * u(rng), -0.1 + 0.05 * u(rng));
+    g.cog_W = rest_com + Eigen::Vector3d(0.05 * u(rng), 0.05 * u(rng), 0.05 * u(rng));
+    g.wrist_left_W =
+        sk.rest(Joint::ShoulderLeft) + Eigen::Vector3d(0.3 + 0.2 * u(rng), 0.2 * u(rng), 0.3 * u(rng));
+    g.wrist_right_W =
+        sk.rest(Joint::ShoulderRight) + Eigen::Vector3d(0.3 + 0.2 * u(rng), 0.2 * u(rng), 0.3 * u(rng));
+    // The elbows enter the fit from the previous frame: repeat the frame.
+    for (int frame = 0; frame < 4; ++frame) solver.solve(g);
+    const Posture& p = solver.posture();
+    ASSERT_TRUE(p.stats.status == SolveStatus::Converged || p.stats.status == SolveStatus::Unreachable);
+    EXPECT_LT((p.position(Joint::Head) - *g.head_W).norm(), 1e-12);
+    // Unreachable: a wrist out of reach (the trunk met its goals) or the trunk at its tilt limit.
+    if (p.stats.status != SolveStatus::Converged) {
+      ++unreachable;
+      continue;
+    }
+    worst_com = std::max(worst_com, (p.com_W - *g.cog_W).head<2>().norm());
+    worst_foot = std::max(worst_foot, (p.position(Joint::Foot) - sk.rest(Joint::Foot)).head<2>().norm());
+  }
+  // The elbows' share lags a frame behind (their new place is known only after the arms).
+  EXPECT_LT(worst_com, 5e-4);
+  EXPECT_LT(worst_foot, 1e-6);
+  EXPECT_LT(unreachable, 150);
+}
+
+// A raised arm moves the CoG forward: the balanced trunk credits it to the arm and stays
+// upright, where the paper's rigid trunk (axis head − CoG) leans back.
+TEST(AnalyticBalancedTrunk, ARaisedArmDoesNotTiltTheTrunk) {
+  const Skeleton sk = defaultSkeleton(1.75);
+  AnalyticSettings balanced;
+  balanced.support_weight = 0.0;  // the CoG as measured
+  const BalancedBody upright = balancedBody(sk, balanced, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
+  // Right arm straight forward at shoulder height: its CoM moves by ≈ 0.05 · 0.25 m.
+  const Eigen::Vector3d shoulder = sk.rest(Joint::ShoulderRight);
+  const double l1 = sk.upper_arm_length[1], l2 = sk.forearm_length[1];
+  const Eigen::Vector3d elbow = shoulder + l1 * Eigen::Vector3d::UnitX(),
+                        wrist = elbow + l2 * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d hanging_arm =
+      (0.028 * (upright.p[index(Joint::ShoulderRight)] +
+                0.436 * (upright.p[index(Joint::ElbowRight)] - shoulder)) +
+       0.016 * (upright.p[index(Joint::ElbowRight)] +
+                0.43 * (upright.p[index(Joint::WristRight)] - upright.p[index(Joint::ElbowRight)])) +
+       0.006 * upright.p[index(Joint::WristRight)]) /
+      0.05;
+  const Eigen::Vector3d raised_arm = (0.028 * (shoulder + 0.436 * (elbow - shoulder)) +
+                                      0.016 * (elbow + 0.43 * (wrist - elbow)) + 0.006 * wrist) /
+                                     0.05;
+  EffectorGoals g;
+  g.head_W = sk.rest(Joint::Head);
+  g.cog_W = upright.com + balanced.balance_masses.arm * (raised_arm - hanging_arm);
+  g.wrist_left_W = sk.rest(Joint::WristLeft);
+  g.wrist_right_W = wrist;
+  AnalyticSolver solver(sk, balanced);
+  for (int frame = 0; frame < 5; ++frame) solver.solve(g);
+  const Posture& p = solver.posture();
+  const Eigen::Vector3d up = (p.position(Joint::Neck) - p.position(Joint::Back)).normalized();
+  EXPECT_LT(angleBetween(up, Eigen::Vector3d::UnitZ()), 0.2 * kPi / 180.0);
+  EXPECT_LT((p.position(Joint::ShoulderRight) - shoulder).norm(), 2e-3);
+
+  AnalyticSettings paper;
+  paper.trunk_model = AnalyticTrunkModel::Paper;
+  AnalyticSolver rigid(sk, paper);
+  // The paper's CoG is the trunk model's: the same forward shift of the measured CoG.
+  EffectorGoals h = g;
+  h.cog_W = rigid.posture().com_W + (*g.cog_W - upright.com);
+  const Posture& q = rigid.solve(h);
+  const Eigen::Vector3d rigid_up = (q.position(Joint::Neck) - q.position(Joint::Back)).normalized();
+  EXPECT_GT(angleBetween(rigid_up, Eigen::Vector3d::UnitZ()), 0.8 * kPi / 180.0);
+}
+
+// With the support weight the CoM target moves from the CoG toward the foot point.
+TEST(AnalyticBalancedTrunk, SupportWeightPullsTheCentreOfMassTowardTheFoot) {
+  const Skeleton sk = defaultSkeleton(1.75);
+  for (double support : {0.0, 0.5, 1.0}) {
+    AnalyticSettings settings;
+    settings.support_weight = support;
+    AnalyticSolver solver(sk, settings);
+    EffectorGoals g;
+    g.head_W = sk.rest(Joint::Head) + Eigen::Vector3d(0.1, 0.0, -0.02);
+    g.cog_W = solver.posture().com_W + Eigen::Vector3d(0.04, -0.02, 0.0);
+    for (int frame = 0; frame < 8; ++frame) solver.solve(g);
+    // Along the forward axis only: sideways the CoG is used as measured.
+    const Eigen::Vector2d expected((1.0 - support) * g.cog_W->x() + support * sk.rest(Joint::Foot).x(),
+                                   g.cog_W->y());
+    EXPECT_LT((solver.posture().com_W.head<2>() - expected).norm(), 1e-4) << support;
+  }
+}
+
+TEST(AnalyticBalancedTrunk, WithoutCogTheLowerBodyStaysUprightAndTheThoraxLeansToTheHead) {
+  const Skeleton sk = defaultSkeleton();
+  AnalyticSettings settings;
+  settings.use_cog = false;
+  AnalyticSolver solver(sk, settings);
+  EffectorGoals g;
+  g.head_W = sk.rest(Joint::Head) + Eigen::Vector3d(0.15, -0.05, -0.03);
+  g.cog_W = Eigen::Vector3d(0.5, 0.3, 0.4);  // ignored in this variant
+  const Posture& p = solver.solve(g);
+  EXPECT_EQ(p.stats.status, SolveStatus::Converged);
+  EXPECT_LT((p.position(Joint::Head) - *g.head_W).norm(), 1e-12);
+  // Upright legs: the back joint above the foot (the whole body may only move vertically).
+  EXPECT_LT((p.position(Joint::Back) - p.position(Joint::Foot)).head<2>().norm(), 1e-9);
+  EXPECT_LT((p.position(Joint::Foot) - sk.rest(Joint::Foot)).head<2>().norm(), 1e-9);
+  const Eigen::Vector3d chest = p.position(Joint::Neck) - p.position(Joint::Thorax);
+  EXPECT_GT(chest.x(), 0.02);  // leaning forward, toward the head
+  EXPECT_LT(chest.y(), -0.005);
+}
+
+// The hands turn the thorax while they mirror each other (holding a box) and stop doing so
+// when one hand reaches alone.
+TEST(AnalyticBalancedTrunk, SymmetricHandsTwistTheThoraxOneHandAloneDoesNot) {
+  const Skeleton sk = defaultSkeleton();
+  AnalyticSolver solver(sk);
+  const Eigen::Vector3d rest_com = solver.posture().com_W;
+  const double yaw = 0.5;
+  const Eigen::Matrix3d R(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  const Eigen::Vector3d neck = sk.rest(Joint::Neck);
+  EffectorGoals box;
+  box.head_W = sk.rest(Joint::Head);
+  box.cog_W = rest_com;
+  box.wrist_left_W = neck + R * Eigen::Vector3d(0.40, 0.18, -0.25);
+  box.wrist_right_W = neck + R * Eigen::Vector3d(0.40, -0.18, -0.25);
+  for (int frame = 0; frame < 40; ++frame) solver.solve(box);
+  const Eigen::Vector3d right =
+      solver.posture().position(Joint::ShoulderRight) - solver.posture().position(Joint::ShoulderLeft);
+  EXPECT_NEAR(std::atan2(right.x(), -right.y()), yaw, 0.02);
+
+  solver.reset();
+  EffectorGoals reach;
+  reach.head_W = sk.rest(Joint::Head);
+  reach.cog_W = rest_com;
+  reach.wrist_left_W = sk.rest(Joint::WristLeft);
+  reach.wrist_right_W = sk.rest(Joint::ShoulderRight) + Eigen::Vector3d(0.45, -0.1, 0.1);
+  for (int frame = 0; frame < 40; ++frame) solver.solve(reach);
+  const Eigen::Vector3d r2 =
+      solver.posture().position(Joint::ShoulderRight) - solver.posture().position(Joint::ShoulderLeft);
+  EXPECT_LT(std::fabs(std::atan2(r2.x(), -r2.y())), 2.0 * kPi / 180.0);
+}
+
+}  // namespace
+}  // namespace reachlab::ik
