@@ -48,7 +48,8 @@ std::string settingsJson(const ReanalysisOptions& o) {
                             {"swivel_refined_minima", a.swivel_refined_minima},
                             {"elbow_min", a.elbow_min},
                             {"elbow_max", a.elbow_max},
-                            {"reach_tolerance", a.reach_tolerance}};
+                            {"reach_tolerance", a.reach_tolerance},
+                            {"elbow_goal_sigma", a.elbow_goal_sigma}};
   const ik::PikSettings& p = o.pik_settings;
   j["pik_settings"] = {{"tolerance", p.tolerance},
                        {"stall_threshold", p.stall_threshold},
@@ -57,7 +58,8 @@ std::string settingsJson(const ReanalysisOptions& o) {
                        {"shoulder", {p.shoulder.damping, p.shoulder.max_error_norm}},
                        {"rest_gain", p.rest_gain},
                        {"max_optimisation_norm", p.max_optimisation_norm},
-                       {"observer_enabled", p.observer.enabled}};
+                       {"observer_enabled", p.observer.enabled},
+                       {"elbow_goals", p.elbow_goals}};
   if (o.vision) {
     j["source"] = "stored stereo frames (/frames/images): vision rerun";
     j["pipeline"] = nlohmann::json::parse(pipeline::settingsToJson(o.pipeline_settings));

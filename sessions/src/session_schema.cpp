@@ -25,6 +25,11 @@ void putGoal(Column& column, const std::optional<Eigen::Vector3d>& goal) {
     row[0] = row[1] = row[2] = kNaN;
 }
 
+void putElbowGoal(Column& position, Column& confidence, const std::optional<ik::ElbowGoal>& goal) {
+  putGoal(position, goal ? std::optional<Eigen::Vector3d>(goal->p_W) : std::nullopt);
+  *static_cast<double*>(confidence.appendRow()) = goal ? goal->confidence : 0.0;
+}
+
 }  // namespace
 
 PostureColumnsWriter::PostureColumnsWriter(H5::Group& group, hsize_t chunk, int deflate)
@@ -95,6 +100,11 @@ FrameColumnsWriter::FrameColumnsWriter(H5::Group& frames, bool with_truth, hsize
   H5::Group goals = detail::createGroup(frames, "goals");
   for (std::size_t i = 0; i < kGoalNames.size(); ++i)
     m_goals[i] = Column(goals, kGoalNames[i], Element::F64, {3}, chunk, deflate);
+  for (std::size_t s = 0; s < 2; ++s) {
+    m_elbow_goals[s] = Column(goals, kElbowGoalNames[s], Element::F64, {3}, chunk, deflate);
+    m_elbow_confidence[s] = Column(goals, kElbowConfidenceNames[s], Element::F64, {}, chunk, deflate);
+    writeStringAttribute(m_elbow_confidence[s].dataset(), "absent", "0 (and NaN position)");
+  }
   if (with_postures) {
     H5::Group postures = detail::createGroup(frames, "postures");
     H5::Group analytic = detail::createGroup(postures, "analytic");
@@ -155,6 +165,8 @@ void FrameColumnsWriter::append(const pipeline::FrameResult& r) {
   putGoal(m_goals[1], r.goals.wrist_left_W);
   putGoal(m_goals[2], r.goals.wrist_right_W);
   putGoal(m_goals[3], r.goals.cog_W);
+  putElbowGoal(m_elbow_goals[0], m_elbow_confidence[0], r.goals.elbow_left);
+  putElbowGoal(m_elbow_goals[1], m_elbow_confidence[1], r.goals.elbow_right);
   if (m_analytic) m_analytic->append(r.analytic);
   if (m_numeric) m_numeric->append(r.numeric);
   {
@@ -247,6 +259,8 @@ void FrameColumnsWriter::write() {
   m_t.write();
   for (Column& c : m_timings) c.write();
   for (Column& c : m_goals) c.write();
+  for (Column& c : m_elbow_goals) c.write();
+  for (Column& c : m_elbow_confidence) c.write();
   if (m_analytic) m_analytic->write();
   if (m_numeric) m_numeric->write();
   for (Column* c : {&m_vision_valid, &m_track_state, &m_track_confidence, &m_track_p, &m_track_px,
@@ -420,6 +434,28 @@ std::vector<ik::EffectorGoals> readGoalColumns(const H5::Group& frames, std::siz
     out[i].wrist_left_W = at(1, i);
     out[i].wrist_right_W = at(2, i);
     out[i].cog_W = at(3, i);
+  }
+  const std::string goals_path = path + "/goals";
+  for (std::size_t s = 0; s < 2; ++s) {
+    const bool has_p = goals.nameExists(kElbowGoalNames[s]);
+    const bool has_c = goals.nameExists(kElbowConfidenceNames[s]);
+    if (!has_p && !has_c) continue;  // written before the elbow cue: absent
+    if (has_p != has_c)
+      throw FormatError(goals_path + " has " + (has_p ? kElbowGoalNames[s] : kElbowConfidenceNames[s]) +
+                        " without " + (has_p ? kElbowConfidenceNames[s] : kElbowGoalNames[s]));
+    const auto p = readDoubles(goals, kElbowGoalNames[s], goals_path, rows, {3});
+    const auto c = readDoubles(goals, kElbowConfidenceNames[s], goals_path, rows, {});
+    for (std::size_t i = 0; i < rows; ++i) {
+      const Eigen::Vector3d v(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+      // Absent: confidence 0 or NaN (the writer stores 0 with a NaN position).
+      if (!(c[i] > 0.0)) continue;
+      if (!v.allFinite() || c[i] > 1.0)
+        throw FormatError(join(goals_path, c[i] > 1.0 ? kElbowConfidenceNames[s] : kElbowGoalNames[s]) +
+                          " row " + std::to_string(i) + " is not a valid elbow goal (position " +
+                          (v.allFinite() ? "finite" : "not finite") + ", confidence " + std::to_string(c[i]) +
+                          ", expected (0, 1])");
+      (s == 0 ? out[i].elbow_left : out[i].elbow_right) = ik::ElbowGoal{v, c[i]};
+    }
   }
   return out;
 }

@@ -17,6 +17,12 @@ inline constexpr const char* kQuaternionOrder = "wxyz";
 inline constexpr std::array<const char*, 7> kStageNames = {"source",    "vision", "analytic", "numeric",
                                                            "collision", "reach",  "total"};
 inline constexpr std::array<const char*, 4> kGoalNames = {"head_W", "wrist_left_W", "wrist_right_W", "cog_W"};
+// The observed-elbow goals (ik::EffectorGoals::elbow_*), by ik::Side: a position [N,3] and a
+// confidence [N] each; absent = NaN position and confidence 0. Additive to format v1: files
+// written before the elbow cue have neither and read with the elbow goals absent.
+inline constexpr std::array<const char*, 2> kElbowGoalNames = {"elbow_left_W", "elbow_right_W"};
+inline constexpr std::array<const char*, 2> kElbowConfidenceNames = {"elbow_left_confidence",
+                                                                     "elbow_right_confidence"};
 
 // Appends postures to the datasets of one posture group (frames/postures/analytic,
 // analyses/<name>/<track>), created in `group`.
@@ -45,6 +51,7 @@ class FrameColumnsWriter {
   Column m_index, m_t;
   std::array<Column, kStageNames.size()> m_timings;
   std::array<Column, kGoalNames.size()> m_goals;
+  std::array<Column, 2> m_elbow_goals, m_elbow_confidence;  // by ik::Side
   std::optional<PostureColumnsWriter> m_analytic, m_numeric;
   // Vision (2D detections, tracker states), collision and reach: additive to format v1.
   Column m_vision_valid, m_track_state, m_track_confidence, m_track_p, m_track_px, m_wrist_found, m_wrist_px,
@@ -59,7 +66,8 @@ class FrameColumnsWriter {
 // names `frames` in messages (/frames or /analyses/<name>/frames).
 std::vector<ik::FrameReach> readReachColumns(const H5::Group& frames, std::size_t rows,
                                              const std::string& path = "/frames");
-// The IK goals of <path>/goals (NaN rows are absent goals) and the stage times of <path>/timings.
+// The IK goals of <path>/goals (NaN rows are absent goals; the elbow goals absent throughout
+// when their datasets are, as in files written before the elbow cue) and the stage times of <path>/timings.
 std::vector<ik::EffectorGoals> readGoalColumns(const H5::Group& frames, std::size_t rows,
                                                const std::string& path);
 std::vector<pipeline::StageTimings> readTimingColumns(const H5::Group& frames, std::size_t rows,

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,7 +11,10 @@
 #include <random>
 #include <thread>
 
+#include "reachlab/ik/analytic_solver.h"
+#include "reachlab/ik/pik_solver.h"
 #include "reachlab/pipeline/bvh.h"
+#include "reachlab/pipeline/solver_settings_json.h"
 #include "reachlab/pipeline/synthetic_source.h"
 #include "reachlab/sessions/errors.h"
 #include "reachlab/sessions/session_exports.h"
@@ -109,6 +114,175 @@ TEST(Reanalysis, WritesNamedAnalysisAndLeavesTheRecordingAlone) {
   const std::string json = reportJson(report);
   EXPECT_NE(json.find("\"table2\""), std::string::npos);
   EXPECT_NE(reportCsv(report).find("table2,sweep/pik_10,numeric,10,right_wrist"), std::string::npos);
+}
+
+// The observed elbow swung about the shoulder–wrist axis by `angle` from the true one: a
+// goal the solvers follow (their own swivel choice differs), so it decides the posture.
+Eigen::Vector3d sweptElbow(const pipeline::GroundTruth& truth, ik::Side side, double angle) {
+  const bool left = side == ik::Side::Left;
+  const Eigen::Vector3d s = truth.p_W[ik::index(left ? ik::Joint::ShoulderLeft : ik::Joint::ShoulderRight)];
+  const Eigen::Vector3d w = truth.p_W[ik::index(left ? ik::Joint::WristLeft : ik::Joint::WristRight)];
+  const Eigen::Vector3d e = truth.p_W[ik::index(left ? ik::Joint::ElbowLeft : ik::Joint::ElbowRight)];
+  return s + Eigen::AngleAxisd(angle, (w - s).normalized()) * (e - s);
+}
+
+// An elbow-sweep session recorded as live: truth wrists/head/CoG plus observed elbows swept
+// ±0.7 rad about their true swivel with confidences 0.2..1 (and absent on some frames),
+// solved frame by frame by the analytic solver and PIK with default settings, which are
+// stored in /settings as the live recorder does.
+std::string recordElbowSweep(const std::string& name, double seconds) {
+  pipeline::SyntheticSourceOptions options;
+  options.motion = "imaginary-box";
+  options.seconds = seconds;
+  options.rig.image_size = {160, 120};
+  pipeline::SyntheticSource source(options);
+  SessionMetadata meta;
+  meta.source = source.describe();
+  meta.frame_rate = source.frameRate();
+  meta.calibration = source.rig();
+  meta.skeleton = source.trueSkeleton();
+  const ik::AnalyticSettings analytic_settings;
+  const ik::PikSettings pik_settings;
+  meta.settings_json["analytic"] = pipeline::analyticSettingsToJson(analytic_settings);
+  meta.settings_json["pik"] = pipeline::pikSettingsToJson(pik_settings);
+  ik::AnalyticSolver analytic(*meta.skeleton, analytic_settings);
+  ik::PikSolver pik(*meta.skeleton, pik_settings);
+  const std::string path = tempPath(name);
+  SessionWriter writer(path, meta, SessionWriterOptions{});
+  pipeline::StereoFrame frame;
+  while (source.next(frame).state == pipeline::SourceState::Ok) {
+    auto r = std::make_shared<pipeline::FrameResult>();
+    const pipeline::GroundTruth& truth = *frame.truth;
+    r->index = frame.index;
+    r->t_s = frame.t_s;
+    r->truth = truth;
+    r->goals.head_W = truth.p_W[ik::index(ik::Joint::Head)];
+    r->goals.wrist_left_W = truth.p_W[ik::index(ik::Joint::WristLeft)];
+    r->goals.wrist_right_W = truth.p_W[ik::index(ik::Joint::WristRight)];
+    r->goals.cog_W = truth.com_W;
+    const double phase = 2.0 * M_PI * frame.t_s / 1.5;
+    const double confidence = 0.6 + 0.4 * std::sin(0.7 * phase);
+    if (frame.index % 9 != 4)
+      r->goals.elbow_left =
+          ik::ElbowGoal{sweptElbow(truth, ik::Side::Left, 0.7 * std::sin(phase)), confidence};
+    if (frame.index % 11 != 7)
+      r->goals.elbow_right =
+          ik::ElbowGoal{sweptElbow(truth, ik::Side::Right, -0.7 * std::cos(phase)), 1.2 - confidence};
+    r->analytic = analytic.solve(r->goals);
+    r->numeric = pik.solve(r->goals);
+    while (!writer.push(r)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const auto stats = writer.close();
+  EXPECT_EQ(stats.frames_dropped, 0);
+  return path;
+}
+
+// Largest joint position difference (m) between two posture tracks, valid postures only
+// (a validity mismatch counts as infinite).
+double worstJointDifference(const std::vector<ik::Posture>& a, const std::vector<ik::Posture>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    if (a[i].valid != b[i].valid) return INFINITY;
+    if (!a[i].valid) continue;
+    for (std::size_t j = 0; j < ik::kJointCount; ++j)
+      worst = std::max(worst, (a[i].p_W[j] - b[i].p_W[j]).norm());
+  }
+  return worst;
+}
+
+// IK-only reanalysis with the recorded settings reproduces the live postures of an
+// elbow-sweep session only if the elbow goals are stored and fed back to the solvers.
+TEST(Reanalysis, IkOnlyReproducesLivePosturesWithElbowGoals) {
+  const std::string path = recordElbowSweep("elbow_sweep.h5", 3.0);
+  const SessionReader reader(path);
+  const FrameColumns& f = reader.frames();
+  ASSERT_GT(f.size(), 60u);
+  std::size_t left = 0, right = 0;
+  for (const ik::EffectorGoals& g : f.goals) {
+    left += g.elbow_left.has_value();
+    right += g.elbow_right.has_value();
+  }
+  EXPECT_EQ(left, f.size() - (f.size() + 4) / 9);  // absent rows read back absent
+  EXPECT_EQ(right, f.size() - (f.size() + 3) / 11);
+  ReanalysisOptions options = recordedReanalysisOptions(reader);
+  options.name = "replay";
+  options.analytic = true;
+  options.pik_steps = {options.pik_settings.steps};
+  const ReanalysisResult result = computeIkReanalysis(reader, options);
+  ASSERT_EQ(result.analysis.tracks.size(), 2u);
+  const double analytic = worstJointDifference(result.analysis.tracks[0].postures, f.analytic);
+  const double pik = worstJointDifference(result.analysis.tracks[1].postures, f.numeric);
+  EXPECT_LT(analytic, 1e-9) << "analytic: worst joint difference to the live postures, m";
+  EXPECT_LT(pik, 1e-9) << "PIK: worst joint difference to the live postures, m";
+
+  // The same goals without the elbows (what the reader gave before they were stored) do
+  // not reproduce the live postures: the check above can fail.
+  FrameColumns stripped = f;
+  for (ik::EffectorGoals& g : stripped.goals) g.elbow_left = g.elbow_right = std::nullopt;
+  ik::AnalyticSolver a(*reader.metadata().skeleton, options.analytic_settings);
+  ik::PikSolver p(*reader.metadata().skeleton, options.pik_settings);
+  std::vector<ik::Posture> without_a, without_p;
+  for (const ik::EffectorGoals& g : stripped.goals) {
+    without_a.push_back(a.solve(g));
+    without_p.push_back(p.solve(g));
+  }
+  const double analytic_without = worstJointDifference(without_a, f.analytic);
+  const double pik_without = worstJointDifference(without_p, f.numeric);
+  EXPECT_GT(analytic_without, 0.02);
+  EXPECT_GT(pik_without, 0.02);
+  std::printf(
+      "[ elbow ] worst joint difference to live: with elbow goals analytic %.3g m, PIK %.3g m; "
+      "without: analytic %.1f mm, PIK %.1f mm (%zu frames)\n",
+      analytic, pik, analytic_without * 1e3, pik_without * 1e3, f.size());
+  RecordProperty("analytic_with_elbows_m", std::to_string(analytic));
+  RecordProperty("pik_with_elbows_m", std::to_string(pik));
+  RecordProperty("analytic_without_elbows_mm", std::to_string(analytic_without * 1e3));
+  RecordProperty("pik_without_elbows_mm", std::to_string(pik_without * 1e3));
+}
+
+// Runs a Python h5py edit on `path` (a third-party client rewriting the layout).
+void editWithH5py(const std::string& path, const std::string& edit) {
+  const std::string command =
+      "/usr/bin/python3 -c \"import h5py; f = h5py.File('" + path + "', 'r+'); " + edit + "; f.close()\"";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+}
+
+// A file of the layout before the elbow cue (no elbow datasets, format_version 1 as before)
+// still reads, with the elbow goals absent; half an elbow goal or a bad confidence is named.
+TEST(SessionReader, OlderLayoutWithoutElbowGoalsReads) {
+  const std::string path = recordElbowSweep("elbow_old_layout.h5", 0.5);
+  const std::size_t rows = SessionReader(path).frameCount();
+  editWithH5py(path,
+               "g = f['frames/goals']; [g.__delitem__(n) for n in ('elbow_left_W', 'elbow_right_W', "
+               "'elbow_left_confidence', 'elbow_right_confidence')]");
+  {
+    const SessionReader reader(path);
+    EXPECT_EQ(reader.formatVersion(), 1);
+    ASSERT_EQ(reader.frameCount(), rows);
+    for (const ik::EffectorGoals& g : reader.frames().goals) {
+      EXPECT_FALSE(g.elbow_left.has_value());
+      EXPECT_FALSE(g.elbow_right.has_value());
+      EXPECT_TRUE(g.wrist_left_W.has_value());
+    }
+  }
+  const auto formatError = [](const std::string& p) -> std::string {
+    try {
+      SessionReader reader(p);
+    } catch (const FormatError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  const std::string half = recordElbowSweep("elbow_half.h5", 0.5);
+  editWithH5py(half, "del f['frames/goals/elbow_right_confidence']");
+  std::string message = formatError(half);
+  EXPECT_NE(message.find("/frames/goals has elbow_right_W without elbow_right_confidence"), std::string::npos)
+      << message;
+  const std::string bad = recordElbowSweep("elbow_bad.h5", 0.5);
+  editWithH5py(bad, "f['frames/goals/elbow_left_confidence'][2] = 1.5");
+  message = formatError(bad);
+  EXPECT_NE(message.find("/frames/goals/elbow_left_confidence row 2"), std::string::npos) << message;
 }
 
 TEST(Reanalysis, FewerPikStepsGiveLargerWristErrors) {
