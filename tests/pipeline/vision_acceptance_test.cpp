@@ -62,12 +62,11 @@ TEST_P(VisionAcceptance, HeadWithinTargetNoSwapsWristsBounded) {
   EXPECT_LE(r.all[2].rmse, 0.030);
 }
 
-// The wrist target (<= 25 mm RMS). Met on five clips; elbow-sweep's right wrist sits
-// at 24.5-25.4 mm run to run (forward-reach's right at ~24 mm): the forearm turns toward the
-// cameras there, the hand is seen end-on and neither ellipse gives its axis, while the IK
-// elbow (the other prior) is up to 0.3 m off in its swivel. Run with
-// --gtest_also_run_disabled_tests.
-TEST_P(VisionAcceptance, DISABLED_WristsWithinTarget) {
+// The wrist target (<= 25 mm RMS), on every clip. Worst clip elbow-sweep's right wrist,
+// 23.3 mm: the hand is seen end-on there and its axis comes from the elbow prior, which the
+// silhouette elbow cue (elbow_cue.h) now supplies (25.4 mm with the IK elbow alone). Vision is
+// deterministic (evaluation_determinism_test.cpp), so the margin does not move run to run.
+TEST_P(VisionAcceptance, WristsWithinTarget) {
   const TrackingEvaluation::Report r = runClip(GetParam());
   print(GetParam(), r);
   EXPECT_LE(r.all[1].rmse, 0.025);
