@@ -1,18 +1,37 @@
 #include "reachlab/pipeline/runner.h"
 
+#include <atomic>
 #include <chrono>
 #include <exception>
+#include <utility>
 
 namespace reachlab::pipeline {
 namespace {
 using Clock = std::chrono::steady_clock;
+
+// Idle pooled results kept beyond the one reused; enough for the GUI's and writer's usual
+// hold times, small enough that a long writer stall does not pin hundreds of frames.
+constexpr std::size_t kIdleResultsKept = 4;
+// Initial pool capacity, so the vector itself does not reallocate while the pool warms up.
+constexpr std::size_t kPoolReserve = 16;
+
+// The result owns its image buffers: copyTo reuses them once the size matches (no allocation)
+// and the source may render its next frame into its own buffer while consumers still read
+// this one.
+void copyImage(const cv::Mat& from, cv::Mat& to) {
+  if (from.empty())
+    to.release();
+  else
+    from.copyTo(to);
 }
+}  // namespace
 
 Runner::Runner(std::unique_ptr<FrameSource> source, std::unique_ptr<FrameProcessor> processor,
                RunnerOptions options)
     : m_source(std::move(source)), m_processor(std::move(processor)), m_options(options) {
   if (!m_source || !m_processor)
     throw std::invalid_argument("Runner needs a frame source and a frame processor");
+  m_pool.reserve(kPoolReserve);
 }
 
 Runner::~Runner() {
@@ -113,6 +132,40 @@ bool Runner::applyCommands(std::unique_lock<std::mutex>& lock) {
   return !m_stop_requested;
 }
 
+// A pooled result nobody else holds (use_count() == 1: only the pool), reset for the next
+// frame; a new one when all are held. Only the worker hands results out, so once the count
+// is 1 no other thread can take a reference to it again. The acquire fence pairs with the
+// releasing decrement of the consumer that dropped it last: its reads happen before our writes.
+std::shared_ptr<FrameResult> Runner::acquireResult() {
+  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  std::size_t chosen = kNone;
+  std::size_t idle = 0;
+  for (std::size_t i = 0; i < m_pool.size();) {
+    if (m_pool[i].use_count() != 1) {
+      ++i;
+    } else if (chosen == kNone) {
+      chosen = i++;
+    } else if (++idle > kIdleResultsKept) {
+      // Freed after a stall, never per frame in steady state (nothing is idle then).
+      std::swap(m_pool[i], m_pool.back());
+      m_pool.pop_back();
+    } else {
+      ++i;
+    }
+  }
+  if (chosen != kNone) {
+    std::atomic_thread_fence(std::memory_order_acquire);
+    m_pool[chosen]->resetForReuse();
+    return m_pool[chosen];
+  }
+  m_pool.push_back(std::make_shared<FrameResult>());
+  {
+    std::lock_guard lock(m_mutex);
+    ++m_stats.result_pool_growths;
+  }
+  return m_pool.back();
+}
+
 void Runner::run() {
   publishEvent(RunnerEvent::Kind::Started, m_source->describe());
   const Clock::time_point started = Clock::now();
@@ -167,11 +220,11 @@ void Runner::run() {
     }
     const Clock::time_point after_source = Clock::now();
 
-    auto result = std::make_shared<FrameResult>();
+    std::shared_ptr<FrameResult> result = acquireResult();
     result->index = frame.index;
     result->t_s = frame.t_s;
-    result->left = frame.left;
-    result->right = frame.right;
+    copyImage(frame.left, result->left);
+    copyImage(frame.right, result->right);
     result->truth = frame.truth;
     try {
       m_processor->process(frame, *result);

@@ -436,6 +436,8 @@ void Vision::process(const StereoFrame& frame, VisionResult& out, ik::EffectorGo
     o.silhouette_box = m_segmenters[v].silhouetteBox();
     if (publish_images && !m_segmenters[v].silhouette().empty())
       m_segmenters[v].silhouette().copyTo(o.silhouette);
+    else
+      o.silhouette.release();  // `out` may be recycled: never leave an older frame's mask in it
   }
 }
 

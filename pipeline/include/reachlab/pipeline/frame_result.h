@@ -1,6 +1,7 @@
 // Everything the pipeline computed for one frame, as a plain value: the GUI gets the latest
-// one, the session writer every one. No pointers into pipeline state; images are shared
-// cv::Mat buffers that nobody writes after publication.
+// one, the session writer every one. No pointers into pipeline state; images are cv::Mat
+// buffers that nobody writes after publication (the Runner recycles a result only once no
+// consumer holds it, and never writes a buffer whose header a consumer kept).
 #pragma once
 
 #include <cstdint>
@@ -42,6 +43,15 @@ struct FrameResult {
   ik::FrameReach reach;  // per solver and wrist: reachable / unreachable / collision
   VisionResult vision;   // track states, confidences and 2D overlays (valid == false: not run)
   StageTimings timings;
+
+  // Back to the default-constructed state for the next frame, keeping the heap capacity it
+  // already has (blob vectors, image and silhouette buffers) so a recycled result costs no
+  // allocation. A kept buffer holds stale pixels until it is overwritten: images are always
+  // overwritten by the Runner, silhouettes by vision (which releases them when it has none),
+  // and nothing reads a silhouette while vision.valid is false. A buffer shared with anyone
+  // else (a consumer kept a cv::Mat header after dropping the result) is let go instead,
+  // because it must never be written again.
+  void resetForReuse();
 };
 
 }  // namespace reachlab::pipeline

@@ -1,6 +1,7 @@
 // The per-frame loop on its own thread: pull a stereo frame from the source, run the frame
 // processor (vision → IK → collision → reach), publish the result to a latest-value mailbox
 // (GUI) and to an every-frame sink (session writer). Commands arrive as values between frames.
+// Results are recycled from a small pool, so the loop does not allocate after warm-up.
 #pragma once
 
 #include <atomic>
@@ -12,6 +13,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "reachlab/pipeline/frame_result.h"
 #include "reachlab/pipeline/frame_source.h"
@@ -23,7 +25,8 @@ namespace reachlab::pipeline {
 class FrameProcessor {
  public:
   virtual ~FrameProcessor() = default;
-  // Fills `result` for `frame` (index, time, images and truth are already copied in).
+  // Fills `result` for `frame` (index, time, images and truth are already copied in; every
+  // other field is at its default value, vectors empty, even when the result is recycled).
   // May throw only for programmer errors; the runner then stops and reports it.
   virtual void process(const StereoFrame& frame, FrameResult& result) = 0;
   // Called after the source restarts (loop, seek to start): drop tracking history.
@@ -50,10 +53,16 @@ struct RunnerStats {
   double last_frame_us = 0.0;  // wall time of the last process() call
   RunnerState state = RunnerState::Idle;
   std::string last_message;  // the last error or end-of-stream message
+  // Results the runner has allocated: it makes a new one only when every pooled result is
+  // still held by a consumer (mailbox, GUI, writer queue), so this settles after warm-up.
+  std::int64_t result_pool_growths = 0;
 };
 
 class Runner {
  public:
+  // A published result is never written again while anyone holds it. Consumers keep it as a
+  // shared_ptr (never a weak_ptr: the runner recycles a result once its use count says only
+  // the pool holds it, which a weak_ptr could contradict by locking afterwards).
   using ResultPtr = std::shared_ptr<const FrameResult>;
   // Called on the worker thread with every result, in order. Must not block (queue and return).
   using FrameSink = std::function<void(const ResultPtr&)>;
@@ -90,6 +99,7 @@ class Runner {
   bool applyCommands(std::unique_lock<std::mutex>& lock);
   void publishEvent(RunnerEvent::Kind kind, std::string message);
   void setState(RunnerState state, const std::string& message);
+  std::shared_ptr<FrameResult> acquireResult();
 
   std::unique_ptr<FrameSource> m_source;
   std::unique_ptr<FrameProcessor> m_processor;
@@ -105,6 +115,10 @@ class Runner {
   int m_steps_requested = 0;
   RunnerStats m_stats;
   ResultPtr m_latest;
+  // Worker thread only. Unbounded on purpose: a consumer that holds every result (a stalled
+  // writer queue) gets a new one per frame, as before the pool; idle results beyond a few are
+  // freed again (acquireResult) so a stall does not pin its memory for the rest of the run.
+  std::vector<std::shared_ptr<FrameResult>> m_pool;
   std::thread m_worker;
 };
 
