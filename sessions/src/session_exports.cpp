@@ -17,14 +17,18 @@ namespace {
 
 using ik::Joint;
 
-// The BVH tree over ik::Joint: parent of each joint (-1 for the root).
+// The BVH tree over ik::Joint: parent of each joint (-1 for the root). The shoulders hang from
+// the thorax, not from the neck: neck, shoulders and thorax joint are one rigid body in both
+// solvers, so one rotation per joint reproduces them exactly, while the head may lean apart
+// from the shoulder line (the balanced analytic trunk leans the neck less than the thorax) and
+// a neck rotation fitted to head and shoulders at once missed by millimetres.
 constexpr std::array<int, ik::kJointCount> kParent = {-1,  // foot
                                                       static_cast<int>(Joint::Foot),
                                                       static_cast<int>(Joint::Back),
                                                       static_cast<int>(Joint::Thorax),
                                                       static_cast<int>(Joint::Neck),  // head
-                                                      static_cast<int>(Joint::Neck),
-                                                      static_cast<int>(Joint::Neck),  // shoulders
+                                                      static_cast<int>(Joint::Thorax),
+                                                      static_cast<int>(Joint::Thorax),  // shoulders
                                                       static_cast<int>(Joint::ShoulderLeft),
                                                       static_cast<int>(Joint::ShoulderRight),
                                                       static_cast<int>(Joint::ElbowLeft),
