@@ -597,6 +597,8 @@ void MainWindow::applyLayout() {
   using widgets::SkeletonSlot;
   const bool split = m_view.side_by_side;
   m_scene[1]->setVisible(split);
+  // The left view's title says which postures it shows: both overlaid, or the analytic one.
+  m_scene[0]->setTitle(split ? "3D · analytic (orange)" : "3D · analytic (orange) + numeric (cyan)");
   m_scene[0]->setCaption({});
   // Overlaid: both solvers in view 0. Side by side: analytic left, numeric right.
   m_scene[0]->setSkeletonVisible(SkeletonSlot::Analytic, true);

@@ -248,8 +248,14 @@ void SceneView::setGoals(const ik::EffectorGoals& goals) {
 }
 
 void SceneView::setCaption(const QString& text) {
+  m_impl->caption_text = text;
   const QString full = text.isEmpty() ? m_impl->title_text : m_impl->title_text + "  ·  " + text;
   m_impl->title->SetInput(full.toUtf8().constData());
+}
+
+void SceneView::setTitle(const QString& title) {
+  m_impl->title_text = title;
+  setCaption(m_impl->caption_text);
 }
 
 void SceneView::shareCameraWith(SceneView& other) {

@@ -52,6 +52,7 @@ struct SceneView::Impl {
   std::array<vtkSmartPointer<vtkActor>, 4> goals;  // head, left wrist, right wrist, CoG
 
   QString title_text;
+  QString caption_text;  // the last setCaption text, kept when the title changes
   vtkNew<vtkTextActor> title;
 
   // Obstacles and targets.

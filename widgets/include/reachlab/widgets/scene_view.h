@@ -34,7 +34,8 @@ class SceneView : public QWidget {
   // Bones flagged true are drawn in the collision colour.
   void setSkeletonHighlight(SkeletonSlot slot, const std::array<bool, kBoneCount>& highlighted);
   void setGoals(const ik::EffectorGoals& goals);  // small spheres at the 3D goals (absent: hidden)
-  void setCaption(const QString& text);
+  void setCaption(const QString& text);           // shown after the title, e.g. the frame number
+  void setTitle(const QString& title);            // what the view shows (it changes with the layout)
 
   // Obstacles: boxes and meshes at their poses. Rebuilds the obstacle actors.
   void setObstacles(const std::vector<ik::Obstacle>& obstacles);
