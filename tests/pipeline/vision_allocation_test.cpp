@@ -1,11 +1,10 @@
 // The vision stage runs every frame on the pipeline thread: after warm-up it must not allocate
 // (ARCHITECTURE.md, per-frame code). Counted two ways, because OpenCV's Mat buffers do not go
 // through operator new: the operator new counter of tests/support (this thread; OpenCV's own
-// threads are switched off so its scratch work happens here) and a counting cv::MatAllocator
-// installed as the default for every Mat created on any thread.
+// threads are switched off so its scratch work happens here) and tests/support's counting
+// cv::MatAllocator, installed as the default for every Mat created on any thread.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
 #include <vector>
@@ -13,40 +12,15 @@
 #include "reachlab/pipeline/synthetic_source.h"
 #include "reachlab/pipeline/vision.h"
 #include "support/allocation_counter.h"
+#include "support/mat_allocation_counter.h"
 
 namespace reachlab::pipeline {
 namespace {
 
-// Forwards to OpenCV's standard allocator and counts buffer allocations (any thread).
-class CountingMatAllocator final : public cv::MatAllocator {
- public:
-  cv::UMatData* allocate(int dims, const int* sizes, int type, void* data, size_t* step, cv::AccessFlag flags,
-                         cv::UMatUsageFlags usage) const override {
-    if (!data) ++count;  // data given: a header on user memory, nothing allocated
-    cv::UMatData* u = std_->allocate(dims, sizes, type, data, step, flags, usage);
-    if (u) u->currAllocator = this;  // deallocate comes back here, then goes to std_
-    return u;
-  }
-  bool allocate(cv::UMatData* data, cv::AccessFlag flags, cv::UMatUsageFlags usage) const override {
-    return std_->allocate(data, flags, usage);
-  }
-  void deallocate(cv::UMatData* data) const override {
-    if (data) data->currAllocator = std_;
-    std_->deallocate(data);
-  }
-  mutable std::atomic<long> count{0};
-
- private:
-  cv::MatAllocator* std_ = cv::Mat::getStdAllocator();
-};
-
-struct ScopedSettings {
+// Restores OpenCV's thread count after the test switched its threads off.
+struct ScopedThreadCount {
   int threads = cv::getNumThreads();
-  cv::MatAllocator* allocator = cv::Mat::getDefaultAllocator();
-  ~ScopedSettings() {
-    cv::setNumThreads(threads);
-    cv::Mat::setDefaultAllocator(allocator);
-  }
+  ~ScopedThreadCount() { cv::setNumThreads(threads); }
 };
 
 // Frames of a clip rendered up front (the renderer reuses its buffers, and rendering is not the
@@ -74,18 +48,16 @@ void expectNoAllocationsAfterWarmUp(cv::Size size, bool publish_images) {
   SyntheticSourceOptions options;
   options.rig.image_size = size;
   SyntheticSource source(options);  // the same rig and skeleton
-  ScopedSettings restore;
+  ScopedThreadCount restore;
   cv::setNumThreads(0);  // OpenCV's parallel_for_ runs on this thread, where operator new is counted
-  // Never destroyed: a Mat OpenCV caches past this test may still name it as its allocator.
-  static CountingMatAllocator& mats = *new CountingMatAllocator;
-  cv::Mat::setDefaultAllocator(&mats);
-  const long mats_at_start = mats.count;
+  test::ScopedMatAllocationCounter mats;
+  const long mats_at_start = mats.count();
   {
     Vision vision(source.rig(), source.trueSkeleton());
     VisionResult out;
     ik::EffectorGoals goals;
     for (int i = 0; i < kWarmUp; ++i) vision.process(frames[i], out, goals, publish_images);
-    const long mats_before = mats.count;
+    const long mats_before = mats.count();
     std::size_t news = 0;
     int tracked = 0;
     {
@@ -99,12 +71,12 @@ void expectNoAllocationsAfterWarmUp(cv::Size size, bool publish_images) {
       news = scope.count();
     }
     EXPECT_EQ(news, 0u) << size << " publish_images " << publish_images;
-    EXPECT_EQ(mats.count - mats_before, 0) << size << " publish_images " << publish_images;
+    EXPECT_EQ(mats.count() - mats_before, 0) << size << " publish_images " << publish_images;
     EXPECT_EQ(tracked, kCounted);  // the frames really exercised the whole stage
   }
   // The Mats built with the counting allocator are released; the hook is live (it counted the
   // warm-up's buffers), so a zero above is not a dead counter.
-  EXPECT_GT(mats.count, mats_at_start);
+  EXPECT_GT(mats.count(), mats_at_start);
 }
 
 TEST(VisionAllocation, NoAllocationPerFrameAfterWarmUp640x480) {
