@@ -26,6 +26,7 @@
 namespace reachlab::sessions {
 namespace {
 
+using testing::syntheticMetadata;
 using testing::tempPath;
 
 // The synthetic performer's imaginary-box clip recorded with goals taken from its ground
@@ -37,11 +38,7 @@ std::string recordTruthGoals(const std::string& name, double seconds,
   options.seconds = seconds;
   options.rig.image_size = {160, 120};
   pipeline::SyntheticSource source(options);
-  SessionMetadata meta;
-  meta.source = source.describe();
-  meta.frame_rate = source.frameRate();
-  meta.calibration = source.rig();
-  meta.skeleton = source.trueSkeleton();
+  SessionMetadata meta = syntheticMetadata(source);
   const std::string path = tempPath(name);
   SessionWriterOptions writer_options;
   writer_options.images = images;
@@ -126,8 +123,8 @@ Eigen::Vector3d sweptElbow(const pipeline::GroundTruth& truth, ik::Side side, do
   return s + Eigen::AngleAxisd(angle, (w - s).normalized()) * (e - s);
 }
 
-// An elbow-sweep session recorded as live: truth wrists/head/CoG plus observed elbows swept
-// ±0.7 rad about their true swivel with confidences 0.2..1 (and absent on some frames),
+// A session with swept elbow goals (imaginary-box clip), recorded as live: truth wrists/head/CoG plus
+// observed elbows swept ±0.7 rad about their true swivel with confidences 0.2..1 (and absent on some frames),
 // solved frame by frame by the analytic solver and PIK with default settings, which are
 // stored in /settings as the live recorder does.
 std::string recordElbowSweep(const std::string& name, double seconds) {
@@ -136,11 +133,7 @@ std::string recordElbowSweep(const std::string& name, double seconds) {
   options.seconds = seconds;
   options.rig.image_size = {160, 120};
   pipeline::SyntheticSource source(options);
-  SessionMetadata meta;
-  meta.source = source.describe();
-  meta.frame_rate = source.frameRate();
-  meta.calibration = source.rig();
-  meta.skeleton = source.trueSkeleton();
+  SessionMetadata meta = syntheticMetadata(source);
   const ik::AnalyticSettings analytic_settings;
   const ik::PikSettings pik_settings;
   meta.settings_json["analytic"] = pipeline::analyticSettingsToJson(analytic_settings);

@@ -11,6 +11,7 @@
 
 #include "reachlab/ik/skeleton.h"
 #include "reachlab/pipeline/frame_result.h"
+#include "reachlab/pipeline/synthetic_source.h"
 #include "reachlab/sessions/session_types.h"
 
 namespace reachlab::sessions::testing {
@@ -19,6 +20,16 @@ inline std::string tempPath(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / "reachlab_sessions_tests";
   std::filesystem::create_directories(dir);
   return (dir / name).string();
+}
+
+// What a recorder stores about a synthetic source: description, rate, rig and true skeleton.
+inline SessionMetadata syntheticMetadata(const pipeline::SyntheticSource& source) {
+  SessionMetadata meta;
+  meta.source = source.describe();
+  meta.frame_rate = source.frameRate();
+  meta.calibration = source.rig();
+  meta.skeleton = source.trueSkeleton();
+  return meta;
 }
 
 inline ik::Posture randomPosture(std::mt19937& rng, ik::SolverKind kind) {

@@ -21,6 +21,7 @@
 namespace reachlab::sessions {
 namespace {
 
+using testing::syntheticMetadata;
 using testing::tempPath;
 
 // The live configuration as `reachlab-cli synth/track --out` records it: the performer's
@@ -35,11 +36,7 @@ std::string recordLive(const std::string& name, double seconds, ImageStorage ima
   const ik::Skeleton skeleton = source.trueSkeleton();
   const ik::Scene scene = *pipeline::builtinScene("side-box");
   const pipeline::PipelineSettings settings;
-  SessionMetadata meta;
-  meta.source = source.describe();
-  meta.frame_rate = source.frameRate();
-  meta.calibration = source.rig();
-  meta.skeleton = skeleton;
+  SessionMetadata meta = syntheticMetadata(source);
   meta.settings_json["pipeline"] = pipeline::settingsToJson(settings);
   meta.settings_json["analytic"] = pipeline::analyticSettingsToJson(ik::AnalyticSettings{});
   meta.settings_json["pik"] = pipeline::pikSettingsToJson(ik::PikSettings{});
