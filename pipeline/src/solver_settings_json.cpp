@@ -85,6 +85,7 @@ std::string analyticSettingsToJson(const ik::AnalyticSettings& s) {
                  {"lower_body_fraction", s.masses.lower_body_fraction},
                  {"back_fraction", s.masses.back_fraction},
                  {"thorax_fraction", s.masses.thorax_fraction}};
+  j["elbow_goal_sigma"] = s.elbow_goal_sigma;
   return j.dump(2);
 }
 
@@ -144,6 +145,7 @@ ik::AnalyticSettings analyticSettingsFromJson(const std::string& text) {
     m.number("thorax_fraction", s.masses.thorax_fraction, -kInf, kInf);
     m.finish();
   }
+  r.number("elbow_goal_sigma", s.elbow_goal_sigma, -kInf, kInf);
   r.finish();
   if (const std::string error = ik::validateAnalyticSettings(s); !error.empty()) throw SettingsError(error);
   return s;
@@ -175,6 +177,10 @@ std::string pikSettingsToJson(const ik::PikSettings& s) {
                    {"extension_threshold", s.observer.extension_threshold},
                    {"direction_threshold", s.observer.direction_threshold},
                    {"flexion_increment", s.observer.flexion_increment}};
+  j["elbow_goals"] = s.elbow_goals;
+  j["elbow_level"] = s.elbow_level;
+  j["elbow"] = taskJson(s.elbow);
+  j["elbow_tolerance"] = s.elbow_tolerance;
   json extras = json::array();
   for (const ik::PikExtraTask& e : s.extra_tasks)
     extras.push_back({{"joint", std::string(ik::jointName(e.joint))},
@@ -236,6 +242,10 @@ ik::PikSettings pikSettingsFromJson(const std::string& text) {
     ob.number("flexion_increment", s.observer.flexion_increment, -kInf, kInf);
     ob.finish();
   }
+  r.boolean("elbow_goals", s.elbow_goals);
+  r.integer("elbow_level", s.elbow_level, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
+  readTask(r, "elbow", s.elbow);
+  r.number("elbow_tolerance", s.elbow_tolerance, -kInf, kInf);
   if (const json* list = r.object("extra_tasks")) {
     if (!list->is_array()) ObjectReader::fail("extra_tasks", "expected an array, got " + list->dump());
     s.extra_tasks.clear();

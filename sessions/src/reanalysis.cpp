@@ -39,27 +39,10 @@ std::string settingsJson(const ReanalysisOptions& o) {
   nlohmann::json j;
   j["analytic"] = o.analytic;
   j["pik_steps"] = o.pik_steps;
-  const ik::AnalyticSettings& a = o.analytic_settings;
-  j["analytic_settings"] = {{"use_cog", a.use_cog},
-                            {"trunk_hand_weight", a.trunk_hand_weight},
-                            {"swivel_coarse_step", a.swivel_coarse_step},
-                            {"swivel_fine_step", a.swivel_fine_step},
-                            {"swivel_fine_half_range", a.swivel_fine_half_range},
-                            {"swivel_refined_minima", a.swivel_refined_minima},
-                            {"elbow_min", a.elbow_min},
-                            {"elbow_max", a.elbow_max},
-                            {"reach_tolerance", a.reach_tolerance},
-                            {"elbow_goal_sigma", a.elbow_goal_sigma}};
-  const ik::PikSettings& p = o.pik_settings;
-  j["pik_settings"] = {{"tolerance", p.tolerance},
-                       {"stall_threshold", p.stall_threshold},
-                       {"com", {p.com.damping, p.com.max_error_norm}},
-                       {"wrist", {p.wrist.damping, p.wrist.max_error_norm}},
-                       {"shoulder", {p.shoulder.damping, p.shoulder.max_error_norm}},
-                       {"rest_gain", p.rest_gain},
-                       {"max_optimisation_norm", p.max_optimisation_norm},
-                       {"observer_enabled", p.observer.enabled},
-                       {"elbow_goals", p.elbow_goals}};
+  // Every solver setting, as the live recorder stores /settings (a reanalysis is reproducible
+  // from its own record).
+  j["analytic_settings"] = nlohmann::json::parse(pipeline::analyticSettingsToJson(o.analytic_settings));
+  j["pik_settings"] = nlohmann::json::parse(pipeline::pikSettingsToJson(o.pik_settings));
   if (o.vision) {
     j["source"] = "stored stereo frames (/frames/images): vision rerun";
     j["pipeline"] = nlohmann::json::parse(pipeline::settingsToJson(o.pipeline_settings));

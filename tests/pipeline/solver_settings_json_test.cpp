@@ -37,6 +37,7 @@ TEST(SolverSettingsJson, AnalyticSettingsRoundTripExactly) {
   s.neck_lean = 0.6;
   s.support_weight = 0.3;
   s.max_trunk_tilt = 0.8;
+  s.elbow_goal_sigma = 0.07;
   s.balance_masses.lower_body_forward = 0.01;
   s.balance_masses.head = 0.071;  // with thorax 0.226 the fractions still sum to 1
   s.balance_masses.thorax = 0.226;
@@ -46,6 +47,7 @@ TEST(SolverSettingsJson, AnalyticSettingsRoundTripExactly) {
   EXPECT_EQ(t.neck_lean, s.neck_lean);
   EXPECT_EQ(t.support_weight, s.support_weight);
   EXPECT_EQ(t.max_trunk_tilt, s.max_trunk_tilt);
+  EXPECT_EQ(t.elbow_goal_sigma, s.elbow_goal_sigma);
   EXPECT_EQ(t.balance_masses.lower_body_forward, s.balance_masses.lower_body_forward);
   EXPECT_EQ(t.balance_masses.head, s.balance_masses.head);
   EXPECT_EQ(t.balance_masses.thorax, s.balance_masses.thorax);
@@ -65,7 +67,7 @@ TEST(SolverSettingsJson, AnalyticSettingsRoundTripExactly) {
   EXPECT_EQ(t.masses.back, s.masses.back);
   // Every field is written (a session must record all of them).
   const auto j = nlohmann::json::parse(analyticSettingsToJson(s));
-  EXPECT_EQ(j.size(), 18u);
+  EXPECT_EQ(j.size(), 19u);
   EXPECT_EQ(j["masses"].size(), 6u);
   EXPECT_EQ(j["balance_masses"].size(), 9u);
   EXPECT_EQ(j["trunk_model"], "paper");
@@ -117,6 +119,10 @@ TEST(SolverSettingsJson, PikSettingsRoundTripExactly) {
   s.observer.direction_threshold = 0.1745;
   s.body.limits.upper[ik::dofIndex(ik::BodyDof::ThoraxTwist)] = 0.6;
   s.body.mass.lower_body_fraction = 0.68;
+  s.elbow_goals = false;
+  s.elbow_level = 4;
+  s.elbow.damping = 0.06;
+  s.elbow_tolerance = 0.03;
   ik::PikExtraTask head;
   head.joint = ik::Joint::Head;
   head.level = 3;
@@ -133,6 +139,10 @@ TEST(SolverSettingsJson, PikSettingsRoundTripExactly) {
   EXPECT_EQ(t.body.limits.lower, s.body.limits.lower);
   EXPECT_EQ(t.body.limits.upper, s.body.limits.upper);
   EXPECT_EQ(t.body.mass.lower_body_fraction, 0.68);
+  EXPECT_FALSE(t.elbow_goals);
+  EXPECT_EQ(t.elbow_level, 4);
+  EXPECT_EQ(t.elbow.damping, 0.06);
+  EXPECT_EQ(t.elbow_tolerance, 0.03);
   ASSERT_EQ(t.extra_tasks.size(), 1u);
   EXPECT_EQ(t.extra_tasks[0].joint, ik::Joint::Head);
   EXPECT_EQ(t.extra_tasks[0].level, 3);
