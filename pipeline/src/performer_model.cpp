@@ -232,16 +232,17 @@ Eigen::Vector3d headCentre(const PerformerModel& model, const PerformerPose& pos
 }
 
 ik::CalibrationJoints trueCalibrationJoints(const PerformerModel& model) {
-  const auto& o = model.rest_origin_W;
+  const Eigen::Vector3d down(0.0, 0.0, -kStandingKneeBendDrop * model.height);
+  auto at = [&](Bone bone) -> Eigen::Vector3d { return model.rest_origin_W[index(bone)] + down; };
   ik::CalibrationJoints j;
-  j.shoulder_left_W = o[index(Bone::UpperArmLeft)];
-  j.shoulder_right_W = o[index(Bone::UpperArmRight)];
-  j.elbow_left_W = o[index(Bone::ForearmLeft)];
-  j.elbow_right_W = o[index(Bone::ForearmRight)];
-  j.wrist_left_W = o[index(Bone::HandLeft)];
-  j.wrist_right_W = o[index(Bone::HandRight)];
-  j.back_W = o[index(Bone::Pelvis)];
-  j.head_W = o[index(Bone::Head)] + model.head_centre_B;
+  j.shoulder_left_W = at(Bone::UpperArmLeft);
+  j.shoulder_right_W = at(Bone::UpperArmRight);
+  j.elbow_left_W = at(Bone::ForearmLeft);
+  j.elbow_right_W = at(Bone::ForearmRight);
+  j.wrist_left_W = at(Bone::HandLeft);
+  j.wrist_right_W = at(Bone::HandRight);
+  j.back_W = at(Bone::Pelvis);
+  j.head_W = at(Bone::Head) + model.head_centre_B;
   j.subject_height = model.height;
   return j;
 }

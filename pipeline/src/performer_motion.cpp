@@ -303,6 +303,20 @@ PerformerPose buildPose(const PerformerModel& model, const BodyPosture& posture)
   return pose;
 }
 
+PerformerPose calibrationPose(const PerformerModel& model) {
+  // buildPose bends the knees for the default stance; above the legs the rest posture is kept
+  // (the default posture's arms hang with soft elbows, a calibration has them straight).
+  PerformerPose pose = buildPose(model, BodyPosture{});
+  const Eigen::Vector3d down(0.0, 0.0, -kStandingKneeBendDrop * model.height);
+  for (std::size_t b = 0; b < kBoneCount; ++b) {
+    const Bone bone = static_cast<Bone>(b);
+    const bool leg = bone == Bone::ThighLeft || bone == Bone::ThighRight || bone == Bone::ShankLeft ||
+                     bone == Bone::ShankRight || bone == Bone::FootLeft || bone == Bone::FootRight;
+    if (!leg) pose.X_WB[b] = Eigen::Translation3d(model.rest_origin_W[b] + down);
+  }
+  return pose;
+}
+
 const std::vector<std::string>& builtinMotionNames() {
   static const std::vector<std::string> names = {"arm-flex",        "lateral-reach", "far-lateral-reach",
                                                  "imaginary-box",   "forward-reach", "elbow-sweep",

@@ -42,7 +42,7 @@ SyntheticSource::SyntheticSource(const SyntheticSourceOptions& options,
       m_motion(std::move(motion)),
       m_rig(makeStereoRig(options.rig)),
       m_renderer(m_model, m_rig, options.appearance),
-      m_pose(restPose(m_model)) {
+      m_pose(calibrationPose(m_model)) {
   if (!m_motion) throw std::invalid_argument("synthetic source: no motion given");
 }
 

@@ -89,9 +89,23 @@ TEST(PerformerModel, MassFractionsSumToOneAndRestPostureMatchesTheTrueSkeleton) 
     for (double f : m.mass_fraction) sum += f;
     EXPECT_NEAR(sum, 1.0, 1e-9);
     const PerformerPose rest = restPose(m);
-    const auto p = jointCentres(m, rest);
+    // The true skeleton is clicked on the calibration posture: the rest posture on the soft
+    // knees of every motion, the feet where they were, legs still of their length.
+    const PerformerPose calibration = calibrationPose(m);
+    const auto p = jointCentres(m, calibration);
     const ik::Skeleton s = trueSkeleton(m);
     for (std::size_t j = 0; j < ik::kJointCount; ++j) EXPECT_LT((s.rest_W[j] - p[j]).norm(), 1e-9) << j;
+    EXPECT_NEAR(s.rest(ik::Joint::Back).z(), rest[Bone::Pelvis].translation().z() - kStandingKneeBendDrop * h,
+                1e-12);
+    for (Bone foot : {Bone::FootLeft, Bone::FootRight})
+      EXPECT_LT((calibration[foot].translation() - rest[foot].translation()).norm(), 1e-12);
+    for (Bone thigh : {Bone::ThighLeft, Bone::ThighRight}) {
+      const auto shank = static_cast<Bone>(index(thigh) + 2);
+      EXPECT_NEAR((calibration[shank].translation() - calibration[thigh].translation()).norm(),
+                  m.length(thigh), 1e-9);
+    }
+    const PerformerPose standing = buildPose(m, BodyPosture{});
+    EXPECT_NEAR(standing[Bone::Chest].translation().z(), calibration[Bone::Chest].translation().z(), 1e-12);
     EXPECT_NEAR(s.upper_arm_length[0], m.length(Bone::UpperArmLeft), 1e-9);
     EXPECT_NEAR(s.forearm_length[1], m.length(Bone::ForearmRight), 1e-9);
     EXPECT_NEAR(s.subject_height, h, 1e-12);

@@ -8,6 +8,7 @@
 #include <QTest>
 
 #include "reachlab/pipeline/performer_model.h"
+#include "reachlab/pipeline/performer_motion.h"
 #include "reachlab/pipeline/performer_renderer.h"
 #include "reachlab/pipeline/synthetic_source.h"
 #include "reachlab/widgets/calibration_flow.h"
@@ -33,7 +34,7 @@ struct Studio {
   pipeline::SyntheticSourceOptions options;
   pipeline::SyntheticSource source{options};
   pipeline::PerformerRenderer renderer{source.model(), source.rig(), options.appearance};
-  pipeline::PerformerPose rest = pipeline::restPose(source.model());
+  pipeline::PerformerPose rest = pipeline::calibrationPose(source.model());
   bool empty = true;
   std::int64_t frame = 0;
 

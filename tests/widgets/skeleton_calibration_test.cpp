@@ -11,6 +11,7 @@
 
 #include "reachlab/ik/skeleton.h"
 #include "reachlab/pipeline/performer_model.h"
+#include "reachlab/pipeline/performer_motion.h"
 #include "reachlab/pipeline/performer_renderer.h"
 #include "reachlab/pipeline/synthetic_source.h"
 #include "reachlab/widgets/palette.h"
@@ -344,7 +345,7 @@ RenderedCalibrationFrame renderCalibrationFrame(bool distortion) {
   pipeline::SyntheticSource source(options);
   RenderedCalibrationFrame out;
   out.rig = source.rig();
-  const pipeline::PerformerPose pose = pipeline::restPose(source.model());
+  const pipeline::PerformerPose pose = pipeline::calibrationPose(source.model());
   pipeline::PerformerRenderer renderer(source.model(), out.rig, options.appearance);
   std::array<pipeline::ViewVisibility, 2> visibility{};
   renderer.render(pose, 0, out.left, out.right, visibility);

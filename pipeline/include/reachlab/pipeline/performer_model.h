@@ -84,8 +84,14 @@ struct PerformerPose {
   Eigen::Isometry3d& operator[](Bone bone) { return X_WB[index(bone)]; }
 };
 
-// The rest (calibration) posture: upright, arms along the body, standing at the origin facing +x.
+// The rest posture: upright, straight legs, arms along the body, at the origin facing +x. The
+// model's reference; nobody stands like this (see kStandingKneeBendDrop).
 PerformerPose restPose(const PerformerModel& model);
+
+// How far a relaxed stance lowers the pelvis, as a fraction of the height: the soft knees the
+// performer keeps in every built-in motion and in its calibration posture (about 1.7 cm at
+// 1.75 m). A person asked to stand still for calibration does not lock the knees either.
+inline constexpr double kStandingKneeBendDrop = 0.01;
 
 // Forward kinematics from a root pose and local bone rotations (R_PB, parent to bone).
 PerformerPose forwardKinematics(const PerformerModel& model, const Eigen::Isometry3d& X_W_pelvis,
@@ -105,8 +111,11 @@ Eigen::Vector3d centreOfMass(const PerformerModel& model, const PerformerPose& p
 Eigen::Vector3d handCentre(const PerformerModel& model, const PerformerPose& pose, ik::Side side);
 Eigen::Vector3d headCentre(const PerformerModel& model, const PerformerPose& pose);
 
-// The performer's true calibration: its rest posture as the six clicked joints plus back, head
-// and height, and the ik::Skeleton buildSkeleton makes of them.
+// The performer's true calibration: its calibration posture (the rest posture on soft knees,
+// everything above the legs kStandingKneeBendDrop x height lower; calibrationPose in
+// performer_motion.h is the whole pose) as the six clicked joints plus back, head and height,
+// and the ik::Skeleton buildSkeleton makes of them. Clicking the straight-legged rest posture
+// instead gave a skeleton whose back stood 1.7 cm above the performer's in every frame.
 ik::CalibrationJoints trueCalibrationJoints(const PerformerModel& model);
 ik::Skeleton trueSkeleton(const PerformerModel& model);
 

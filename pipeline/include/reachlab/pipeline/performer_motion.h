@@ -23,11 +23,12 @@ struct ArmPosture {
 // A whole-body posture in joint-space terms. Angles in radians, positive = toward the left (+y)
 // for bends and twists, forward for flexion.
 struct BodyPosture {
-  double pelvis_yaw = 0.0;                     // pelvis rotation about the vertical
-  double spine_flexion = 0.0;                  // forward lean of the trunk, split over abdomen and chest
-  double spine_lateral = 0.0;                  // lateral bend of the trunk toward +y
-  double spine_twist = 0.0;                    // axial twist of the trunk toward +y
-  double knee_bend_drop = 0.01;                // pelvis lowered by this fraction of the height (soft knees)
+  double pelvis_yaw = 0.0;     // pelvis rotation about the vertical
+  double spine_flexion = 0.0;  // forward lean of the trunk, split over abdomen and chest
+  double spine_lateral = 0.0;  // lateral bend of the trunk toward +y
+  double spine_twist = 0.0;    // axial twist of the trunk toward +y
+  double knee_bend_drop =
+      kStandingKneeBendDrop;                   // pelvis lowered by this fraction of the height (soft knees)
   std::array<double, 2> clavicle_elevation{};  // shoulder shrug, indexed by ik::Side
   std::array<ArmPosture, 2> arm;               // indexed by ik::Side
   bool balance = false;  // shift the pelvis so the CoM projects onto the foot point (0, 0)
@@ -38,6 +39,12 @@ struct BodyPosture {
 // is lowered when a leg could not reach), arms by two-bone IK, balance by a few fixed-point
 // steps on the pelvis shift. No allocation; never throws.
 PerformerPose buildPose(const PerformerModel& model, const BodyPosture& posture);
+
+// The calibration posture the performer stands in while the operator clicks its joints: the rest
+// posture (arms straight along the body) on the soft knees of every motion, i.e. everything
+// above the legs lowered by kStandingKneeBendDrop x height and the knees bent to keep the feet
+// where they are. Its joint centres are trueCalibrationJoints'.
+PerformerPose calibrationPose(const PerformerModel& model);
 
 // A motion: pose as a function of time on [0, duration()].
 class PerformerMotion {

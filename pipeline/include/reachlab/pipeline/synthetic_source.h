@@ -50,7 +50,8 @@ class SyntheticSource final : public FrameSource {
   const std::array<ViewVisibility, 2>& lastVisibility() const { return m_visibility; }
   // Total frames this source delivers before EndOfStream (-1 when endless).
   std::int64_t frameCount() const;
-  // The performer's true rest posture, for comparing a calibrated skeleton with the truth.
+  // The performer's true calibration (its calibration posture, clicked exactly), for comparing
+  // a calibrated skeleton with the truth.
   ik::CalibrationJoints trueCalibration() const { return trueCalibrationJoints(m_model); }
   ik::Skeleton trueSkeleton() const { return pipeline::trueSkeleton(m_model); }
 
