@@ -1,6 +1,7 @@
 #include "reachlab/ik/body_model.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -32,6 +33,67 @@ Eigen::Matrix3d rotationAbout(const Eigen::Vector3d& u, double angle) {
       t * u.x() * u.y() + s * u.z(), t * u.y() * u.y() + c, t * u.y() * u.z() - s * u.x(),
       t * u.x() * u.z() - s * u.y(), t * u.y() * u.z() + s * u.x(), t * u.z() * u.z() + c;
   return R;
+}
+
+// A point x rigid on the head's frame moves with the neck (rigid on the thorax) and turns with
+// the head's own chain: column d = a_d x (neck - pivot_d) + f_d a'_d x (x - neck). The rigid
+// columns already hold a_d x (x - pivot_d); this adds weight x the difference.
+void addHeadChain(const BodyModel& model, const BodyKinematics& kin, const Eigen::Vector3d& x, double weight,
+                  PointJacobian& J) {
+  const Eigen::Vector3d lever = x - kin.position(Joint::Neck);
+  for (int d = 0; d < kTrunkDofs; ++d)
+    J.col(d) += weight * (model.headDofFactor(d) * kin.head_axis_W[d] - kin.axis_W[d]).cross(lever);
+}
+
+// The shoulder girdle's rhythm: each shoulder centre turns about the neck by the clavicle's
+// elevation e = ratio x (humeral elevation - onset) (0 below the onset), carrying its arm. The
+// humeral elevation h is the angle between the upper arm and its hanging calibration direction,
+// both in the thorax frame (so the trunk dofs do not change it); d h / d q_k comes from the
+// shoulder dofs' world axes, d shoulder / d e = +-forward x (shoulder - neck).
+void raiseClavicles(const BodyModel& model, BodyKinematics& kin) {
+  const BodyModelOptions& options = model.options();
+  const Eigen::Matrix3d& R_thorax = kin.R_W[index(Joint::Thorax)];
+  const Eigen::Vector3d& neck = kin.position(Joint::Neck);
+  for (int s = 0; s < 2; ++s) {
+    const Side side = static_cast<Side>(s);
+    kin.clavicle_elevation[s] = 0.0;
+    kin.clavicle_lift[s].setZero();
+    kin.clavicle_jacobian[s].setZero();
+    if (options.clavicle_elevation_ratio == 0.0) continue;
+    const Eigen::Vector3d hanging = R_thorax * model.hangingUpperArm(side);
+    const Eigen::Vector3d upper = (kin.position(elbowOf(side)) - kin.position(shoulderOf(side))).normalized();
+    const double c = std::clamp(hanging.dot(upper), -1.0, 1.0);
+    const double humeral = std::acos(c);
+    if (humeral <= options.clavicle_onset) continue;
+    const double elevation = options.clavicle_elevation_ratio * (humeral - options.clavicle_onset);
+    const double sign = side == Side::Left ? 1.0 : -1.0;
+    const Eigen::Vector3d forward = R_thorax * model.forward();
+    const Eigen::Vector3d raised =
+        neck + R_thorax * (rotationAbout(model.forward(), sign * elevation) * model.neckToShoulder(side));
+    const Eigen::Vector3d delta = raised - kin.position(shoulderOf(side));
+    for (Joint j : {shoulderOf(side), elbowOf(side), wristOf(side)}) kin.p_W[index(j)] += delta;
+    kin.clavicle_elevation[s] = elevation;
+    kin.clavicle_lift[s] = delta;
+    // d h = -(hanging . d upper) / sin h, d upper / d q_k = axis_k x upper (the elbow does not
+    // change the upper arm's direction).
+    const double sin_h = std::sqrt(std::max(1e-24, 1.0 - c * c));
+    const Eigen::Vector3d lift = sign * forward.cross(raised - neck);
+    const int first = dofIndex(shoulderFlexionOf(side));
+    for (int k = 0; k < 3; ++k) {
+      const double dh = -hanging.dot(kin.axis_W[first + k].cross(upper)) / sin_h;
+      kin.clavicle_jacobian[s].col(k) = options.clavicle_elevation_ratio * dh * lift;
+    }
+  }
+}
+
+// Adds the clavicle's columns to J for a point carried by `joint`'s arm (nothing for the trunk).
+void addClavicleColumns(const BodyKinematics& kin, Joint joint, double weight, PointJacobian& J) {
+  for (int s = 0; s < 2; ++s) {
+    const Side side = static_cast<Side>(s);
+    const bool on_arm = joint == shoulderOf(side) || joint == elbowOf(side) || joint == wristOf(side);
+    if (on_arm && kin.clavicle_elevation[s] != 0.0)
+      J.middleCols<3>(dofIndex(shoulderFlexionOf(side))) += weight * kin.clavicle_jacobian[s];
+  }
 }
 
 }  // namespace
@@ -137,6 +199,21 @@ BodyModel::BodyModel(const Skeleton& skeleton, const BodyModelOptions& options)
     m_moving[j] = mask;
   }
 
+  if (!(options.neck_lean >= 0.0 && options.neck_lean <= 1.0))
+    throw std::invalid_argument("BodyModel: neck_lean must be a fraction in [0, 1]");
+  for (int d = 0; d < kTrunkDofs; ++d)
+    m_head_factor[d] = d == dofIndex(BodyDof::ThoraxTwist) ? 1.0 : options.neck_lean;
+  m_neck_to_head = skeleton.rest(Joint::Head) - skeleton.rest(Joint::Neck);
+  if (!(options.clavicle_elevation_ratio >= 0.0 && options.clavicle_elevation_ratio <= 0.5))
+    throw std::invalid_argument("BodyModel: clavicle_elevation_ratio must be a ratio in [0, 0.5]");
+  if (!(options.clavicle_onset >= 0.0 && options.clavicle_onset < M_PI))
+    throw std::invalid_argument("BodyModel: clavicle_onset must be radians in [0, pi)");
+  for (int s = 0; s < 2; ++s) {
+    const Side side = static_cast<Side>(s);
+    m_neck_to_shoulder[s] = skeleton.rest(shoulderOf(side)) - skeleton.rest(Joint::Neck);
+    m_hanging_upper_arm[s] = (skeleton.rest(elbowOf(side)) - skeleton.rest(shoulderOf(side))).normalized();
+  }
+
   const JointLimits& lim = options.limits;
   for (int d = 0; d < kBodyDofs; ++d) {
     const std::string name(kDofNames[static_cast<std::size_t>(d)]);
@@ -174,6 +251,7 @@ BodyModel::BodyModel(const Skeleton& skeleton, const BodyModelOptions& options)
   Eigen::Vector3d forward(across.y(), -across.x(), 0.0);
   forward = forward.norm() > 1e-9 ? Eigen::Vector3d(forward.normalized()) : ex;
   m_forward_scaled = skeleton.subject_height * forward;
+  m_forward = forward;
   const auto& r = skeleton.rest_W;
   m_mass_count = points.count;
   for (int i = 0; i < points.count; ++i) {
@@ -217,6 +295,15 @@ void forwardKinematics(const BodyModel& model, const BodyVector& q, BodyKinemati
     }
     kin.R_W[j] = R;
   }
+  // The head on its own, partly leaning chain about the neck (eyes kept level).
+  Eigen::Matrix3d R_head = Eigen::Matrix3d::Identity();
+  for (int d = 0; d < kTrunkDofs; ++d) {
+    kin.head_axis_W[d] = R_head * model.axisLocal(d);
+    R_head = R_head * rotationAbout(model.axisLocal(d), model.headDofFactor(d) * (q[d] - rest[d]));
+  }
+  kin.p_W[index(Joint::Head)] = kin.p_W[index(Joint::Neck)] + R_head * model.neckToHead();
+  kin.R_W[index(Joint::Head)] = R_head;
+  raiseClavicles(model, kin);
   kin.com_W.setZero();
   for (int i = 0; i < model.massPointCount(); ++i) {
     const std::size_t carrier = index(model.massCarrier(i));
@@ -234,6 +321,8 @@ void pointJacobian(const BodyModel& model, const BodyKinematics& kin, Joint join
     else
       J.col(d).setZero();
   }
+  if (joint == Joint::Head) addHeadChain(model, kin, p, 1.0, J);
+  addClavicleColumns(kin, joint, 1.0, J);
 }
 
 void comJacobian(const BodyModel& model, const BodyKinematics& kin, PointJacobian& J) {
@@ -259,6 +348,11 @@ void comJacobian(const BodyModel& model, const BodyKinematics& kin, PointJacobia
   }
   for (int d = 0; d < kBodyDofs; ++d)
     J.col(d) = kin.axis_W[d].cross(moment[d] - mass[d] * kin.position(model.jointOfDof(d)));
+  for (int i = 0; i < model.massPointCount(); ++i)
+    if (model.massCarrier(i) == Joint::Head)
+      addHeadChain(model, kin, kin.mass_W[i] - model.massShift(i), model.massFraction(i), J);
+    else
+      addClavicleColumns(kin, model.massCarrier(i), model.massFraction(i), J);
 }
 
 void fillPosture(const BodyKinematics& kin, Posture& posture) {

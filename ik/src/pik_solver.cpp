@@ -1,5 +1,6 @@
 #include "reachlab/ik/pik_solver.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -42,13 +43,19 @@ IkTaskConfig taskConfig(int level, int rows, const PikTaskSettings& task) {
   return config;
 }
 
-// FollowHierarchy: the paper's trunk-only masses for Table 1's hierarchy (its reproduction),
-// the whole body for ReachLab's.
+// FollowHierarchy: the paper's body for Table 1's hierarchy (its reproduction): trunk-only
+// masses, the head rigid on the thorax and no clavicle; the whole body (masses, eyes-level
+// neck, shoulder girdle rhythm as set) for ReachLab's.
 BodyModelOptions resolvedBody(const PikSettings& settings) {
   BodyModelOptions body = settings.body;
-  if (body.mass_model == BodyMassModel::FollowHierarchy)
-    body.mass_model =
-        settings.hierarchy == PikHierarchy::Paper ? BodyMassModel::Paper : BodyMassModel::FullBody;
+  if (body.mass_model == BodyMassModel::FollowHierarchy) {
+    const bool paper = settings.hierarchy == PikHierarchy::Paper;
+    body.mass_model = paper ? BodyMassModel::Paper : BodyMassModel::FullBody;
+    if (paper) {
+      body.neck_lean = 1.0;
+      body.clavicle_elevation_ratio = 0.0;
+    }
+  }
   return body;
 }
 
@@ -71,6 +78,8 @@ BodyVector defaultJointWeights() {
 PikSolver::PikSolver(const Skeleton& skeleton, const PikSettings& settings)
     : m_settings(settings), m_model(skeleton, resolvedBody(settings)), m_ik(kBodyDofs) {
   if (settings.steps < 1) throw std::invalid_argument("PikSettings: steps must be at least 1");
+  if (settings.cold_start_steps < 1)
+    throw std::invalid_argument("PikSettings: cold_start_steps must be at least 1");
   if (!(settings.tolerance >= 0.0)) throw std::invalid_argument("PikSettings: tolerance must be >= 0 metres");
   if (!(settings.stall_threshold >= 0.0))
     throw std::invalid_argument("PikSettings: stall_threshold must be >= 0");
@@ -175,6 +184,7 @@ void PikSolver::reset() {
   m_posture.stats = SolverStats{};
   m_posture.stats.level_count = m_level_count;
   m_observer_fired = {false, false};
+  m_cold = true;
 }
 
 bool PikSolver::setJointAngles(const BodyVector& q) {
@@ -182,6 +192,7 @@ bool PikSolver::setJointAngles(const BodyVector& q) {
   const BodyVector clamped = q.cwiseMax(m_model.limits().lower).cwiseMin(m_model.limits().upper);
   forwardKinematics(m_model, clamped, m_kin);
   fillPosture(m_kin, m_posture);
+  m_cold = false;  // the caller gave the posture to track from
   return true;
 }
 
@@ -208,7 +219,10 @@ double PikSolver::computeErrors(const EffectorGoals& goals) {
       counted(e.norm());
     }
     auto& e = m_ik.error(m_shoulder_task[s]);
-    e = m_model.skeleton().rest(shoulderOf(side)) - m_kin.position(shoulderOf(side));
+    // The shoulder's place on the thorax (without the clavicle's lift): the attraction holds
+    // the trunk, and must not fight the shoulder girdle's rhythm as the arm rises.
+    e = m_model.skeleton().rest(shoulderOf(side)) -
+        (m_kin.position(shoulderOf(side)) - m_kin.clavicle_lift[s]);
     sum += e.norm();  // in the stall test, not in convergence: shoulders yield to the wrists
   }
   if (m_head_task >= 0) {
@@ -327,9 +341,16 @@ void PikSolver::computeJacobians() {
     const Side side = static_cast<Side>(s);
     if (m_ik.active(m_wrist_task[s])) {
       pointJacobian(m_model, m_kin, wristOf(side), m_jacobian);
+      // The wrist task steers the arm as if the shoulder were fixed; the clavicle's lift is in
+      // the kinematics and the next step takes it up. Its columns are small (~0.1 of the
+      // shoulder's lever, along the arm at full stretch): with them an unreachable goal drove
+      // the arm's elevation in 0.35 rad two-cycles to gain millimetres of shoulder lift.
+      if (m_kin.clavicle_elevation[s] != 0.0)
+        m_jacobian.middleCols<3>(dofIndex(shoulderFlexionOf(side))) -= m_kin.clavicle_jacobian[s];
       m_ik.jacobian(m_wrist_task[s]) = m_jacobian;
     }
     pointJacobian(m_model, m_kin, shoulderOf(side), m_jacobian);
+    m_jacobian.middleCols<3>(dofIndex(shoulderFlexionOf(side))).setZero();  // only the clavicle's columns
     m_ik.jacobian(m_shoulder_task[s]) = m_jacobian;
   }
   if (m_head_task >= 0 && m_ik.active(m_head_task)) {
@@ -416,7 +437,7 @@ void PikSolver::writeStats(SolveStatus status, int iterations, double elapsed_us
 }
 
 const Posture& PikSolver::solve(const EffectorGoals& goals) {
-  return solve(goals, m_settings.steps);
+  return solve(goals, m_cold ? std::max(m_settings.steps, m_settings.cold_start_steps) : m_settings.steps);
 }
 
 const Posture& PikSolver::solve(const EffectorGoals& goals, int max_steps) {
@@ -492,6 +513,7 @@ const Posture& PikSolver::solve(const EffectorGoals& goals, int max_steps) {
     }
   }
   fillPosture(m_kin, m_posture);
+  m_cold = false;
   writeStats(status, iterations, elapsed());
   return m_posture;
 }

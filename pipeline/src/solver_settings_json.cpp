@@ -175,6 +175,7 @@ std::string pikSettingsToJson(const ik::PikSettings& s) {
                  {"damping", s.facing.damping},
                  {"max_error", s.facing.max_error}};
   j["steps"] = s.steps;
+  j["cold_start_steps"] = s.cold_start_steps;
   j["tolerance"] = s.tolerance;
   j["stall_threshold"] = s.stall_threshold;
   j["balance_correction_threshold"] = s.balance_correction_threshold;
@@ -213,7 +214,10 @@ std::string pikSettingsToJson(const ik::PikSettings& s) {
                  {"thorax", m.thorax},
                  {"lower_body_fraction", m.lower_body_fraction},
                  {"back_fraction", m.back_fraction},
-                 {"thorax_fraction", m.thorax_fraction}}}};
+                 {"thorax_fraction", m.thorax_fraction}}},
+               {"neck_lean", s.body.neck_lean},
+               {"clavicle_elevation_ratio", s.body.clavicle_elevation_ratio},
+               {"clavicle_onset", s.body.clavicle_onset}};
   return j.dump(2);
 }
 
@@ -239,6 +243,8 @@ ik::PikSettings pikSettingsFromJson(const std::string& text) {
     f.finish();
   }
   r.integer("steps", s.steps, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
+  r.integer("cold_start_steps", s.cold_start_steps, std::numeric_limits<int>::min(),
+            std::numeric_limits<int>::max());
   r.number("tolerance", s.tolerance, -kInf, kInf);
   r.number("stall_threshold", s.stall_threshold, -kInf, kInf);
   r.number("balance_correction_threshold", s.balance_correction_threshold, -kInf, kInf);
@@ -298,6 +304,9 @@ ik::PikSettings pikSettingsFromJson(const std::string& text) {
       mr.number("thorax_fraction", s.body.mass.thorax_fraction, -kInf, kInf);
       mr.finish();
     }
+    b.number("neck_lean", s.body.neck_lean, -kInf, kInf);
+    b.number("clavicle_elevation_ratio", s.body.clavicle_elevation_ratio, -kInf, kInf);
+    b.number("clavicle_onset", s.body.clavicle_onset, -kInf, kInf);
     b.finish();
   }
   r.finish();

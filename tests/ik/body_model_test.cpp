@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
 
@@ -78,21 +80,87 @@ TEST(BodyModel, SegmentLengthsAreKeptInRandomPostures) {
       EXPECT_NEAR((kin.position(wristOf(side)) - kin.position(elbowOf(side))).norm(),
                   skeleton.forearm_length[s], 1e-12);
     }
-    EXPECT_NEAR((kin.position(Joint::ShoulderLeft) - kin.position(Joint::ShoulderRight)).norm(),
-                skeleton.shoulder_width, 1e-12);
-    EXPECT_LT((kin.position(Joint::Neck) -
-               0.5 * (kin.position(Joint::ShoulderLeft) + kin.position(Joint::ShoulderRight)))
-                  .norm(),
-              1e-12);
+    // Each shoulder turns about the neck on its clavicle: its distance to the neck is kept.
+    for (int s = 0; s < 2; ++s)
+      EXPECT_NEAR((kin.position(shoulderOf(Side(s))) - kin.position(Joint::Neck)).norm(),
+                  0.5 * skeleton.shoulder_width, 1e-12);
+    if (kin.clavicle_elevation[0] == 0.0 && kin.clavicle_elevation[1] == 0.0) {
+      EXPECT_LT((kin.position(Joint::Neck) -
+                 0.5 * (kin.position(Joint::ShoulderLeft) + kin.position(Joint::ShoulderRight)))
+                    .norm(),
+                1e-12);
+    }
     EXPECT_NEAR((kin.position(Joint::Head) - kin.position(Joint::Neck)).norm(), skeleton.neck_to_head, 1e-12);
-    EXPECT_LT((kin.R_W[index(Joint::Head)] - kin.R_W[index(Joint::Thorax)]).norm(), 1e-15);
     EXPECT_NEAR(kin.position(Joint::Foot).z(), 0.0, 1e-15);
   }
 }
 
+// The shoulder girdle's rhythm: an arm raised past the 30° setting phase lifts its shoulder on
+// the clavicle by 0.1 rad per radian beyond it; a hanging arm (or a ratio of 0) leaves it where
+// the rigid thorax puts it. The arm is carried along (upper-arm length kept).
+TEST(BodyModel, RaisingAnArmLiftsItsShoulderOnTheClavicle) {
+  const Skeleton skeleton = defaultSkeleton(1.75);
+  BodyModelOptions rigid_options;
+  rigid_options.clavicle_elevation_ratio = 0.0;
+  const BodyModel model(skeleton), rigid(skeleton, rigid_options);
+  BodyKinematics kin, kin_rigid;
+  forwardKinematics(model, model.restAngles(), kin);
+  EXPECT_EQ(kin.clavicle_elevation[0], 0.0);
+  EXPECT_LT((kin.position(Joint::ShoulderLeft) - skeleton.rest(Joint::ShoulderLeft)).norm(), 1e-15);
+
+  BodyVector q = model.restAngles();
+  q[dofIndex(BodyDof::ShoulderLeftAbduction)] = M_PI / 2;  // arm out sideways, horizontal
+  forwardKinematics(model, q, kin);
+  forwardKinematics(rigid, q, kin_rigid);
+  const double expected = 0.1 * (M_PI / 2 - M_PI / 6);
+  EXPECT_NEAR(kin.clavicle_elevation[0], expected, 1e-9);
+  EXPECT_EQ(kin.clavicle_elevation[1], 0.0);  // the right arm still hangs
+  const Eigen::Vector3d lift = kin.position(Joint::ShoulderLeft) - kin_rigid.position(Joint::ShoulderLeft);
+  EXPECT_NEAR(lift.z(), 0.5 * skeleton.shoulder_width * std::sin(expected), 1e-3);  // ~1.1 cm up
+  EXPECT_GT(lift.z(), 0.01);
+  EXPECT_LT((lift - kin.clavicle_lift[0]).norm(), 1e-15);
+  EXPECT_LT((kin.position(Joint::ElbowLeft) - kin_rigid.position(Joint::ElbowLeft) - lift).norm(), 1e-12);
+  EXPECT_LT((kin.position(Joint::ShoulderRight) - kin_rigid.position(Joint::ShoulderRight)).norm(), 1e-15);
+  BodyModelOptions bad;
+  bad.clavicle_elevation_ratio = -0.1;
+  EXPECT_THROW(BodyModel(skeleton, bad), std::invalid_argument);
+}
+
+// The head leans by neck_lean of the trunk's lean about the neck (eyes kept level); with 1 it is
+// rigid on the thorax, as the paper's trunk.
+TEST(BodyModel, HeadLeansByTheNeckFractionOfTheTrunkLean) {
+  const Skeleton skeleton = defaultSkeleton(1.8);
+  BodyModelOptions rigid_options;
+  rigid_options.neck_lean = 1.0;
+  const BodyModel leaning(skeleton), rigid(skeleton, rigid_options);
+  BodyVector q = leaning.restAngles();
+  q[dofIndex(BodyDof::BackFlexion)] = 0.3;
+  q[dofIndex(BodyDof::ThoraxFlexion)] = 0.3;
+  BodyKinematics kin, kin_rigid;
+  forwardKinematics(leaning, q, kin);
+  forwardKinematics(rigid, q, kin_rigid);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  auto leanOf = [&](const Eigen::Matrix3d& R) { return std::acos(std::clamp((R * up).dot(up), -1.0, 1.0)); };
+  EXPECT_NEAR(leanOf(kin_rigid.R_W[index(Joint::Thorax)]), 0.6, 1e-12);
+  EXPECT_LT((kin_rigid.R_W[index(Joint::Head)] - kin_rigid.R_W[index(Joint::Thorax)]).norm(), 1e-15);
+  EXPECT_NEAR(leanOf(kin.R_W[index(Joint::Head)]), 0.45 * 0.6, 1e-12);
+  // Neck and shoulders do not depend on the head's chain; the head stays neck_to_head away.
+  EXPECT_LT((kin.position(Joint::Neck) - kin_rigid.position(Joint::Neck)).norm(), 1e-15);
+  EXPECT_NEAR((kin.position(Joint::Head) - kin.position(Joint::Neck)).norm(), skeleton.neck_to_head, 1e-12);
+  EXPECT_GT((kin.position(Joint::Head) - kin_rigid.position(Joint::Head)).norm(), 0.05);
+  // The twist is followed fully.
+  BodyVector twisted = leaning.restAngles();
+  twisted[dofIndex(BodyDof::ThoraxTwist)] = 0.5;
+  forwardKinematics(leaning, twisted, kin);
+  EXPECT_LT((kin.R_W[index(Joint::Head)] - kin.R_W[index(Joint::Thorax)]).norm(), 1e-15);
+  BodyModelOptions bad;
+  bad.neck_lean = 1.5;
+  EXPECT_THROW(BodyModel(skeleton, bad), std::invalid_argument);
+}
+
 // Central differences with h = 1e-6 have truncation ~h² and rounding ~1e-16/h ≈ 1e-10 m:
 // compare each column to 1e-6 relative to the Jacobian's scale (≈ 1 m/rad).
-TEST(BodyModel, JacobiansOfWristsShouldersAndComMatchCentralDifferences) {
+TEST(BodyModel, JacobiansOfWristsShouldersHeadAndComMatchCentralDifferences) {
   for (BodyMassModel masses : {BodyMassModel::FullBody, BodyMassModel::Paper}) {
     BodyModelOptions options;
     options.mass_model = masses;
@@ -105,10 +173,10 @@ TEST(BodyModel, JacobiansOfWristsShouldersAndComMatchCentralDifferences) {
     for (int trial = 0; trial < 1000; ++trial) {
       const BodyVector q = randomAngles(model, rng);
       forwardKinematics(model, q, kin);
-      for (int target = 0; target < 5; ++target) {
+      for (int target = 0; target < 6; ++target) {
         const Joint joints[] = {Joint::WristLeft, Joint::WristRight, Joint::ShoulderLeft,
-                                Joint::ShoulderRight};
-        if (target < 4)
+                                Joint::ShoulderRight, Joint::Head};
+        if (target < 5)
           pointJacobian(model, kin, joints[target], J);
         else
           comJacobian(model, kin, J);
@@ -120,7 +188,7 @@ TEST(BodyModel, JacobiansOfWristsShouldersAndComMatchCentralDifferences) {
           forwardKinematics(model, qp, plus);
           forwardKinematics(model, qm, minus);
           const Eigen::Vector3d numeric =
-              target < 4 ? Eigen::Vector3d((plus.position(joints[target]) - minus.position(joints[target])) /
+              target < 5 ? Eigen::Vector3d((plus.position(joints[target]) - minus.position(joints[target])) /
                                            (2 * h))
                          : Eigen::Vector3d((plus.com_W - minus.com_W) / (2 * h));
           const double err = (numeric - J.col(d)).norm() / scale;
@@ -129,7 +197,7 @@ TEST(BodyModel, JacobiansOfWristsShouldersAndComMatchCentralDifferences) {
         }
       }
     }
-    std::printf("[jacobians] %s masses: worst relative column error over 1000 postures x 5 targets: %.2e\n",
+    std::printf("[jacobians] %s masses: worst relative column error over 1000 postures x 6 targets: %.2e\n",
                 std::string(massModelName(masses)).c_str(), worst);
   }
 }

@@ -209,9 +209,13 @@ TEST(PikObserver, FiresForAnExtendedArmWithAGoalTowardTheShoulderAndTheArmFlexes
 // the body leans toward the goal as far as balance allows (the whole-body CoM, the stretched
 // arm's mass included, stays over the foot), and
 // the null-space tasks (shoulders, rest attraction) keep a small 2-cycle (measured: 0.07 rad
-// per frame, 0.1 mm of wrist distance). The test bounds it so a growing oscillation fails.
+// per frame; the clavicle, which rises with the arm's elevation, turns it into ~1 mm of wrist
+// distance, 0.1 mm without it). The test bounds it so a growing oscillation fails. The first
+// frame gets the live budget (no 30-step cold start), so the settling over frames is seen.
 TEST(PikUnreachable, FarGoalSettlesOnTheClosestPostureWithABoundedResidualCycle) {
-  PikSolver solver(defaultSkeleton(1.75));
+  PikSettings settings;
+  settings.cold_start_steps = settings.steps;
+  PikSolver solver(defaultSkeleton(1.75), settings);
   const Eigen::Vector3d shoulder = solver.kinematics().position(Joint::ShoulderRight);
   EffectorGoals goals;
   goals.wrist_right_W = shoulder + Eigen::Vector3d(1.5, -0.8, 0.2);  // 1.7 m away: out of reach
@@ -240,7 +244,7 @@ TEST(PikUnreachable, FarGoalSettlesOnTheClosestPostureWithABoundedResidualCycle)
       distance.front(), distance.back(), *hi - *lo, largest_late_change);
   EXPECT_EQ(status, SolveStatus::Unreachable);
   EXPECT_LT(distance.back(), distance.front() - 0.3);
-  EXPECT_LT(*hi - *lo, 1e-3);
+  EXPECT_LT(*hi - *lo, 2e-3);
   EXPECT_LT(largest_late_change, 0.1);
 }
 
@@ -266,6 +270,37 @@ TEST(PikMissingWrist, ALostWristDropsItsRowsAndTheOtherStillConverges) {
               0.3);
   }
   EXPECT_GE(converged, 95);
+}
+
+// The first solve after construction or reset() has no previous posture to track from and may
+// take cold_start_steps; later solves keep the live budget; setJointAngles gives a start, so
+// the solve after it is not a cold one.
+TEST(PikColdStart, OnlyTheFirstSolveAfterConstructionOrResetTakesTheLongerBudget) {
+  PikSettings settings;  // 5 steps, 30 on a cold start
+  PikSolver solver(defaultSkeleton(1.75), settings);
+  std::mt19937 rng(17);
+  auto farGoals = [&] {
+    BodyKinematics kin;
+    forwardKinematics(solver.model(), randomBalancedAngles(solver.model(), rng, 0.6), kin);
+    return testing::wristGoalsOf(kin);
+  };
+  int cold_longer = 0, warm_longer = 0, after_start = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    solver.reset();
+    const Posture& first = solver.solve(farGoals());
+    EXPECT_LE(first.stats.iterations, settings.cold_start_steps);
+    if (first.stats.iterations > settings.steps) ++cold_longer;
+    warm_longer += solver.solve(farGoals()).stats.iterations > settings.steps ? 1 : 0;
+    ASSERT_TRUE(solver.setJointAngles(solver.model().restAngles()));
+    after_start += solver.solve(farGoals()).stats.iterations > settings.steps ? 1 : 0;
+  }
+  std::printf("[cold start] first solves over %d steps: %d of 20\n", settings.steps, cold_longer);
+  EXPECT_GT(cold_longer, 10);  // random postures far from the calibration one need more than 5
+  EXPECT_EQ(warm_longer, 0);
+  EXPECT_EQ(after_start, 0);
+  PikSettings bad;
+  bad.cold_start_steps = 0;
+  EXPECT_THROW(PikSolver(defaultSkeleton(1.75), bad), std::invalid_argument);
 }
 
 }  // namespace

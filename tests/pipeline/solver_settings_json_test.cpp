@@ -123,6 +123,10 @@ TEST(SolverSettingsJson, PikSettingsRoundTripExactly) {
   s.observer.direction_threshold = 0.1745;
   s.body.limits.upper[ik::dofIndex(ik::BodyDof::ThoraxTwist)] = 0.6;
   s.body.mass.lower_body_fraction = 0.68;
+  s.body.neck_lean = 0.6;
+  s.body.clavicle_elevation_ratio = 0.0;
+  s.body.clavicle_onset = 0.4;
+  s.cold_start_steps = 12;
   s.elbow_goals = false;
   s.elbow_level = 4;
   s.elbow.damping = 0.06;
@@ -143,6 +147,10 @@ TEST(SolverSettingsJson, PikSettingsRoundTripExactly) {
   EXPECT_EQ(t.body.limits.lower, s.body.limits.lower);
   EXPECT_EQ(t.body.limits.upper, s.body.limits.upper);
   EXPECT_EQ(t.body.mass.lower_body_fraction, 0.68);
+  EXPECT_EQ(t.body.neck_lean, 0.6);
+  EXPECT_EQ(t.body.clavicle_elevation_ratio, 0.0);
+  EXPECT_EQ(t.body.clavicle_onset, 0.4);
+  EXPECT_EQ(t.cold_start_steps, 12);
   EXPECT_FALSE(t.elbow_goals);
   EXPECT_EQ(t.elbow_level, 4);
   EXPECT_EQ(t.elbow.damping, 0.06);
@@ -181,6 +189,8 @@ TEST(SolverSettingsJson, BadPikInputNamesTheField) {
   EXPECT_NE(pikErrorOf(R"({"extra_tasks": [{"joint": "nose"}]})").find("extra_tasks[0].joint"),
             std::string::npos);
   EXPECT_NE(pikErrorOf(R"({"body": {"mass": {"back": "heavy"}}})").find("body.mass.back"), std::string::npos);
+  EXPECT_NE(pikErrorOf(R"({"body": {"neck_lean": 2}})").find("neck_lean"), std::string::npos);
+  EXPECT_NE(pikErrorOf(R"({"cold_start_steps": 0})").find("cold_start_steps"), std::string::npos);
 }
 
 }  // namespace

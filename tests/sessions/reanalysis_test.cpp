@@ -283,6 +283,10 @@ TEST(Reanalysis, FewerPikStepsGiveLargerWristErrors) {
   ReanalysisOptions options;
   options.name = "steps";
   options.pik_steps = {1, 20};
+  // Every budget from the calibration posture on the first frame (the paper's protocol): with
+  // the default 30-step cold start both tracks converge on frame 0 and then track this slow
+  // clip to the same 0.11 mm.
+  options.pik_settings.cold_start_steps = 1;
   reanalyze(path, options);
   const SessionReport report = buildReport(SessionReader(path), std::string("steps"));
   ASSERT_EQ(report.tracks.size(), 2u);  // the recording has no valid postures of its own

@@ -14,6 +14,7 @@
 namespace reachlab::ik {
 
 inline constexpr int kBodyDofs = 15;
+inline constexpr int kTrunkDofs = 7;  // foot, back and thorax dofs: the first seven in BodyDof order
 using BodyVector = Eigen::Matrix<double, kBodyDofs, 1>;     // one value per dof, radians
 using PointJacobian = Eigen::Matrix<double, 3, kBodyDofs>;  // d p_W / d q, metres per radian
 
@@ -81,6 +82,22 @@ struct BodyModelOptions {
   BodyMassModel mass_model = BodyMassModel::FollowHierarchy;
   MassDistribution mass;    // Paper
   BalanceMasses full_body;  // FullBody
+  // The neck -> head segment leans by this fraction of the trunk's lean (foot, back and thorax
+  // flexion and lateral bend; the thorax twist is followed fully): people keep the eyes level
+  // when they bend. The same reflex and value as the analytic solver's balanced trunk
+  // (AnalyticSettings::neck_lean). 1 = head rigid on the thorax (the paper's trunk): the head
+  // goal then pulled the thorax to where a rigid head would be, and the shoulders with it
+  // (PIK shoulders ~30 mm off on forward- and lateral-reach even with true goals).
+  // With mass_model FollowHierarchy the PIK's Paper hierarchy uses 1 (and no clavicle below).
+  double neck_lean = 0.45;
+  // The clavicle's elevation (about the calibration forward axis, at the neck) per radian of
+  // humerothoracic elevation past clavicle_onset: the shoulder girdle's share of raising the
+  // arm, which lifts the shoulder joint 2-3 cm on an arm raised sideways. The same rhythm and
+  // values as the analytic solver's (AnalyticSettings::clavicle_elevation_ratio, _onset, with
+  // their sources); here it is a function of the shoulder dofs inside the kinematics, so the
+  // Jacobians carry it. 0 = shoulders rigid on the thorax (the paper's PIK model).
+  double clavicle_elevation_ratio = 0.1;
+  double clavicle_onset = 0.5235987755982988;  // 30 degrees: the setting phase
 };
 
 // Immutable once built; share one between threads, give each thread its own BodyKinematics.
@@ -100,6 +117,9 @@ class BodyModel {
   // Horizontal (x, y) of the whole-body CoM in the calibration posture: the balance goal.
   const Eigen::Vector2d& restComXY() const { return m_rest_com_xy; }
   double armLength(Side side) const;
+  // How much of trunk dof d's rotation the neck -> head segment takes (neck_lean for the
+  // tilts, 1 for the thorax twist); d < kTrunkDofs.
+  double headDofFactor(int dof) const { return m_head_factor[dof]; }
 
   // Topology, used by FK and the Jacobians. Joint frames equal the world axes in the
   // calibration posture; a dof rotates its joint frame about axisLocal (in the frame left
@@ -111,6 +131,15 @@ class BodyModel {
   const Eigen::Vector3d& axisLocal(int dof) const { return m_axis[dof]; }
   // Calibration offset from the parent joint to this joint, in the parent's frame.
   const Eigen::Vector3d& offset(Joint joint) const { return m_offset[index(joint)]; }
+  const Eigen::Vector3d& neckToHead() const { return m_neck_to_head; }
+  const Eigen::Vector3d& neckToShoulder(Side side) const {
+    return m_neck_to_shoulder[static_cast<int>(side)];
+  }
+  const Eigen::Vector3d& hangingUpperArm(Side side) const {
+    return m_hanging_upper_arm[static_cast<int>(side)];
+  }
+  const Eigen::Vector3d& forward() const { return m_forward; }
+  const BodyModelOptions& options() const { return m_options; }
   // Bit d set when dof d moves the joint (it lies on the path from the foot).
   unsigned dofsMoving(Joint joint) const { return m_moving[index(joint)]; }
 
@@ -143,6 +172,11 @@ class BodyModel {
   std::array<Eigen::Vector3d, kMaxMassPoints> m_mass_shift{};
   Eigen::Vector3d m_forward_scaled = Eigen::Vector3d::Zero();
   std::array<double, kMaxMassPoints> m_mass_fraction{};
+  std::array<double, kTrunkDofs> m_head_factor{};
+  std::array<Eigen::Vector3d, 2> m_neck_to_shoulder{};       // calibration, per side
+  std::array<Eigen::Vector3d, 2> m_hanging_upper_arm{};      // calibration upper-arm direction
+  Eigen::Vector3d m_forward = Eigen::Vector3d::UnitX();      // calibration forward, unit
+  Eigen::Vector3d m_neck_to_head = Eigen::Vector3d::Zero();  // calibration, world = neck frame
 };
 
 // Mutable FK results for one posture (the workspace). Fixed size: never allocates.
@@ -151,6 +185,14 @@ struct BodyKinematics {
   std::array<Eigen::Vector3d, kJointCount> p_W{};   // joint centres, world, metres
   std::array<Eigen::Matrix3d, kJointCount> R_W{};   // joint frames after their dofs
   std::array<Eigen::Vector3d, kBodyDofs> axis_W{};  // each dof's rotation axis, world, unit
+  // The neck -> head segment's own chain (BodyModelOptions::neck_lean): trunk dof d turns it by
+  // headDofFactor(d) x its angle about head_axis_W[d].
+  std::array<Eigen::Vector3d, kTrunkDofs> head_axis_W{};
+  // Per side: the clavicle's elevation (radians) and d(shoulder centre)/d(that side's three
+  // shoulder dofs), world; the whole arm moves with the shoulder centre.
+  std::array<double, 2> clavicle_elevation{};
+  std::array<Eigen::Vector3d, 2> clavicle_lift{};  // shoulder centre minus its place on the rigid thorax
+  std::array<Eigen::Matrix3d, 2> clavicle_jacobian{};
   std::array<Eigen::Vector3d, kMaxMassPoints> mass_W{};
   Eigen::Vector3d com_W = Eigen::Vector3d::Zero();  // whole-body centre of mass, metres
 
@@ -158,7 +200,9 @@ struct BodyKinematics {
 };
 
 // Forward kinematics of all 11 joints, the dof axes and the CoM at q (radians, BodyDof
-// order). Neck = mid-shoulders and head are rigid on the thorax. No allocation, no throw.
+// order). The neck is rigid on the thorax; the head leans by neck_lean of the trunk's lean
+// about the neck; each shoulder centre rises on its clavicle with the arm's elevation (so the
+// neck is the mid-shoulder point only while neither clavicle is raised). No allocation, no throw.
 void forwardKinematics(const BodyModel& model, const BodyVector& q, BodyKinematics& kin);
 
 // Analytic Jacobian of a joint centre's world position w.r.t. q (3x15, m/rad), from a

@@ -78,8 +78,13 @@ struct PikSettings {
   // convergence (the rigid model head cannot always reach it), so the early stop still means
   // "wrists and CoM met".
   PikTaskSettings head{0.03, 0.1};
-  PikFacingSettings facing;   // ReachLab: thorax twist toward two-handed work
-  int steps = 5;              // convergence steps per frame (paper compares 1, 5, 10, 20)
+  PikFacingSettings facing;  // ReachLab: thorax twist toward two-handed work
+  int steps = 5;             // convergence steps per frame (paper compares 1, 5, 10, 20)
+  // The first solve after construction or reset() has no previous posture to track from: it
+  // may take up to this many steps (early stop as usual; never fewer than `steps`). From the
+  // calibration posture 5 steps left the imaginary box's first frame 15 mm off both wrist goals
+  // (all later frames 0.15 mm); one frame of ~30 steps costs ~0.13 ms once.
+  int cold_start_steps = 30;
   double tolerance = 0.0005;  // metres: converged when CoM (x, y), wrists and counted extras are within
   // Early stop when the summed error changes by less than this between steps (the paper's
   // "sum of the errors reaches a constant value"), metres. 0 disables it.
@@ -143,10 +148,11 @@ class PikSolver final : public PostureSolver {
 
   SolverKind kind() const override { return SolverKind::Numeric; }
   void reset() override;
-  // settings().steps convergence steps from the previous posture, early stop at tolerance or
-  // stall. Status: Converged; MaxSteps (budget spent or stalled); Unreachable (a wrist goal
-  // farther from its shoulder than the arm); Singular (non-finite step, state kept);
-  // InvalidInput (a non-finite goal: nothing changes but the status). No allocation, no throw.
+  // settings().steps convergence steps from the previous posture (cold_start_steps on the
+  // first solve after construction or reset()), early stop at tolerance or stall. Status: Converged; MaxSteps
+  // (budget spent or stalled); Unreachable (a wrist goal farther from its shoulder than the arm); Singular
+  // (non-finite step, state kept); InvalidInput (a non-finite goal: nothing changes but the status). No
+  // allocation, no throw.
   const Posture& solve(const EffectorGoals& goals) override;
   const Posture& solve(const EffectorGoals& goals, int max_steps);
   const Posture& posture() const override { return m_posture; }
@@ -202,6 +208,7 @@ class PikSolver final : public PostureSolver {
   double m_counted_sum = 0.0;
   bool m_elbow_pending = false;  // an elbow goal farther than elbow_tolerance
   std::array<bool, 2> m_observer_fired{};
+  bool m_cold = true;  // no solve since construction or reset(): the next one may take cold_start_steps
   IkStepReport m_step_report;
   PointJacobian m_jacobian;
   BodyVector m_delta;
