@@ -35,6 +35,7 @@ struct EvaluateArgs {
   std::string analytic_trunk =
       ik::kAnalyticTrunkModelNames[static_cast<std::size_t>(ik::AnalyticSettings{}.trunk_model)];
   bool truth_goals = false;
+  int pik_cold_start = ik::PikSettings{}.cold_start_steps;
   std::string scene;     // built-in scene or scene file: collision precision/recall and reach tags
   std::string settings;  // pipeline settings JSON (vision, collision and reach thresholds)
 };
@@ -68,6 +69,7 @@ json evaluationJson(const pipeline::EvaluationResult& r) {
       {"analytic_use_cog", r.analytic_use_cog},
       {"analytic_trunk", ik::kAnalyticTrunkModelNames[static_cast<std::size_t>(r.analytic_trunk)]},
       {"pik_hierarchy", std::string(ik::hierarchyName(r.pik_hierarchy))},
+      {"pik_cold_start_steps", r.pik_cold_start_steps},  // 0: each PIK's own budget
       {"goals_from_truth", r.goals_from_truth}};
   j["vision"] = {
       {"head_mm", errorJson(r.vision_head)},
@@ -139,11 +141,15 @@ void printText(const pipeline::EvaluationResult& r) {
               static_cast<long long>(r.frames), r.image_width, r.image_height,
               static_cast<unsigned long long>(r.seed));
   std::printf("solvers' skeleton: %s\n", r.skeleton_source.c_str());
-  std::printf("variant: analytic %s trunk %s CoG, PIK %s task hierarchy, solver goals from %s\n\n",
-              ik::kAnalyticTrunkModelNames[static_cast<std::size_t>(r.analytic_trunk)],
-              r.analytic_use_cog ? "with" : "without",
-              std::string(ik::hierarchyName(r.pik_hierarchy)).c_str(),
-              r.goals_from_truth ? "GROUND TRUTH (diagnosis)" : "vision");
+  const std::string cold_start = r.pik_cold_start_steps == 0
+                                     ? std::string("its own budget (the paper's protocol)")
+                                     : std::to_string(r.pik_cold_start_steps) + " steps";
+  std::printf(
+      "variant: analytic %s trunk %s CoG, PIK %s task hierarchy, PIK first frame %s, solver goals from "
+      "%s\n\n",
+      ik::kAnalyticTrunkModelNames[static_cast<std::size_t>(r.analytic_trunk)],
+      r.analytic_use_cog ? "with" : "without", std::string(ik::hierarchyName(r.pik_hierarchy)).c_str(),
+      cold_start.c_str(), r.goals_from_truth ? "GROUND TRUTH (diagnosis)" : "vision");
   std::printf(
       "(a) Table 2 layout: wrist error to the vision goal, mm (ours: mean = the paper's \"RMSE\" column)\n");
   std::printf("  %-26s %8s %8s %8s %9s | %12s %8s\n", "case", "mean", "rmse", "std", "reach.rmse",
@@ -217,6 +223,7 @@ void runEvaluate(const EvaluateArgs& a, const GlobalOptions& global) {
   o.analytic.trunk_model =
       a.analytic_trunk == "paper" ? ik::AnalyticTrunkModel::Paper : ik::AnalyticTrunkModel::Balanced;
   o.goals_from_truth = a.truth_goals;
+  o.pik_cold_start_steps = a.pik_cold_start;
   if (!a.scene.empty()) o.scene = sceneArgument(a.scene);
   if (!a.settings.empty()) {
     std::ifstream in(a.settings);
@@ -287,6 +294,11 @@ const CommandRegistration registration(61, [](CLI::App& root, const GlobalOption
          "Analytic trunk model: balanced (lower body, back and thorax balance head and CoG) or paper "
          "(one rigid trunk along head - CoG, paper 5.1)")
       ->check(CLI::IsMember({"balanced", "paper"}))
+      ->capture_default_str();
+  cmd->add_option("--pik-cold-start", a->pik_cold_start,
+                  "Steps every PIK may take on the first frame, from the calibration posture; 0 = each PIK's "
+                  "own budget (the paper's protocol, to reproduce Table 2's PIK + 1 lag)")
+      ->check(CLI::Range(0, 1000))
       ->capture_default_str();
   cmd->add_flag("--truth-goals", a->truth_goals,
                 "Diagnosis: solvers get the true head, wrists and CoM instead of the vision goals");

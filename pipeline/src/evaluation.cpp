@@ -89,8 +89,14 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
   settings.solvers.mode = SolverMode::Both;
   ik::PikSettings pik_settings;
   pik_settings.hierarchy = options.pik_hierarchy;
+  if (options.pik_cold_start_steps < 0)
+    throw std::invalid_argument("evaluate: the PIK cold start must be 0 (each budget) or a number of steps");
+  auto coldStart = [&](ik::PikSettings& s) {
+    s.cold_start_steps = options.pik_cold_start_steps == 0 ? s.steps : options.pik_cold_start_steps;
+  };
   ik::PikSettings live_settings = pik_settings;
   live_settings.steps = options.live_pik_steps;
+  coldStart(live_settings);
   FramePipeline pipeline(source.rig(), skeleton, settings,
                          std::make_unique<ik::AnalyticSolver>(skeleton, options.analytic),
                          std::make_unique<ik::PikSolver>(skeleton, live_settings));
@@ -103,6 +109,7 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
     }
     ik::PikSettings s = pik_settings;
     s.steps = steps;
+    coldStart(s);
     side_by_side.push_back(std::make_unique<ik::PikSolver>(skeleton, s));
   }
 
@@ -113,6 +120,7 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
   r.seed = options.source.appearance.seed;
   r.analytic_use_cog = options.analytic.use_cog;
   r.pik_hierarchy = options.pik_hierarchy;
+  r.pik_cold_start_steps = options.pik_cold_start_steps;
   r.analytic_trunk = options.analytic.trunk_model;
   r.goals_from_truth = options.goals_from_truth;
   std::optional<ik::AnalyticSolver> truth_analytic;

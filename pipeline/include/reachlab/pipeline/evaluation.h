@@ -32,6 +32,9 @@ struct EvaluationOptions {
   // (no head goal, no thorax facing) for every PIK.
   ik::AnalyticSettings analytic;
   ik::PikHierarchy pik_hierarchy = ik::PikSettings{}.hierarchy;
+  // Steps every PIK may take on the first frame (PikSettings::cold_start_steps, default 30);
+  // 0 = each PIK's own budget, the paper's protocol (every budget from the calibration posture).
+  int pik_cold_start_steps = ik::PikSettings{}.cold_start_steps;
   // Diagnosis: the evaluated solvers get the true head, wrists and CoM (as the CoG) instead of
   // the vision goals, separating IK error from vision error. Vision still runs (with its own
   // analytic elbow feedback) and is scored as usual.
@@ -69,6 +72,7 @@ struct EvaluationResult {
   std::string skeleton_source;   // how the solvers' skeleton was obtained
   bool analytic_use_cog = true;  // the solver variant evaluated
   ik::PikHierarchy pik_hierarchy = ik::PikHierarchy::ReachLab;
+  int pik_cold_start_steps = 0;  // as in EvaluationOptions
   ik::AnalyticTrunkModel analytic_trunk = ik::AnalyticTrunkModel::Balanced;
   bool goals_from_truth = false;
   // Vision goals against the true head centre and wrist joint centres, metres.
