@@ -2,6 +2,8 @@
 // precision/recall, and one short evaluation whose errors must match their definitions.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -88,6 +90,29 @@ TEST(Evaluation, TruthGoalsMakeGoalAndTruthWristErrorsAgree) {
                  return bad;
                }()),
                std::invalid_argument);
+}
+
+// The paper's protocol (--pik-cold-start 0): every PIK budget starts from the calibration
+// posture with its own steps, so one step per frame lags the box held from the first frame;
+// the live default lets the first frame take 30 steps and PIK + 1 then tracks.
+TEST(Evaluation, ColdStartZeroGivesEachPikItsOwnBudgetFromTheFirstFrame) {
+  pipeline::EvaluationOptions o;
+  o.source.motion = "imaginary-box";
+  o.source.seconds = 0.3;
+  o.source.rig.image_size = {320, 240};
+  o.goals_from_truth = true;
+  const pipeline::EvaluationResult live = pipeline::runEvaluation(o);
+  o.pik_cold_start_steps = 0;
+  const pipeline::EvaluationResult paper = pipeline::runEvaluation(o);
+  EXPECT_EQ(paper.pik_cold_start_steps, 0);
+  const double live_rmse = live.solver("pik1")->goal[0].rmse(),
+               paper_rmse = paper.solver("pik1")->goal[0].rmse();
+  std::printf("[cold start] pik1 left wrist to goal over 0.3 s: live %.2f mm, paper protocol %.2f mm\n",
+              1e3 * live_rmse, 1e3 * paper_rmse);
+  EXPECT_LT(live_rmse, 0.002);
+  EXPECT_GT(paper_rmse, 10.0 * live_rmse);
+  o.pik_cold_start_steps = -1;
+  EXPECT_THROW(pipeline::runEvaluation(o), std::invalid_argument);
 }
 
 }  // namespace
