@@ -2,10 +2,9 @@
 // precision/recall, and one short evaluation whose errors must match their definitions.
 #include <gtest/gtest.h>
 
-#include <cstdio>
-
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <random>
 #include <vector>
