@@ -293,14 +293,19 @@ PerformerPose buildPose(const PerformerModel& model, const BodyPosture& posture)
   PerformerPose pose = buildOnce(model, posture, shift);
   if (!posture.balance) return pose;
   // The CoM moves with most of the body when the pelvis shifts: a few fixed-point steps put it
-  // over the foot point (the ankles stay where they are).
+  // back over where it is in the quiet stance (the ankles stay where they are).
+  const Eigen::Vector2d target = standingComXY(model);
   for (int i = 0; i < 8; ++i) {
-    const Eigen::Vector3d com = centreOfMass(model, pose);
-    if (com.head<2>().norm() < 1e-4) break;
-    shift -= com.head<2>();
+    const Eigen::Vector2d off = centreOfMass(model, pose).head<2>() - target;
+    if (off.norm() < 1e-4) break;
+    shift -= off;
     pose = buildOnce(model, posture, shift);
   }
   return pose;
+}
+
+Eigen::Vector2d standingComXY(const PerformerModel& model) {
+  return centreOfMass(model, calibrationPose(model)).head<2>();
 }
 
 PerformerPose calibrationPose(const PerformerModel& model) {

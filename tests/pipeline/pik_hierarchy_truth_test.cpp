@@ -51,13 +51,15 @@ const MotionErrors& run(const std::string& motion, ik::PikHierarchy h) {
 // performer, which costs ~10 cm at shoulders and elbows. Measured before the ReachLab hierarchy
 // existed (102.3 / 113.2 / 37.6 mm, docs/results.md), re-measured on 2026-12-22 when the
 // performer's calibration took its soft-kneed stance (1.7 cm lower; the paper's rigid body
-// then stands at the right height) and the first frame got a cold-start budget: a change here
-// changed the paper solver (its body stays rigid: head on the thorax, no clavicle).
+// then stands at the right height), the performer's balance kept its CoM where it stands at
+// calibration (1.4 cm in front of the ankles, not over them: the true hips 2 cm further
+// forward) and the first frame got a cold-start budget: a change here changed the paper
+// solver (its body stays rigid: head on the thorax, no clavicle).
 TEST(PikHierarchyTruth, PaperHierarchyIsUnchangedOnTheBox) {
   const MotionErrors& e = run("imaginary-box", ik::PikHierarchy::Paper);
-  EXPECT_NEAR(rmsMm(e, ComparedPoint::ShoulderLeft), 100.1, 1.0);
-  EXPECT_NEAR(rmsMm(e, ComparedPoint::ElbowRight), 111.8, 1.5);
-  EXPECT_NEAR(rmsMm(e, ComparedPoint::Head), 30.4, 1.0);
+  EXPECT_NEAR(rmsMm(e, ComparedPoint::ShoulderLeft), 99.7, 1.0);
+  EXPECT_NEAR(rmsMm(e, ComparedPoint::ElbowRight), 111.3, 1.5);
+  EXPECT_NEAR(rmsMm(e, ComparedPoint::Head), 34.4, 1.0);
   EXPECT_LT(1e3 * e.wrist_goal.rmse(), 1.0);
 }
 

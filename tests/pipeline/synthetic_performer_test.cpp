@@ -127,7 +127,7 @@ TEST(PerformerModel, MassFractionsSumToOneAndRestPostureMatchesTheTrueSkeleton) 
 }
 
 // Every built-in motion keeps segment lengths, keeps the feet on the floor, keeps the body in
-// both views, and (when it balances) keeps the CoM over the foot point.
+// both views, and (when it balances) keeps the CoM over its place in the calibration stance.
 TEST(BuiltinMotions, KeepLengthsFeetViewAndBalance) {
   const PerformerModel m = makePerformerModel(1.75);
   const StereoCalibration rig = makeStereoRig();
@@ -160,7 +160,7 @@ TEST(BuiltinMotions, KeepLengthsFeetViewAndBalance) {
           ASSERT_LT(px.y, 475.0) << name;
         }
       if (name == "far-lateral-reach" || name == "forward-reach" || name == "imaginary-box") {
-        ASSERT_LT(g.com_W.head<2>().norm(), 0.005) << name << " t=" << t;
+        ASSERT_LT((g.com_W.head<2>() - standingComXY(m)).norm(), 0.005) << name << " t=" << t;
       }
       max_pelvis_shift =
           std::max(max_pelvis_shift,

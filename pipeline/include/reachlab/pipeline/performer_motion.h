@@ -31,7 +31,10 @@ struct BodyPosture {
       kStandingKneeBendDrop;                   // pelvis lowered by this fraction of the height (soft knees)
   std::array<double, 2> clavicle_elevation{};  // shoulder shrug, indexed by ik::Side
   std::array<ArmPosture, 2> arm;               // indexed by ik::Side
-  bool balance = false;  // shift the pelvis so the CoM projects onto the foot point (0, 0)
+  // Shift the pelvis so the CoM stays over its place in the quiet stance (standingComXY): a
+  // standing person's CoM lies a few centimetres in front of the ankles, and balancing onto the
+  // ankles' mid-point instead moved the pelvis 2 cm back of the calibration from the first frame.
+  bool balance = false;
   Eigen::Vector2d pelvis_shift = Eigen::Vector2d::Zero();  // extra horizontal pelvis offset
 };
 
@@ -45,6 +48,8 @@ PerformerPose buildPose(const PerformerModel& model, const BodyPosture& posture)
 // above the legs lowered by kStandingKneeBendDrop x height and the knees bent to keep the feet
 // where they are. Its joint centres are trueCalibrationJoints'.
 PerformerPose calibrationPose(const PerformerModel& model);
+// Horizontal (x, y) of the CoM in the calibration posture: where balanced postures keep it.
+Eigen::Vector2d standingComXY(const PerformerModel& model);
 
 // A motion: pose as a function of time on [0, duration()].
 class PerformerMotion {
