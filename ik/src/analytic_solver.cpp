@@ -211,6 +211,7 @@ AnalyticSolver::AnalyticSolver(const Skeleton& skeleton, const AnalyticSettings&
   m_rest_forward = m_rest_axes.col(0);
   m_balance_points = massPoints(m_settings.balance_masses);
   m_balance_forward_W = m_skeleton.subject_height * m_rest_forward;
+  m_standing_com_xy = balancedCom(skeleton.rest_W).head<2>();
 
   for (int s = 0; s < 2; ++s) {
     const Side side = static_cast<Side>(s);
@@ -688,7 +689,7 @@ SolveStatus AnalyticSolver::solveTrunkBalanced(const EffectorGoals& goals) {
   const double support = m_settings.support_weight;
   // In the horizontal plane, forward and sideways: the silhouette centroid is area-weighted
   // both ways (and its depth poorly measured), see support_weight.
-  cog.head<2>() -= support * (cog - m_skeleton.rest(Joint::Foot)).head<2>();
+  cog.head<2>() -= support * (cog.head<2>() - m_standing_com_xy);
   Eigen::Vector4d x = m_balance_x;
   if (!with_cog) x.head<2>().setZero();  // no CoG: the lower body stands upright
   bool converged = false, at_limit = false;

@@ -256,20 +256,22 @@ TEST(AnalyticBalancedTrunk, TheGirdleCarriesTheShoulderUpToThreeCentimetresTowar
   }
 }
 
-// With the support weight the CoM target moves from the CoG toward the foot point.
-TEST(AnalyticBalancedTrunk, SupportWeightPullsTheCentreOfMassTowardTheFoot) {
+// With the support weight the CoM target moves from the CoG toward the support point: where
+// the CoM stands in the calibration posture (a few centimetres in front of the foot point).
+TEST(AnalyticBalancedTrunk, SupportWeightPullsTheCentreOfMassTowardItsStandingPlace) {
   const Skeleton sk = defaultSkeleton(1.75);
   for (double support : {0.0, 0.5, 1.0}) {
     AnalyticSettings settings;
     settings.support_weight = support;
     AnalyticSolver solver(sk, settings);
+    const Eigen::Vector2d standing = solver.posture().com_W.head<2>();
+    EXPECT_GT(standing.x() - sk.rest(Joint::Foot).x(), 0.005);  // the feet reach forward
     EffectorGoals g;
     g.head_W = sk.rest(Joint::Head) + Eigen::Vector3d(0.1, 0.0, -0.02);
     g.cog_W = solver.posture().com_W + Eigen::Vector3d(0.04, -0.02, 0.0);
     for (int frame = 0; frame < 8; ++frame) solver.solve(g);
     // Forward and sideways alike.
-    const Eigen::Vector2d expected((1.0 - support) * g.cog_W->head<2>() +
-                                   support * sk.rest(Joint::Foot).head<2>());
+    const Eigen::Vector2d expected((1.0 - support) * g.cog_W->head<2>() + support * standing);
     EXPECT_LT((solver.posture().com_W.head<2>() - expected).norm(), 1e-4) << support;
   }
 }

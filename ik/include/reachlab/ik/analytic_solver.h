@@ -60,14 +60,21 @@ struct AnalyticSettings {
   // the eyes level when they bend; 1 = head rigid on the thorax, as the paper's trunk).
   double neck_lean = 0.45;
   // Balanced: where the whole-body CoM is put in the horizontal plane, between the measured CoG
-  // (0) and the support point, the virtual foot (1: static balance, as the numeric IK's CoM
-  // task). The frontal stereo pair sees the silhouette centroid's depth poorly, and the
-  // centroid weighs the body by its image area, not its mass: leaning or holding the arms in
-  // front moves it 5–7 cm ahead of the true CoM, which a standing person keeps over the feet;
-  // an arm raised sideways (thin, so large in the image for its mass) moves it 2.5–4 cm further
-  // to that side than the true CoM, and a CoG taken as measured sideways over-tilts the thorax
-  // (the hanging arm's shoulder 3 cm low on a lateral reach).
-  double support_weight = 0.8;
+  // (0) and the support point (1: static balance, as the numeric IK's CoM task). The frontal
+  // stereo pair sees the silhouette centroid's depth poorly, and the centroid weighs the body
+  // by its image area, not its mass: leaning or holding the arms in front moves it 5–7 cm ahead
+  // of the true CoM, which a standing person keeps over the feet; an arm raised sideways (thin,
+  // so large in the image for its mass) moves it 2.5–4 cm further to that side than the true
+  // CoM, and a CoG taken as measured sideways over-tilts the thorax (the hanging arm's shoulder
+  // 3 cm low on a lateral reach). The support point is where the CoM stands in the calibration
+  // posture, as the numeric IK's balance goal: a standing person's CoM lies a few centimetres in
+  // front of the ankles (the virtual foot under the back put the hips 2 cm behind a performer
+  // balancing like that). 0.9 since the support point moved there, measured on the built-in
+  // motions with vision goals: 0.8 left the centroid's forward bias in the hips, which then
+  // missed forward-reach's behind-cube contact at 640x480 (0 % recall); 0.9 gives 93 % with all
+  // shoulders <= 26 mm; 1.0 gives 100 % recall but 90 % precision and lateral-reach's shoulder
+  // at 28.6 mm.
+  double support_weight = 0.9;
   // Balanced: largest tilt of the lower body or of the thorax from upright, radians.
   double max_trunk_tilt = 1.0;
   BalanceMasses balance_masses;
@@ -200,9 +207,10 @@ class AnalyticSolver final : public PostureSolver {
   // by the settings and skeleton: built once, not in every Newton residual.
   MassPoints m_balance_points;
   Eigen::Vector3d m_balance_forward_W = Eigen::Vector3d::Zero();
-  Eigen::Vector3d m_rest_up = Eigen::Vector3d::UnitZ();      // trunk longitudinal axis L
-  Eigen::Vector3d m_rest_right = -Eigen::Vector3d::UnitY();  // lateral axis, to the right
-  std::array<Eigen::Vector3d, 2> m_a0{}, m_f0{}, m_g0{};     // rest upper-arm frame per side
+  Eigen::Vector3d m_rest_up = Eigen::Vector3d::UnitZ();         // trunk longitudinal axis L
+  Eigen::Vector2d m_standing_com_xy = Eigen::Vector2d::Zero();  // balanced CoM at calibration, (x, y)
+  Eigen::Vector3d m_rest_right = -Eigen::Vector3d::UnitY();     // lateral axis, to the right
+  std::array<Eigen::Vector3d, 2> m_a0{}, m_f0{}, m_g0{};        // rest upper-arm frame per side
   std::array<double, 2> m_reach_min{}, m_reach_max{};
   // cos/sin of the coarse samples k·step and of the fine offsets j·fine_step, j = ±1..±m.
   std::vector<double> m_coarse_cos, m_coarse_sin, m_fine_cos, m_fine_sin;
