@@ -520,11 +520,27 @@ void MainWindow::showFrame(const PipelineController::ResultPtr& result) {
   }
   // Collisions of this frame: the obstacle and the body segment turn red (the solvers'
   // postures, and the true body when it is shown).
-  std::vector<bool> colliding(m_world_scene.obstacles.size(), false);
-  for (std::size_t i = 0; i < colliding.size(); ++i)
-    colliding[i] = r.collision_analytic.obstacleColliding(i) || r.collision_numeric.obstacleColliding(i) ||
-                   (m_view.truth_3d && r.truth && r.collision_truth.obstacleColliding(i));
-  a.setObstaclesColliding(colliding);
+  // Side by side, each view's obstacles show its own solver's contacts (the numeric view's
+  // stayed grey while its body was red); overlaid, either solver's.
+  const std::size_t obstacle_count = m_world_scene.obstacles.size();
+  std::vector<bool>& colliding = m_colliding_any;
+  std::vector<bool>& colliding_analytic = m_colliding_analytic;
+  std::vector<bool>& colliding_numeric = m_colliding_numeric;
+  colliding.assign(obstacle_count, false);
+  colliding_analytic.assign(obstacle_count, false);
+  colliding_numeric.assign(obstacle_count, false);
+  for (std::size_t i = 0; i < obstacle_count; ++i) {
+    const bool truth = m_view.truth_3d && r.truth && r.collision_truth.obstacleColliding(i);
+    colliding_analytic[i] = r.collision_analytic.obstacleColliding(i) || truth;
+    colliding_numeric[i] = r.collision_numeric.obstacleColliding(i) || truth;
+    colliding[i] = colliding_analytic[i] || colliding_numeric[i];
+  }
+  if (m_view.side_by_side) {
+    a.setObstaclesColliding(colliding_analytic);
+    b.setObstaclesColliding(colliding_numeric);
+  } else {
+    a.setObstaclesColliding(colliding);
+  }
   m_obstacles->setColliding(colliding);
   a.setSkeletonHighlight(SkeletonSlot::Analytic, widgets::collidingBones(r.collision_analytic));
   numeric_view.setSkeletonHighlight(SkeletonSlot::Numeric, widgets::collidingBones(r.collision_numeric));
@@ -721,7 +737,10 @@ void MainWindow::onSceneEdited(const ik::Scene& scene) {
   m_scene[0]->setObstacles(scene.obstacles);
   m_scene[0]->setEditedObstacle(edited < static_cast<int>(scene.obstacles.size()) ? edited : -1);
   m_scene[0]->setTargets(scene.targets);
-  if (m_view.side_by_side) m_scene[1]->setObstacles(scene.obstacles);
+  // The right view too, shown or not: switching to side by side later must find them there
+  // (it showed no obstacles when the scene came first).
+  m_scene[1]->setObstacles(scene.obstacles);
+  m_scene[1]->setTargets(scene.targets);
   m_scene[0]->render();
   // The whole scene goes to the worker as one value; it swaps it in between frames.
   if (pipeline::CollisionStage* stage = m_collision) {

@@ -164,6 +164,8 @@ class MainWindow : public QMainWindow {
   pipeline::PipelineSettings m_settings;
   std::string m_description;
   ik::Scene m_world_scene;
+  // Per-frame obstacle contact flags (kept to reuse their storage): either solver, each solver.
+  std::vector<bool> m_colliding_any, m_colliding_analytic, m_colliding_numeric;
   std::array<std::unique_ptr<ik::ReachCloud>, 2> m_clouds;  // GUI copies, per SolverKind
   int m_cloud_generation = 0;  // bumps when the clouds are cleared or the pipeline changes
   widgets::ViewOptions m_view;

@@ -15,6 +15,7 @@
 #include "reachlab/widgets/pipeline_status_bar.h"
 #include "reachlab/widgets/recording_panel.h"
 #include "reachlab/widgets/session_player.h"
+#include "support/qt_wait.h"
 
 namespace reachlab::app {
 namespace {
@@ -58,7 +59,7 @@ TEST(WorkstationSession, RecordedDemoFramesPlayBackWithTheSameFrameCount) {
   widgets::RecordingPanel& panel = window.recordingPanel();
   panel.setPath(path);
   ASSERT_TRUE(panel.start()) << panel.status().error.toStdString();
-  QTRY_VERIFY_WITH_TIMEOUT(window.controller().stats().state == pipeline::RunnerState::Finished, 60000);
+  RL_WAIT_FOR(window.controller().stats().state == pipeline::RunnerState::Finished, 60000);
   const sessions::SessionWriterStats stats = panel.stop();
   ASSERT_GT(stats.frames_written, 0);
   EXPECT_EQ(stats.frames_written, stats.frames_received);
@@ -88,7 +89,7 @@ TEST(WorkstationSession, AnAppliedCalibrationRebuildsTheSolversWithItsSkeleton) 
   emit window.calibrationFlow().calibrationApplied(outcome);
   EXPECT_DOUBLE_EQ(window.pipelineSkeleton().upper_arm_length[0], 0.31);
   EXPECT_NE(window.pipelineStatusBar().currentMessage().indexOf("calibrated skeleton"), -1);
-  QTRY_VERIFY_WITH_TIMEOUT(window.controller().stats().state == pipeline::RunnerState::Finished, 60000);
+  RL_WAIT_FOR(window.controller().stats().state == pipeline::RunnerState::Finished, 60000);
   EXPECT_EQ(window.controller().framesPublished(), 5);
 }
 

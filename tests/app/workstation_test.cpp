@@ -23,6 +23,7 @@
 #include "reachlab/widgets/scene_view.h"
 #include "reachlab/widgets/solver_stats_panel.h"
 #include "reachlab/widgets/stereo_view.h"
+#include "support/qt_wait.h"
 
 namespace reachlab::app {
 namespace {
@@ -49,9 +50,9 @@ TEST(Workstation, TheDemoProcessesFramesAndTheViewsUpdate) {
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
   ASSERT_TRUE(window.openSource(demo("arm-flex", false), 40));
-  QTRY_VERIFY_WITH_TIMEOUT(window.controller().stats().state == pipeline::RunnerState::Finished, 60000);
+  RL_WAIT_FOR(window.controller().stats().state == pipeline::RunnerState::Finished, 60000);
   window.controller().flush();
-  QTRY_VERIFY_WITH_TIMEOUT(window.lastShownIndex() == 39, 5000);
+  RL_WAIT_FOR(window.lastShownIndex() == 39, 5000);
   EXPECT_EQ(window.controller().framesPublished(), 40);
   EXPECT_EQ(window.controller().framesShown() + window.controller().framesDropped(), 40);
   for (int side = 0; side < 2; ++side) {
@@ -67,7 +68,7 @@ TEST(Workstation, TheDemoProcessesFramesAndTheViewsUpdate) {
   EXPECT_NE(window.statsPanel().cellText("iterations", 1), "–");
   EXPECT_TRUE(window.pipelineStatusBar().errorText().isEmpty());
   // The display's skipped frames are not reported as lost.
-  QTRY_VERIFY_WITH_TIMEOUT(window.pipelineStatusBar().rateText().contains("of 40 frames"), 5000);
+  RL_WAIT_FOR(window.pipelineStatusBar().rateText().contains("of 40 frames"), 5000);
   EXPECT_FALSE(window.pipelineStatusBar().lossIsAlarm())
       << window.pipelineStatusBar().lossText().toStdString();
 }
@@ -80,9 +81,9 @@ TEST(Workstation, SideBySidePutsEachSolverInItsOwnView) {
   view.side_by_side = true;
   window.setViewOptions(view);
   ASSERT_TRUE(window.openSource(demo("imaginary-box", false), 10));
-  QTRY_VERIFY_WITH_TIMEOUT(window.controller().stats().state == pipeline::RunnerState::Finished, 60000);
+  RL_WAIT_FOR(window.controller().stats().state == pipeline::RunnerState::Finished, 60000);
   window.controller().flush();
-  QTRY_VERIFY_WITH_TIMEOUT(window.lastShownIndex() == 9, 5000);
+  RL_WAIT_FOR(window.lastShownIndex() == 9, 5000);
   EXPECT_TRUE(window.sceneView(1).isVisible());
   EXPECT_TRUE(window.sceneView(0).skeletonVisible(widgets::SkeletonSlot::Analytic));
   EXPECT_FALSE(window.sceneView(0).skeletonVisible(widgets::SkeletonSlot::Numeric));
@@ -118,7 +119,7 @@ TEST(Workstation, ASettingChangedInThePanelReachesTheWorker) {
   window.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
   ASSERT_TRUE(window.openSource(demo("lateral-reach", true)));
-  QTRY_VERIFY_WITH_TIMEOUT(window.lastShownIndex() >= 0, 30000);
+  RL_WAIT_FOR(window.lastShownIndex() >= 0, 30000);
   ASSERT_NE(window.workerSolver(true), nullptr);
   const auto before = solverSettingsOnWorker(window);
   EXPECT_EQ(before.first.steps, 5);
@@ -142,8 +143,7 @@ TEST(Workstation, ASettingChangedInThePanelReachesTheWorker) {
   // And the numeric solver now runs at most one step per frame.
   // Frames the worker processes after the change (it may be ahead of the display).
   const std::int64_t changed_at = window.controller().stats().frames_processed;
-  QTRY_VERIFY_WITH_TIMEOUT(window.controller().framesShown() > 0 && window.lastShownIndex() > changed_at + 2,
-                           30000);
+  RL_WAIT_FOR(window.controller().framesShown() > 0 && window.lastShownIndex() > changed_at + 2, 30000);
   EXPECT_LE(window.statsPanel().cellText("iterations", 1).toInt(), 1);
   EXPECT_TRUE(window.pipelineStatusBar().errorText().isEmpty());
 }
@@ -153,7 +153,7 @@ TEST(Workstation, ClosingTheWindowStopsTheWorkerCleanly) {
   window->show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
   ASSERT_TRUE(window->openSource(demo("imaginary-box", true)));
-  QTRY_VERIFY_WITH_TIMEOUT(window->lastShownIndex() >= 0, 30000);
+  RL_WAIT_FOR(window->lastShownIndex() >= 0, 30000);
   EXPECT_EQ(window->controller().stats().state, pipeline::RunnerState::Running);
   const auto started = std::chrono::steady_clock::now();
   window->close();
@@ -199,10 +199,20 @@ TEST(Workstation, ObstacleEditsChangeTheCollisionResults) {
   scene.targets.push_back({"shelf", Eigen::Vector3d(0.45, -0.2, 1.2), 0.05});
   window.setScene(scene);
   ASSERT_TRUE(window.openSource(demo("imaginary-box", true)));
-  QTRY_VERIFY_WITH_TIMEOUT(window.sceneView(0).collidingObstacleCount() == 1, 30000);
+  RL_WAIT_FOR(window.sceneView(0).collidingObstacleCount() == 1, 30000);
   EXPECT_GT(window.sceneView(0).highlightedBoneCount(widgets::SkeletonSlot::Analytic) +
                 window.sceneView(0).highlightedBoneCount(widgets::SkeletonSlot::Numeric),
             0);
+  // Side by side each view colours the box by its own solver: both touch it here (the numeric
+  // view's box stayed grey while its body was red).
+  widgets::ViewOptions view = window.controlPanel().viewOptions();
+  view.side_by_side = true;
+  window.setViewOptions(view);
+  RL_WAIT_FOR(window.sceneView(1).collidingObstacleCount() == 1, 30000);
+  EXPECT_EQ(window.sceneView(0).collidingObstacleCount(), 1);
+  EXPECT_GT(window.sceneView(1).highlightedBoneCount(widgets::SkeletonSlot::Numeric), 0);
+  view.side_by_side = false;
+  window.setViewOptions(view);
   // Move it 2 m behind the subject, as the box widget or the panel would.
   box.position_W = Eigen::Vector3d(-2.0, 0.0, 1.25);
   window.obstaclePanel().updateObstacle(0, box);
@@ -210,12 +220,12 @@ TEST(Workstation, ObstacleEditsChangeTheCollisionResults) {
   // The worker swaps the scene in at a frame boundary: a few frames later nothing collides.
   // The worker may be ahead of the display: wait for frames it processes after the edit.
   const std::int64_t edited_at = window.controller().stats().frames_processed;
-  QTRY_VERIFY_WITH_TIMEOUT(window.lastShownIndex() > edited_at + 3, 30000);
+  RL_WAIT_FOR(window.lastShownIndex() > edited_at + 3, 30000);
   EXPECT_EQ(window.sceneView(0).collidingObstacleCount(), 0);
   EXPECT_EQ(window.sceneView(0).highlightedBoneCount(widgets::SkeletonSlot::Analytic), 0);
   EXPECT_EQ(window.sceneView(0).highlightedBoneCount(widgets::SkeletonSlot::Numeric), 0);
   // The reach cloud arrives from the worker on the status timer.
-  QTRY_VERIFY_WITH_TIMEOUT(window.sceneView(0).reachPointCount() > 0, 30000);
+  RL_WAIT_FOR(window.sceneView(0).reachPointCount() > 0, 30000);
 }
 
 }  // namespace
@@ -289,7 +299,7 @@ TEST(Workstation, SceneFilesAndMeshesLoadSaveAndReachTheWorker) {
   EXPECT_EQ(window.scene().obstacles[0].shape, ik::ObstacleShape::Mesh);
   EXPECT_EQ(window.scene().obstacles[0].name, "wall");
   ASSERT_TRUE(window.openSource(demo("imaginary-box", true)));
-  QTRY_VERIFY_WITH_TIMEOUT(window.sceneView(0).collidingObstacleCount() == 1, 30000);
+  RL_WAIT_FOR(window.sceneView(0).collidingObstacleCount() == 1, 30000);
   // Saved with the mesh next to the scene file, it refers to it relatively and loads again.
   const QString with_mesh = dir.filePath("wall_scene.json");
   ASSERT_TRUE(window.saveScene(with_mesh));
@@ -325,7 +335,7 @@ TEST(Workstation, AReopenedWorkerKeepsThePriorityTheProcessStartedWith) {
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
   for (int open = 0; open < 2; ++open) {
     ASSERT_TRUE(window.openSource(demo("arm-flex", true)));
-    QTRY_VERIFY_WITH_TIMEOUT(window.controller().framesShown() >= 2, 30000);
+    RL_WAIT_FOR(window.controller().framesShown() >= 2, 30000);
     auto promise = std::make_shared<std::promise<int>>();
     auto future = promise->get_future();
     window.controller().post([promise](pipeline::FrameSource&, pipeline::FrameProcessor&) {

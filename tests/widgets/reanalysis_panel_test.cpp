@@ -27,6 +27,7 @@
 #include "reachlab/widgets/reanalysis_panel.h"
 #include "reachlab/widgets/session_player.h"
 #include "reachlab/widgets/session_report_view.h"
+#include "support/qt_wait.h"
 
 namespace reachlab::widgets {
 namespace {
@@ -139,7 +140,7 @@ TEST(ReanalysisPanel, ALongRunShowsItsProgressAndCancelsHalfWayWithoutWriting) {
   options.pik_steps = {5, 10, 20, 40};
   panel.setOptions(options);
   ASSERT_TRUE(panel.start());
-  QTRY_VERIFY_WITH_TIMEOUT(panel.progressDialog()->value() >= 250 || !panel.running(), 120000);
+  RL_WAIT_FOR(panel.progressDialog()->value() >= 250 || !panel.running(), 120000);
   ASSERT_TRUE(panel.running()) << "the run ended before a quarter was reported";
   EXPECT_LT(panel.progressDialog()->value(), 1000);
   EXPECT_TRUE(panel.progressDialog()->isVisible());

@@ -17,6 +17,7 @@
 #include "reachlab/widgets/palette.h"
 #include "reachlab/widgets/recording_panel.h"
 #include "reachlab/widgets/session_player.h"
+#include "support/qt_wait.h"
 
 namespace reachlab::widgets {
 namespace {
@@ -147,7 +148,7 @@ TEST(RecordingPlayback, RecordStopOpenPlaysBackTheSamePostures) {
   player.seek(player.frameCount() - 4);
   player.play();
   EXPECT_TRUE(player.playing());
-  QTRY_VERIFY_WITH_TIMEOUT(!player.playing(), 3000);
+  RL_WAIT_FOR(!player.playing(), 3000);
   EXPECT_EQ(player.currentFrame(), player.frameCount() - 1) << "played to the end and stopped";
   EXPECT_FALSE(player.showAnalysis("no-such-analysis"));
   EXPECT_TRUE(player.statusText().contains("no-such-analysis")) << player.statusText().toStdString();
