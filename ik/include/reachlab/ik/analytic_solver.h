@@ -86,8 +86,11 @@ struct AnalyticSettings {
   // (20 more candidates per arm). 1 to 4.
   int swivel_refined_minima = 2;
   ShoulderEulerLimits shoulder_limits;  // radians
-  double elbow_min = 0.0;               // elbow flexion range, radians (0 = straight)
-  double elbow_max = 2.6;
+  // Elbow flexion range, radians (0 = straight). 2.70 (155°) as the numeric IK's anatomical
+  // limit (JointLimits::anatomical: active ~150°, passive ~160°); at 2.6 (149°) a hand on the
+  // cheek (hands-cross-face) was out of the analytic arm's reach in 43 of 271 frames.
+  double elbow_min = 0.0;
+  double elbow_max = 2.70;
   // Weight of the squared limit violation (normalised by the half range) in the swivel cost:
   // large, so a swivel inside the limits always wins when one exists.
   double limit_penalty = 1e6;
