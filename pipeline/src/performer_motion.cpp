@@ -271,12 +271,16 @@ class ProceduralMotion final : public PerformerMotion {
  public:
   using Posture = BodyPosture (*)(const PerformerModel&, double);
   ProceduralMotion(std::string name, double duration, Posture posture, const PerformerModel& model)
-      : m_name(std::move(name)), m_duration(duration), m_posture(posture), m_model(model) {}
+      : m_name(std::move(name)),
+        m_duration(duration),
+        m_posture(posture),
+        m_model(model),
+        m_standing_com_xy(standingComXY(m_model)) {}
   std::string name() const override { return m_name; }
   double duration() const override { return m_duration; }
   double subjectHeight() const override { return m_model.height; }
   void evaluate(double t_s, PerformerPose& pose) const override {
-    pose = buildPose(m_model, m_posture(m_model, std::clamp(t_s, 0.0, m_duration)));
+    pose = buildPose(m_model, m_posture(m_model, std::clamp(t_s, 0.0, m_duration)), m_standing_com_xy);
   }
 
  private:
@@ -284,17 +288,24 @@ class ProceduralMotion final : public PerformerMotion {
   double m_duration;
   Posture m_posture;
   PerformerModel m_model;
+  Eigen::Vector2d m_standing_com_xy;  // the balance target, once per model
 };
 
 }  // namespace
 
 PerformerPose buildPose(const PerformerModel& model, const BodyPosture& posture) {
+  return posture.balance ? buildPose(model, posture, standingComXY(model))
+                         : buildOnce(model, posture, posture.pelvis_shift);
+}
+
+PerformerPose buildPose(const PerformerModel& model, const BodyPosture& posture,
+                        const Eigen::Vector2d& standing_com_xy) {
   Eigen::Vector2d shift = posture.pelvis_shift;
   PerformerPose pose = buildOnce(model, posture, shift);
   if (!posture.balance) return pose;
   // The CoM moves with most of the body when the pelvis shifts: a few fixed-point steps put it
   // back over where it is in the quiet stance (the ankles stay where they are).
-  const Eigen::Vector2d target = standingComXY(model);
+  const Eigen::Vector2d& target = standing_com_xy;
   for (int i = 0; i < 8; ++i) {
     const Eigen::Vector2d off = centreOfMass(model, pose).head<2>() - target;
     if (off.norm() < 1e-4) break;

@@ -42,6 +42,10 @@ struct BodyPosture {
 // is lowered when a leg could not reach), arms by two-bone IK, balance by a few fixed-point
 // steps on the pelvis shift. No allocation; never throws.
 PerformerPose buildPose(const PerformerModel& model, const BodyPosture& posture);
+// The same with the balance target given (standingComXY(model), which costs a pose of its own:
+// per-frame callers compute it once).
+PerformerPose buildPose(const PerformerModel& model, const BodyPosture& posture,
+                        const Eigen::Vector2d& standing_com_xy);
 
 // The calibration posture the performer stands in while the operator clicks its joints: the rest
 // posture (arms straight along the body) on the soft knees of every motion, i.e. everything
