@@ -312,7 +312,8 @@ void forwardKinematics(const BodyModel& model, const BodyVector& q, BodyKinemati
   }
 }
 
-void pointJacobian(const BodyModel& model, const BodyKinematics& kin, Joint joint, PointJacobian& J) {
+void pointJacobian(const BodyModel& model, const BodyKinematics& kin, Joint joint, PointJacobian& J,
+                   ClavicleColumns clavicle) {
   const unsigned moving = model.dofsMoving(joint);
   const Eigen::Vector3d& p = kin.position(joint);
   for (int d = 0; d < kBodyDofs; ++d) {
@@ -322,7 +323,7 @@ void pointJacobian(const BodyModel& model, const BodyKinematics& kin, Joint join
       J.col(d).setZero();
   }
   if (joint == Joint::Head) addHeadChain(model, kin, p, 1.0, J);
-  addClavicleColumns(kin, joint, 1.0, J);
+  if (clavicle == ClavicleColumns::Exact) addClavicleColumns(kin, joint, 1.0, J);
 }
 
 void comJacobian(const BodyModel& model, const BodyKinematics& kin, PointJacobian& J) {

@@ -340,17 +340,15 @@ void PikSolver::computeJacobians() {
   for (int s = 0; s < 2; ++s) {
     const Side side = static_cast<Side>(s);
     if (m_ik.active(m_wrist_task[s])) {
-      pointJacobian(m_model, m_kin, wristOf(side), m_jacobian);
       // The wrist task steers the arm as if the shoulder were fixed; the clavicle's lift is in
       // the kinematics and the next step takes it up. Its columns are small (~0.1 of the
       // shoulder's lever, along the arm at full stretch): with them an unreachable goal drove
       // the arm's elevation in 0.35 rad two-cycles to gain millimetres of shoulder lift.
-      if (m_kin.clavicle_elevation[s] != 0.0)
-        m_jacobian.middleCols<3>(dofIndex(shoulderFlexionOf(side))) -= m_kin.clavicle_jacobian[s];
+      pointJacobian(m_model, m_kin, wristOf(side), m_jacobian, ClavicleColumns::WithoutClavicle);
       m_ik.jacobian(m_wrist_task[s]) = m_jacobian;
     }
-    pointJacobian(m_model, m_kin, shoulderOf(side), m_jacobian);
-    m_jacobian.middleCols<3>(dofIndex(shoulderFlexionOf(side))).setZero();  // only the clavicle's columns
+    // The shoulder's place on the thorax (see computeErrors): the trunk dofs only.
+    pointJacobian(m_model, m_kin, shoulderOf(side), m_jacobian, ClavicleColumns::WithoutClavicle);
     m_ik.jacobian(m_shoulder_task[s]) = m_jacobian;
   }
   if (m_head_task >= 0 && m_ik.active(m_head_task)) {

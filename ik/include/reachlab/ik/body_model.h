@@ -205,9 +205,15 @@ struct BodyKinematics {
 // neck is the mid-shoulder point only while neither clavicle is raised). No allocation, no throw.
 void forwardKinematics(const BodyModel& model, const BodyVector& q, BodyKinematics& kin);
 
+// Whether a Jacobian carries the clavicle's coupling (an arm's elevation lifts its shoulder).
+// Exact = the derivative of forwardKinematics; WithoutClavicle treats the shoulder as fixed
+// on the thorax over the step (what the PIK's wrist and shoulder tasks steer with).
+enum class ClavicleColumns : int { Exact = 0, WithoutClavicle };
+
 // Analytic Jacobian of a joint centre's world position w.r.t. q (3x15, m/rad), from a
 // kinematics workspace already filled at that q. Columns of dofs not moving it are 0.
-void pointJacobian(const BodyModel& model, const BodyKinematics& kin, Joint joint, PointJacobian& J);
+void pointJacobian(const BodyModel& model, const BodyKinematics& kin, Joint joint, PointJacobian& J,
+                   ClavicleColumns clavicle = ClavicleColumns::Exact);
 
 // Analytic Jacobian of the whole-body CoM (3x15, m/rad): mass-weighted point Jacobians (with
 // the full-body masses the arm dofs move it too).
