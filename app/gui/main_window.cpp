@@ -523,25 +523,18 @@ void MainWindow::showFrame(const PipelineController::ResultPtr& result) {
   // Side by side, each view's obstacles show its own solver's contacts (the numeric view's
   // stayed grey while its body was red); overlaid, either solver's.
   const std::size_t obstacle_count = m_world_scene.obstacles.size();
-  std::vector<bool>& colliding = m_colliding_any;
-  std::vector<bool>& colliding_analytic = m_colliding_analytic;
-  std::vector<bool>& colliding_numeric = m_colliding_numeric;
-  colliding.assign(obstacle_count, false);
-  colliding_analytic.assign(obstacle_count, false);
-  colliding_numeric.assign(obstacle_count, false);
+  m_colliding_any.assign(obstacle_count, false);
+  m_colliding_analytic.assign(obstacle_count, false);
+  m_colliding_numeric.assign(obstacle_count, false);
   for (std::size_t i = 0; i < obstacle_count; ++i) {
     const bool truth = m_view.truth_3d && r.truth && r.collision_truth.obstacleColliding(i);
-    colliding_analytic[i] = r.collision_analytic.obstacleColliding(i) || truth;
-    colliding_numeric[i] = r.collision_numeric.obstacleColliding(i) || truth;
-    colliding[i] = colliding_analytic[i] || colliding_numeric[i];
+    m_colliding_analytic[i] = r.collision_analytic.obstacleColliding(i) || truth;
+    m_colliding_numeric[i] = r.collision_numeric.obstacleColliding(i) || truth;
+    m_colliding_any[i] = m_colliding_analytic[i] || m_colliding_numeric[i];
   }
-  if (m_view.side_by_side) {
-    a.setObstaclesColliding(colliding_analytic);
-    b.setObstaclesColliding(colliding_numeric);
-  } else {
-    a.setObstaclesColliding(colliding);
-  }
-  m_obstacles->setColliding(colliding);
+  a.setObstaclesColliding(m_view.side_by_side ? m_colliding_analytic : m_colliding_any);
+  if (m_view.side_by_side) b.setObstaclesColliding(m_colliding_numeric);
+  m_obstacles->setColliding(m_colliding_any);
   a.setSkeletonHighlight(SkeletonSlot::Analytic, widgets::collidingBones(r.collision_analytic));
   numeric_view.setSkeletonHighlight(SkeletonSlot::Numeric, widgets::collidingBones(r.collision_numeric));
   // The true body (synthetic performer), when shown: where the solvers miss a contact.
