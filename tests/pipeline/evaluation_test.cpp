@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <numeric>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "reachlab/pipeline/evaluation.h"
@@ -64,14 +65,20 @@ TEST(Evaluation, CollisionPrecisionAndRecall) {
   EXPECT_EQ(c.predicted_colliding(), 4u);
 }
 
-// Solvers fed the true goals reach them: the analytic wrists sit on the true wrists, and every
-// PIK budget's goal error equals its truth error for the wrists (the goals are the truth).
-TEST(Evaluation, TruthGoalsMakeGoalAndTruthWristErrorsAgree) {
+// 0.3 s of a built-in motion at 320x240 with the true goals: short evaluations for the tests.
+pipeline::EvaluationOptions shortTruthGoalRun(const std::string& motion) {
   pipeline::EvaluationOptions o;
-  o.source.motion = "arm-flex";
+  o.source.motion = motion;
   o.source.seconds = 0.3;
   o.source.rig.image_size = {320, 240};
   o.goals_from_truth = true;
+  return o;
+}
+
+// Solvers fed the true goals reach them: the analytic wrists sit on the true wrists, and every
+// PIK budget's goal error equals its truth error for the wrists (the goals are the truth).
+TEST(Evaluation, TruthGoalsMakeGoalAndTruthWristErrorsAgree) {
+  const pipeline::EvaluationOptions o = shortTruthGoalRun("arm-flex");
   const pipeline::EvaluationResult r = pipeline::runEvaluation(o);
   ASSERT_EQ(r.solvers.size(), 5u);
   EXPECT_GE(r.frames, 9);
@@ -95,11 +102,7 @@ TEST(Evaluation, TruthGoalsMakeGoalAndTruthWristErrorsAgree) {
 // posture with its own steps, so one step per frame lags the box held from the first frame;
 // the live default lets the first frame take 30 steps and PIK + 1 then tracks.
 TEST(Evaluation, ColdStartZeroGivesEachPikItsOwnBudgetFromTheFirstFrame) {
-  pipeline::EvaluationOptions o;
-  o.source.motion = "imaginary-box";
-  o.source.seconds = 0.3;
-  o.source.rig.image_size = {320, 240};
-  o.goals_from_truth = true;
+  pipeline::EvaluationOptions o = shortTruthGoalRun("imaginary-box");
   const pipeline::EvaluationResult live = pipeline::runEvaluation(o);
   o.pik_cold_start_steps = 0;
   const pipeline::EvaluationResult paper = pipeline::runEvaluation(o);
