@@ -555,7 +555,7 @@ def info_frames(cli, path):
 
 
 def kill_trials(cli, work, table, count):
-    delays = [0.0, 0.02, 0.05, 0.1] + [0.2 + 0.4 * k for k in range(count - 4)]
+    delays = [0.0, 0.0, 0.0, 0.005, 0.01, 0.02, 0.05, 0.1] + [0.2 + 0.4 * k for k in range(max(0, count - 8))]
     print("kill -9 trials: delay_s frames given lost_s", file=sys.stderr)
     for k, delay in enumerate(delays[:count]):
         path = os.path.join(work, f"kill_{k}.h5")
@@ -564,13 +564,24 @@ def kill_trials(cli, work, table, count):
         p = subprocess.Popen([cli, "synth", "--motion", "imaginary-box", "--seconds", "60", "--loop", "--real-time",
                               "--images", "jpeg", "--resolution", "640x480", "--out", path],
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        while not os.path.exists(path) or os.path.getsize(path) == 0:
-            time.sleep(0.002)
+        creating = path + ".creating"  # the writer's name for the file until its metadata is on disk
+        while not os.path.exists(creating) and (not os.path.exists(path) or os.path.getsize(path) == 0):
+            time.sleep(0.0005)
         t0 = time.time()
         time.sleep(delay)
         p.kill()
         p.wait()
         given = (time.time() - t0) * 30.0
+        if not os.path.exists(path):
+            # Killed while the file was created: no session appeared, nothing was recorded.
+            table.add("kill -9 of the recorder (real time, jpeg 640x480)",
+                      "clean" if os.path.exists(creating) else "silent-wrong",
+                      f"after {delay:.2f} s neither the session nor {creating} exists")
+            print(f"  {delay:6.2f}      - (killed while the file was created: no session, {creating} left)",
+                  file=sys.stderr)
+            if os.path.exists(creating):
+                os.remove(creating)
+            continue
         frames, r = info_frames(cli, path)
         if frames is None:
             table.add("kill -9 of the recorder (real time, jpeg 640x480)", classify_bad(r) if r.code != 3 else

@@ -158,7 +158,19 @@ void SessionReader::Impl::open() {
       warnings.push_back(recovery->warning);  // HDF5 keeps its own copy of the image
     }
   }
-  H5::Group root = file.openGroup("/");
+  H5::Group root;
+  try {
+    root = file.openGroup("/");
+  } catch (const H5::Exception& e) {
+    // A recorder killed between creating the file and its first flush (before the writer built
+    // sessions under a temporary name) left only the superblock.
+    std::error_code size_error;
+    const auto bytes = std::filesystem::file_size(path, size_error);
+    if (!size_error && bytes <= kNothingFlushedBytes)
+      throw FormatError("the recorder stopped before it wrote anything but the file header (" +
+                        std::to_string(bytes) + " bytes): nothing was flushed, no frame to read");
+    throw;
+  }
   const auto tag = detail::readStringAttribute(root, "reachlab_format");
   if (!tag || *tag != detail::kFormatTag)
     throw FormatError("an HDF5 file but not a ReachLab session (root attribute reachlab_format is " +

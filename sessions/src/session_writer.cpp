@@ -101,6 +101,7 @@ SessionWriter::SessionWriter(const std::string& path, const SessionMetadata& met
   if (d.options.chunk_frames < 1) d.options.chunk_frames = 1;
   d.options.deflate_level = std::clamp(d.options.deflate_level, 0, 9);
   d.ring.resize(d.options.queue_frames);
+  const std::string creating = path + kCreatingSuffix;
   std::error_code ec;
   if (!overwrite && std::filesystem::exists(path, ec))
     throw IoError(path + ": file exists (not overwriting)");
@@ -119,7 +120,10 @@ SessionWriter::SessionWriter(const std::string& path, const SessionMetadata& met
     // one re-touched), while HDF5's default of 1 MiB for each of ~100 datasets fills up over a
     // long recording, so the recorder's memory would creep for its first tens of minutes.
     access.setCache(0, 521, kChunkCacheBytes, 1.0);
-    d.file = std::make_unique<H5::H5File>(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
+    // Built under a temporary name and renamed when its metadata is on disk: a recorder killed in
+    // between (HDF5 writes the superblock at once, the objects only at the flush) leaves no
+    // unreadable file at `path`, only `creating`, which holds no frame.
+    d.file = std::make_unique<H5::H5File>(creating, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
     SessionMetadata meta = metadata;
     if (meta.created_utc.empty()) meta.created_utc = detail::utcNow();
     meta.settings_json["recording"] = nlohmann::json{
@@ -142,11 +146,18 @@ SessionWriter::SessionWriter(const std::string& path, const SessionMetadata& met
     d.state = recording.createDataSet("state", state_type, H5::DataSpace(H5S_SCALAR));
     d.writeCounters("recording", false);
     d.file->flush(H5F_SCOPE_GLOBAL);
+    // HDF5 keeps the open descriptor: the rename does not disturb the file it writes.
+    std::filesystem::rename(creating, path);
   } catch (const H5::Exception& e) {
     d.closeQuietly();  // a failed close must not be retried by the destructors (or at exit)
     std::error_code removed;
-    std::filesystem::remove(path, removed);  // holds no frame, and HDF5 could not finish it
+    std::filesystem::remove(creating, removed);  // holds no frame, and HDF5 could not finish it
     throw IoError(path + ": cannot create session file: " + detail::describe(e));
+  } catch (const std::filesystem::filesystem_error& e) {
+    d.closeQuietly();
+    std::error_code removed;
+    std::filesystem::remove(creating, removed);
+    throw IoError(path + ": cannot create session file: " + e.code().message());
   }
   d.thread = std::thread([&d] { d.run(); });
 }

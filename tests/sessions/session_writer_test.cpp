@@ -471,5 +471,68 @@ TEST(SessionWriter, CannotCreateFileIsIoError) {
   EXPECT_THROW(SessionWriter("/nonexistent-dir/x.h5", syntheticMetadata()), IoError);
 }
 
+
+// kill -9 while the writer builds the file (its metadata not flushed yet; HDF5 wrote the
+// superblock at once): before, the session path held a 48-byte file that no reader could open
+// ("bad object header version number", 9 kills of 10 right after the file appeared). The
+// session now appears under its name only with its metadata on disk.
+TEST(SessionWriter, AKillWhileTheFileIsCreatedLeavesNoUnreadableSession) {
+  const std::string path = tempPath("killed_at_start.h5");
+  const std::string creating = path + kCreatingSuffix;
+  int caught = 0;
+  for (int trial = 0; trial < 40 && caught < 3; ++trial) {
+    std::filesystem::remove(path);
+    std::filesystem::remove(creating);
+    const pid_t pid = forkChild([&] {
+      SessionWriter writer(path, syntheticMetadata({160, 120}));
+      for (;;) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      return 0;
+    });
+    bool seen = false;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!std::filesystem::exists(path) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10))
+      if (std::filesystem::exists(creating)) {
+        seen = true;
+        break;
+      }
+    ASSERT_EQ(kill(pid, SIGKILL), 0);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!seen) continue;  // the child was faster than the poll: no kill inside the window
+    ++caught;
+    if (std::filesystem::exists(path)) {  // renamed between the poll and the kill: it is whole
+      const SessionReader reader(path);
+      EXPECT_EQ(reader.frameCount(), 0u);
+    }
+  }
+  EXPECT_GT(caught, 0) << "no kill landed while the file was being created";
+  // What a killed start leaves is overwritten by the next recording to the same path.
+  {
+    SessionWriter writer(path, syntheticMetadata({160, 120}));
+    writer.push(syntheticResult(0, 11));
+    writer.close();
+  }
+  EXPECT_FALSE(std::filesystem::exists(creating));
+  EXPECT_EQ(SessionReader(path).frameCount(), 1u);
+}
+
+// A file that holds only HDF5's superblock (what an older recorder killed at its start left):
+// the reader says nothing was flushed instead of "bad object header version number".
+TEST(SessionReaderBadInput, ASuperblockOnlyFileSaysNothingWasFlushed) {
+  const std::string path = tempPath("superblock_only.h5");
+  std::filesystem::remove(path);
+  // h5py creates it and the process ends without closing it (os._exit).
+  const std::string command = "/usr/bin/python3 -c \"import h5py, os; f = h5py.File('" + path +
+                              "', 'w', libver='latest'); os._exit(0)\"";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  ASSERT_LE(std::filesystem::file_size(path), 4096u);
+  try {
+    SessionReader reader(path);
+    FAIL() << "opened a file holding only a superblock";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("nothing was flushed, no frame to read"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace reachlab::sessions

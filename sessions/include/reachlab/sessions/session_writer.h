@@ -42,10 +42,16 @@ struct SessionWriterStats {
   std::string error;             // what failed, naming the file, when failed
 };
 
+// The name a session has while its metadata is written (path + this): renamed to `path` once that
+// is on disk, so a recorder killed as it starts leaves no unreadable session, only this file
+// (no frame in it; the next recording to `path` overwrites it).
+inline constexpr const char* kCreatingSuffix = ".creating";
+
 class SessionWriter {
  public:
   // Creates `path` (overwrites when `overwrite`, else throws IoError if it exists), writes the
   // metadata and starts the writer thread. Throws IoError when the file cannot be created.
+  // `path` appears only with its metadata on disk (see kCreatingSuffix).
   SessionWriter(const std::string& path, const SessionMetadata& metadata, SessionWriterOptions options = {},
                 bool overwrite = true);
   ~SessionWriter();  // close(), swallowing errors (they stay in stats())
