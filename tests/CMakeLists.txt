@@ -41,7 +41,8 @@ function(reachlab_add_test_suite name)
     set(ARG_LABELS ${name})
   endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
-  reachlab_label_discovered_tests(${target} "${ARG_LABELS}")
+  # A GUI main exits 77 when the build has GUI tests off: ctest shows them skipped.
+  reachlab_label_discovered_tests(${target} "${ARG_LABELS}" SKIP_RETURN_CODE 77)
 endfunction()
 
 file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)

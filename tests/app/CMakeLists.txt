@@ -132,7 +132,7 @@ if(app_gui_tests)
   endif()
   gtest_discover_tests(reachlab_app_gui_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
   # 300 s: on this shared 2-core machine (load 8-9) one of these once took over 120 s.
-  reachlab_label_discovered_tests(reachlab_app_gui_tests "app;gui" TIMEOUT 300)
+  reachlab_label_discovered_tests(reachlab_app_gui_tests "app;gui" TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
 
 # reachlab --report-rate: the headless and the windowed pipeline on the same clip, alternately,

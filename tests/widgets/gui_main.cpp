@@ -5,6 +5,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <QApplication>
 #include <QSurfaceFormat>
+#include <cstdio>
 #include <cstring>
 
 int main(int argc, char** argv) {
@@ -14,10 +15,13 @@ int main(int argc, char** argv) {
       ::testing::InitGoogleTest(&argc, argv);
       return RUN_ALL_TESTS();
     }
-  ::testing::InitGoogleTest(&argc, argv);
 #ifdef REACHLAB_GUI_TESTS_DISABLED
-  ::testing::GTEST_FLAG(filter) = "-*";
+  // Skipped, not passed: ctest reads exit code 77 as "skipped" (SKIP_RETURN_CODE), so a build
+  // without GUI tests does not report them green. (A "-*" filter ran nothing and passed.)
+  std::fprintf(stderr, "GUI tests are off in this build (REACHLAB_TESTS_GUI=OFF): skipped\n");
+  return 77;
 #endif
+  ::testing::InitGoogleTest(&argc, argv);
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
   return RUN_ALL_TESTS();
