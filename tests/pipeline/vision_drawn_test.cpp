@@ -49,6 +49,29 @@ TEST(VisionDrawn, StaticBodyTracksHeadAndHandsOnTheirSides) {
   EXPECT_EQ(run.out.views[0].silhouette.size(), run.calib.image_size);
 }
 
+// The innovation of the accepted measurement against the filter's prediction, in standard
+// deviations (it was documented but always 0): small for a still body, large for a jump, 0
+// while nothing is measured.
+TEST(VisionDrawn, InnovationMeasuresTheSurpriseOfEachAcceptedMeasurement) {
+  DrawnRun run;
+  DrawnBody body;
+  for (int i = 0; i < 20; ++i) run.step(body);
+  const EffectorTrack& hand = run.out.effectors[index(Effector::HandLeft)];
+  ASSERT_EQ(hand.state, TrackState::Tracked);
+  const double still = hand.innovation_mahalanobis;
+  EXPECT_TRUE(std::isfinite(still));
+  EXPECT_GE(still, 0.0);
+  EXPECT_LT(still, 1.0);  // the drawn scene repeats itself: the measurement is the prediction
+  body.hand_left_W += Eigen::Vector3d(0.0, 0.06, 0.06);  // 8.5 cm in one frame
+  run.step(body);
+  ASSERT_EQ(hand.state, TrackState::Tracked);
+  EXPECT_GT(hand.innovation_mahalanobis, still + 2.0);  // 2.75 when written
+  body.draw_left_hand = false;
+  run.step(body);
+  EXPECT_EQ(hand.state, TrackState::Predicted);
+  EXPECT_EQ(hand.innovation_mahalanobis, 0.0);
+}
+
 TEST(VisionDrawn, HandLeavingTheViewForOneSecondIsLostThenReacquired) {
   DrawnRun run;
   DrawnBody body;

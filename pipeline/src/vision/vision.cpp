@@ -464,14 +464,20 @@ void Vision::process(const StereoFrame& frame, VisionResult& out, ik::EffectorGo
     if (t.measured_left >= 0) {
       const Candidate& cand = m_candidates[static_cast<std::size_t>(t.measured_candidate)];
       const bool merged = sharedCandidate(cand);
-      if (merged)
-        t.kalman.update(cand.p_W, sharedCovariance(cand.p_W));
-      else
+      // The innovation against the prediction, before the update absorbs it.
+      if (merged) {
+        const Eigen::Matrix3d R = sharedCovariance(cand.p_W);
+        t.innovation_mahalanobis = std::sqrt(t.kalman.mahalanobis2(cand.p_W, R));
+        t.kalman.update(cand.p_W, R);
+      } else {
+        t.innovation_mahalanobis = std::sqrt(t.kalman.mahalanobis2(cand.p_W));
         t.kalman.update(cand.p_W);
+      }
       t.unmeasured = 0;
       t.state = merged ? TrackState::Occluded : TrackState::Tracked;
     } else {
       ++t.unmeasured;
+      t.innovation_mahalanobis = 0.0;
       t.kalman.dampVelocity(kPredictedVelocityDamping);
       const bool merged = labels[0].merged[e] || labels[1].merged[e];
       t.state = merged ? TrackState::Occluded : TrackState::Predicted;
@@ -514,7 +520,7 @@ void Vision::process(const StereoFrame& frame, VisionResult& out, ik::EffectorGo
     o.v_W = t.active ? t.kalman.velocity() : Eigen::Vector3d::Zero();
     const int limit = o.state == TrackState::Occluded ? 3 * lost_after : lost_after;
     o.confidence = !t.active ? 0.0 : 1.0 - static_cast<double>(t.unmeasured) / (limit + 1);
-    o.innovation_mahalanobis = 0.0;
+    o.innovation_mahalanobis = t.active ? t.innovation_mahalanobis : 0.0;
     o.px = {project(0, o.p_W), project(1, o.p_W)};
   }
   if (m_tracks[index(Effector::Head)].active)

@@ -101,6 +101,7 @@ class Vision {
     std::array<double, 2> area_px{};  // expected blob area per view
     int measured_left = -1, measured_right = -1, measured_candidate = -1;
     int lost_frames = 0;             // frames since the track was lost
+    double innovation_mahalanobis = 0.0;  // of this frame's accepted measurement, 0 when none
     std::array<BlobReach, 2> reach;  // the head blob's reach per view, while clear (camouflage.h)
   };
 
