@@ -2,6 +2,8 @@
 // tracking, labels, and the robustness cases of issue 6.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "drawn_scene.h"
 #include "reachlab/pipeline/vision/vision.h"
 
