@@ -35,9 +35,10 @@ struct DrawnBody {
   Eigen::Vector3d shoulder_left_W{0.0, 0.19, 1.43};
   Eigen::Vector3d shoulder_right_W{0.0, -0.19, 1.43};
   bool draw_left_hand = true, draw_right_hand = true;
+  bool face_seen = true;  // false: the head shows hair only (turned away, bowed to the floor)
 };
 
-inline const cv::Scalar kGreen(40, 175, 35), kShirt(150, 70, 40), kSkin(125, 155, 215);
+inline const cv::Scalar kGreen(40, 175, 35), kShirt(150, 70, 40), kSkin(125, 155, 215), kHair(30, 45, 70);
 
 // Draws one view of the body. Radii: head 0.10 m, hands 0.045 m; arms and torso as thick
 // shirt-coloured lines and a polygon. Brightness scales every colour (a light change).
@@ -72,7 +73,7 @@ inline cv::Mat drawView(const StereoCalibration& calib, int view, const DrawnBod
   auto wristOf = [](const Eigen::Vector3d& s, const Eigen::Vector3d& h) -> Eigen::Vector3d {
     return h + (s - h).normalized() * 0.06;
   };
-  disc(img, body.head_W, 0.10, scaled(kSkin));
+  disc(img, body.head_W, 0.10, scaled(body.face_seen ? kSkin : kHair));
   if (body.draw_left_hand) {
     cv::line(img, proj(body.shoulder_left_W), proj(wristOf(body.shoulder_left_W, body.hand_left_W)),
              scaled(kShirt), arm);

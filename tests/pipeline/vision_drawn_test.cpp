@@ -74,6 +74,26 @@ TEST(VisionDrawn, InnovationMeasuresTheSurpriseOfEachAcceptedMeasurement) {
   EXPECT_EQ(hand.innovation_mahalanobis, 0.0);
 }
 
+// A head whose face turns away (a bow toward the floor shows the hair) is measured from the
+// silhouette's outline: it was predicted for ten frames (CMU 115_02: 400 mm off by then) and
+// lost. Here it stays tracked for two seconds while it moves down and forward.
+TEST(VisionDrawn, AHeadShowingOnlyHairIsMeasuredFromTheOutline) {
+  DrawnRun run;
+  DrawnBody body;
+  for (int i = 0; i < 10; ++i) run.step(body);
+  body.face_seen = false;
+  double worst = 0.0;
+  for (int i = 0; i < 60; ++i) {
+    body.head_W += Eigen::Vector3d(0.002, 0.0, -0.002);  // 12 cm forward and down in all
+    run.step(body);
+    const EffectorTrack& head = run.out.effectors[index(Effector::Head)];
+    ASSERT_EQ(head.state, TrackState::Tracked) << "frame " << i;
+    ASSERT_TRUE(run.goals.head_W.has_value());
+    worst = std::max(worst, run.error(Effector::Head, body.head_W));
+  }
+  EXPECT_LT(worst, 0.03);
+}
+
 TEST(VisionDrawn, HandLeavingTheViewForOneSecondIsLostThenReacquired) {
   DrawnRun run;
   DrawnBody body;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "head_outline.h"
 #include "vision_internal.h"
 
 namespace reachlab::pipeline {
@@ -209,6 +210,34 @@ Vision::Item Vision::wholeBlobItem(int view, int blob, const std::array<Labellin
     item.camouflaged = !reach.correctedX(b, depthInView(view, p_W), item.px.x) && head;
   }
   return item;
+}
+
+bool Vision::measureHeadOutline(Track& head) {
+  // The head's radius from the subject's height (ik::BodyProportions: breadth 0.116 H).
+  const double radius_m = 0.058 * m_skeleton.subject_height;
+  const Eigen::Vector3d predicted = head.kalman.position();
+  std::array<cv::Point2d, 2> centre;
+  for (int v = 0; v < 2; ++v) {
+    const cv::Mat& silhouette = m_segmenters[v].silhouette();
+    const Eigen::Isometry3d X_WC = v == 0 ? m_calib.X_WCl : m_calib.X_WCr();
+    const cv::Point2d at = project(v, predicted);
+    const cv::Point2d side = project(v, predicted + radius_m * X_WC.rotation().col(0));
+    if (!detail::finite(at) || !detail::finite(side)) return false;
+    if (!detail::headCentreFromOutline(silhouette, at, cv::norm(side - at), centre[v])) return false;
+  }
+  const Triangulation t = triangulate(m_calib, centre[0], centre[1]);
+  if (!t.valid || t.ray_gap > m_settings.tracking3d.max_ray_gap_m) return false;
+  // An outline is less sure than a skin blob's centroid (the hair, the neck below it): three
+  // times the blob's noise, inside the same gate.
+  constexpr double kOutlineNoiseScale = 3.0;
+  const double sigma = kOutlineNoiseScale * m_settings.tracking3d.measurement_noise_m;
+  const Eigen::Matrix3d R = sigma * sigma * Eigen::Matrix3d::Identity();
+  const double m2 = head.kalman.mahalanobis2(t.p_W, R);
+  const double gate = m_settings.tracking3d.gate_mahalanobis;
+  if (!(m2 <= gate * gate)) return false;
+  head.innovation_mahalanobis = std::sqrt(m2);
+  head.kalman.update(t.p_W, R);
+  return true;
 }
 
 double Vision::depthInView(int view, const Eigen::Vector3d& p_W) const {
@@ -475,6 +504,9 @@ void Vision::process(const StereoFrame& frame, VisionResult& out, ik::EffectorGo
       }
       t.unmeasured = 0;
       t.state = merged ? TrackState::Occluded : TrackState::Tracked;
+    } else if (e == index(Effector::Head) && measureHeadOutline(t)) {
+      t.unmeasured = 0;
+      t.state = TrackState::Tracked;
     } else {
       ++t.unmeasured;
       t.innovation_mahalanobis = 0.0;
@@ -495,7 +527,8 @@ void Vision::process(const StereoFrame& frame, VisionResult& out, ik::EffectorGo
   // Expected blob sizes for the next frame's labelling, from unshared blobs only.
   for (std::size_t e = 0; e < kEffectorCount; ++e) {
     Track& t = m_tracks[e];
-    if (t.state != TrackState::Tracked || !t.active) continue;
+    // A head measured from its outline has no blob of its own to learn a size from.
+    if (t.state != TrackState::Tracked || !t.active || t.measured_left < 0) continue;
     const int idx[2] = {m_items[0][static_cast<std::size_t>(t.measured_left)].blob,
                         m_items[1][static_cast<std::size_t>(t.measured_right)].blob};
     for (int v = 0; v < 2; ++v) {

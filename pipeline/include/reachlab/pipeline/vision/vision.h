@@ -109,6 +109,9 @@ class Vision {
                    const std::array<std::array<Hypothesis2D, kEffectorCount>, 2>& hyp);
   Item wholeBlobItem(int view, int blob, const std::array<Labelling2D, 2>& labels) const;
   double depthInView(int view, const Eigen::Vector3d& p_W) const;
+  // A head whose skin no view shows, measured from the silhouette's outline (head_outline.h):
+  // false when the outline does not give it inside the track's gate.
+  bool measureHeadOutline(Track& head);
   void buildCandidates();
   void associate();
   const SkinBlob& itemBlob(int view, int item) const;
