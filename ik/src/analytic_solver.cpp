@@ -291,8 +291,10 @@ CostModel costModel(const AnalyticSettings& settings) {
 // so the compiler vectorises it: this loop is nearly all of the solve time.
 // (Built with -fno-math-errno -fno-trapping-math, see ik/CMakeLists.txt, or it does not vectorise.)
 // An AVX2 clone, picked at load time where the CPU has it, does four candidates per instruction;
-// without FMA contraction (ISO mode) both clones compute bit-identical costs.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+// without FMA contraction (ISO mode) both clones compute bit-identical costs. Not under
+// ThreadSanitizer: the clones' resolver runs while the loader relocates, before TSan's runtime
+// exists, and its instrumented entry crashed every TSan binary at load.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_THREAD__)
 __attribute__((target_clones("avx2", "default")))
 #endif
 void swivelCosts(const CostModel& m, const std::array<double, kEntries>& K,
