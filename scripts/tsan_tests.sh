@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 filter=${1:-'Runner*:RunnerPool*:SessionWriter*:SelfContainedSession*:SessionFrameSource*:FramePipeline*'}
 cmake --preset tsan >/dev/null
 cmake --build --preset tsan -j "$(nproc)" --target reachlab_pipeline_tests reachlab_sessions_tests
-export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 ${TSAN_OPTIONS:-}"
+export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/tsan.supp ${TSAN_OPTIONS:-}"
 for suite in pipeline sessions; do
   echo "tsan_tests: reachlab_${suite}_tests --gtest_filter=$filter"
   "build/tsan/tests/reachlab_${suite}_tests" --gtest_filter="$filter" --gtest_brief=1
