@@ -15,6 +15,7 @@
 #include "cli/command.h"
 #include "reachlab/ik/analytic_solver.h"
 #include "reachlab/ik/pik_solver.h"
+#include "reachlab/pipeline/evaluation/statistics.h"
 #include "reachlab/pipeline/frame/collision_stage.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
 #include "reachlab/pipeline/performer/simulated_operator.h"
@@ -68,12 +69,6 @@ std::string percent(double r) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(1) << 100.0 * r << " %";
   return out.str();
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
 }
 
 struct SolverScore {
@@ -279,7 +274,7 @@ void runCollide(const CollideArgs& a, const GlobalOptions& global) {
           {"onset_error_frames", sc.onset_error},
           {"mean_depth_m", sc.depth_frames ? json(sc.depth_sum / sc.depth_frames) : json(nullptr)}};
     }
-    out["stage_us_median"] = median(stage_us);
+    out["stage_us_median"] = pipeline::medianOf(stage_us);
     out["reach"] = {{"analytic", summaryJson(analytic_summary, scene)},
                     {"numeric", summaryJson(numeric_summary, scene)}};
     std::cout << out.dump() << '\n';
@@ -301,7 +296,7 @@ void runCollide(const CollideArgs& a, const GlobalOptions& global) {
               << c.fn << "  TN " << c.tn << "   precision " << percent(c.precision()) << "   recall "
               << percent(c.recall()) << "\n";
   }
-  std::cout << "  collision + reach stage: median " << std::setprecision(3) << median(stage_us)
+  std::cout << "  collision + reach stage: median " << std::setprecision(3) << pipeline::medianOf(stage_us)
             << " us per frame\n";
   printSummary("analytic", analytic_summary);
   printSummary("numeric", numeric_summary);

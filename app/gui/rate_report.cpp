@@ -8,16 +8,10 @@
 #include "gui/display_profiler.h"
 #include "gui/main_window.h"
 #include "gui/rate_meter.h"
+#include "reachlab/pipeline/evaluation/statistics.h"
 
 namespace reachlab::app {
 namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 // Waits (running the event loop) until the window's pipeline ends, fails or is stopped.
 void waitForTheEnd(MainWindow& window) {
@@ -93,8 +87,8 @@ int reportRate(MainWindow& window, const RateReportOptions& options) {
   std::printf(
       "rate %s, %lld frames x %d rounds: headless %.1f frames/s, with GUI %.1f frames/s (medians); "
       "GUI/headless %.0f %% (median of the rounds' ratios)\n",
-      o.name.c_str(), static_cast<long long>(o.frames), o.rounds, median(rates.headless_fps),
-      median(rates.gui_fps), 100.0 * median(rates.ratios));
+      o.name.c_str(), static_cast<long long>(o.frames), o.rounds, pipeline::medianOf(rates.headless_fps),
+      pipeline::medianOf(rates.gui_fps), 100.0 * pipeline::medianOf(rates.ratios));
   return 0;
 }
 

@@ -8,19 +8,13 @@
 #include "reachlab/ik/body_geometry.h"
 #include "reachlab/ik/collision.h"
 #include "reachlab/ik/pik_solver.h"
+#include "reachlab/pipeline/evaluation/statistics.h"
 #include "reachlab/pipeline/evaluation/tracking_evaluation.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
 #include "reachlab/pipeline/vision/scene_background.h"
 
 namespace reachlab::pipeline {
 namespace {
-
-double medianOf(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 const std::optional<Eigen::Vector3d>& wristGoal(const ik::EffectorGoals& goals, ik::Side side) {
   return side == ik::Side::Left ? goals.wrist_left_W : goals.wrist_right_W;

@@ -16,6 +16,7 @@
 #include "reachlab/ik/collision.h"
 #include "reachlab/ik/pik_solver.h"
 #include "reachlab/ik/reach.h"
+#include "reachlab/pipeline/evaluation/statistics.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
 #include "reachlab/pipeline/vision/scene_background.h"
@@ -251,9 +252,8 @@ TimingSummary summarizeTimings(std::vector<double> samples, std::vector<double> 
   s.samples = n;
   s.min = samples.front();
   s.max = samples.back();
-  s.median = n % 2 ? samples[n / 2] : 0.5 * (samples[n / 2 - 1] + samples[n / 2]);
-  const auto rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(n)));
-  s.p95 = samples[std::clamp<std::size_t>(rank, 1, n) - 1];
+  s.median = medianOfSorted(samples);
+  s.p95 = p95OfSorted(samples);
   double sum = 0.0;
   for (double x : samples) sum += x;
   s.mean = sum / static_cast<double>(n);

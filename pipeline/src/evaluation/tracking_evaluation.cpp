@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "reachlab/pipeline/evaluation/statistics.h"
+
 namespace reachlab::pipeline {
 
 ErrorSummary summarise(std::vector<double> e) {
@@ -17,8 +19,8 @@ ErrorSummary summarise(std::vector<double> e) {
   }
   s.mean = sum / e.size();
   s.rmse = std::sqrt(sum2 / e.size());
-  s.median = e[e.size() / 2];
-  s.p95 = e[std::min(e.size() - 1, static_cast<std::size_t>(std::ceil(0.95 * e.size())) - 1)];
+  s.median = medianOfSorted(e);
+  s.p95 = p95OfSorted(e);
   s.max = e.back();
   return s;
 }
