@@ -15,6 +15,7 @@
 #include "cli/command.h"
 #include "reachlab/ik/analytic_solver.h"
 #include "reachlab/ik/pik_solver.h"
+#include "reachlab/pipeline/evaluation/evaluation.h"
 #include "reachlab/pipeline/evaluation/statistics.h"
 #include "reachlab/pipeline/frame/collision_stage.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
@@ -42,38 +43,21 @@ struct CollideArgs {
   pipeline::OperatorOptions calibration;  // clicked on a frame of each clip
 };
 
-// Frame-by-frame confusion counts of one solver's collision flag against the truth's.
-struct Confusion {
-  int tp = 0, fp = 0, fn = 0, tn = 0;
-  void add(bool estimated, bool truth) {
-    if (estimated && truth)
-      ++tp;
-    else if (estimated)
-      ++fp;
-    else if (truth)
-      ++fn;
-    else
-      ++tn;
-  }
-  // Undefined ratios (nothing detected / nothing to detect) are reported as null in JSON.
-  double precision() const { return tp + fp > 0 ? double(tp) / (tp + fp) : -1.0; }
-  double recall() const { return tp + fn > 0 ? double(tp) / (tp + fn) : -1.0; }
-};
-
-json ratio(double r) {
-  return r < 0.0 ? json(nullptr) : json(r);
+// Undefined ratios (nothing detected / nothing to detect) are reported as null in JSON.
+json ratio(std::optional<double> r) {
+  return r ? json(*r) : json(nullptr);
 }
 
-std::string percent(double r) {
-  if (r < 0.0) return "n/a";
+std::string percent(std::optional<double> r) {
+  if (!r) return "n/a";
   std::ostringstream out;
-  out << std::fixed << std::setprecision(1) << 100.0 * r << " %";
+  out << std::fixed << std::setprecision(1) << 100.0 * *r << " %";
   return out.str();
 }
 
 struct SolverScore {
-  Confusion frames;
-  std::vector<int> onset_error;  // frames between the true and the detected first contact, per clip
+  pipeline::CollisionConfusion frames;  // frame by frame, the solver's collision flag against the truth's
+  std::vector<int> onset_error;         // frames between the true and the detected first contact, per clip
   double depth_sum = 0.0;
   int depth_frames = 0;
 };
@@ -265,10 +249,10 @@ void runCollide(const CollideArgs& a, const GlobalOptions& global) {
     for (std::size_t s = 0; s < 2; ++s) {
       const SolverScore& sc = score[s];
       out[s == 0 ? "analytic" : "numeric"] = {
-          {"tp", sc.frames.tp},
-          {"fp", sc.frames.fp},
-          {"fn", sc.frames.fn},
-          {"tn", sc.frames.tn},
+          {"tp", sc.frames.true_positive},
+          {"fp", sc.frames.false_positive},
+          {"fn", sc.frames.false_negative},
+          {"tn", sc.frames.true_negative},
           {"precision", ratio(sc.frames.precision())},
           {"recall", ratio(sc.frames.recall())},
           {"onset_error_frames", sc.onset_error},
@@ -291,10 +275,10 @@ void runCollide(const CollideArgs& a, const GlobalOptions& global) {
   std::cout << "  frames with a true collision (truth body): " << truth_frames << " / " << frames_total
             << "\n";
   for (std::size_t s = 0; s < 2; ++s) {
-    const Confusion& c = score[s].frames;
-    std::cout << "  " << (s == 0 ? "analytic" : "numeric ") << ": TP " << c.tp << "  FP " << c.fp << "  FN "
-              << c.fn << "  TN " << c.tn << "   precision " << percent(c.precision()) << "   recall "
-              << percent(c.recall()) << "\n";
+    const pipeline::CollisionConfusion& c = score[s].frames;
+    std::cout << "  " << (s == 0 ? "analytic" : "numeric ") << ": TP " << c.true_positive << "  FP "
+              << c.false_positive << "  FN " << c.false_negative << "  TN " << c.true_negative
+              << "   precision " << percent(c.precision()) << "   recall " << percent(c.recall()) << "\n";
   }
   std::cout << "  collision + reach stage: median " << std::setprecision(3) << pipeline::medianOf(stage_us)
             << " us per frame\n";

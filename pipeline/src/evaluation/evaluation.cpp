@@ -37,10 +37,7 @@ void accumulate(SolverEvaluation& e, const ik::Posture& posture, const ik::Effec
   if (!collision) return;
   if (collision->evaluated) {
     const bool predicted = collision->colliding();
-    if (predicted && truth_colliding) ++e.collision.true_positive;
-    if (predicted && !truth_colliding) ++e.collision.false_positive;
-    if (!predicted && truth_colliding) ++e.collision.false_negative;
-    if (!predicted && !truth_colliding) ++e.collision.true_negative;
+    e.collision.add(predicted, truth_colliding);
   }
   for (ik::Side side : {ik::Side::Left, ik::Side::Right}) {
     const ik::ReachSample sample = ik::tagWrist(posture, goals, side, *collision, reach_settings, frame);
@@ -49,6 +46,10 @@ void accumulate(SolverEvaluation& e, const ik::Posture& posture, const ik::Effec
 }
 
 }  // namespace
+
+void CollisionConfusion::add(bool predicted, bool truth) {
+  ++(predicted ? (truth ? true_positive : false_positive) : (truth ? false_negative : true_negative));
+}
 
 std::optional<double> CollisionConfusion::precision() const {
   const std::size_t predicted = true_positive + false_positive;

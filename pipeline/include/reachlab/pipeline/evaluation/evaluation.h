@@ -58,6 +58,7 @@ void applyBackdrop(EvaluationOptions& options, Backdrop backdrop);
 // (capsules from the true joints, same sizes): a frame is positive when any part touches.
 struct CollisionConfusion {
   std::size_t true_positive = 0, false_positive = 0, false_negative = 0, true_negative = 0;
+  void add(bool predicted, bool truth);  // one frame
   std::size_t predicted_colliding() const { return true_positive + false_positive; }
   // nullopt when undefined (nothing predicted colliding / nothing truly colliding).
   std::optional<double> precision() const;
