@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "reachlab/sessions/errors.h"
+#include "session_schema.h"
 
 namespace reachlab::sessions {
 namespace {
@@ -114,17 +115,13 @@ SessionReport buildReport(const SessionReader& reader, const std::optional<std::
           trackReport(a.name + "/" + t.name, t.solver, t.pik_steps, t.postures, goals, f));
     if (a.frames && !f.truth.empty()) report.analysis_vision_truth = visionTruthErrors(a.frames->goals, f);
   }
-  const char* names[7] = {"source", "vision", "analytic", "numeric", "collision", "reach", "total"};
-  for (int s = 0; s < 7; ++s) {
+  for (std::size_t s = 0; s < detail::kStageNames.size(); ++s) {
     std::vector<double> values;
-    for (const pipeline::StageTimings& t : f.timings) {
-      const double v[7] = {t.source_us,    t.vision_us, t.analytic_us, t.numeric_us,
-                           t.collision_us, t.reach_us,  t.total_us};
-      if (v[s] > 0) values.push_back(v[s]);
-    }
+    for (const pipeline::StageTimings& t : f.timings)
+      if (t.*detail::kStageFields[s] > 0) values.push_back(t.*detail::kStageFields[s]);
     // The same median/p95 rule as `reachlab-cli bench`, so the two Table 3s agree.
     const pipeline::TimingSummary summary = pipeline::summarizeTimings(std::move(values));
-    report.stages.push_back({names[s], summary.samples, summary.median, summary.p95});
+    report.stages.push_back({detail::kStageNames[s], summary.samples, summary.median, summary.p95});
   }
   if (!f.truth.empty()) report.vision_truth = visionTruthErrors(f.goals, f);
   if (!f.reach.empty()) {

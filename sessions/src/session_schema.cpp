@@ -160,11 +160,8 @@ void FrameColumnsWriter::append(const pipeline::FrameResult& r) {
   *static_cast<std::int64_t*>(m_index.appendRow()) = r.index;
   *static_cast<double*>(m_t.appendRow()) = r.t_s;
   *static_cast<std::int32_t*>(m_loop.appendRow()) = r.loop;
-  const pipeline::StageTimings& t = r.timings;
-  const double stage_us[kStageNames.size()] = {t.source_us,    t.vision_us, t.analytic_us, t.numeric_us,
-                                               t.collision_us, t.reach_us,  t.total_us};
   for (std::size_t i = 0; i < kStageNames.size(); ++i)
-    *static_cast<double*>(m_timings[i].appendRow()) = stage_us[i];
+    *static_cast<double*>(m_timings[i].appendRow()) = r.timings.*kStageFields[i];
   putGoal(m_goals[0], r.goals.head_W);
   putGoal(m_goals[1], r.goals.wrist_left_W);
   putGoal(m_goals[2], r.goals.wrist_right_W);
@@ -488,12 +485,7 @@ std::vector<pipeline::StageTimings> readTimingColumns(const H5::Group& frames, s
   std::vector<pipeline::StageTimings> out(rows);
   for (std::size_t s = 0; s < kStageNames.size(); ++s) {
     const auto v = readDoubles(timings, std::string(kStageNames[s]) + "_us", path + "/timings", rows, {});
-    for (std::size_t i = 0; i < rows; ++i) {
-      pipeline::StageTimings& t = out[i];
-      double* fields[] = {&t.source_us,    &t.vision_us, &t.analytic_us, &t.numeric_us,
-                          &t.collision_us, &t.reach_us,  &t.total_us};
-      *fields[s] = v[i];
-    }
+    for (std::size_t i = 0; i < rows; ++i) out[i].*kStageFields[s] = v[i];
   }
   return out;
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "h5_io.h"
+#include "reachlab/pipeline/frame/frame_result.h"
 #include "reachlab/sessions/session_types.h"
 
 namespace reachlab::sessions::detail {
@@ -16,6 +17,13 @@ inline constexpr const char* kFormatTag = "reachlab-session";
 inline constexpr const char* kQuaternionOrder = "wxyz";
 inline constexpr std::array<const char*, 7> kStageNames = {"source",    "vision", "analytic", "numeric",
                                                            "collision", "reach",  "total"};
+// The StageTimings field each kStageNames entry stores (/frames/timings/<name>_us), in that order.
+using StageField = double pipeline::StageTimings::*;
+inline constexpr std::array<StageField, kStageNames.size()> kStageFields = {
+    &pipeline::StageTimings::source_us,    &pipeline::StageTimings::vision_us,
+    &pipeline::StageTimings::analytic_us,  &pipeline::StageTimings::numeric_us,
+    &pipeline::StageTimings::collision_us, &pipeline::StageTimings::reach_us,
+    &pipeline::StageTimings::total_us};
 inline constexpr std::array<const char*, 4> kGoalNames = {"head_W", "wrist_left_W", "wrist_right_W", "cog_W"};
 // The observed-elbow goals (ik::EffectorGoals::elbow_*), by ik::Side: a position [N,3] and a
 // confidence [N] each; absent = NaN position and confidence 0. Additive to format v1: files
