@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "point_files.h"
+#include "reachlab/pipeline/performer/bvh.h"
 #include "reachlab/sessions/errors.h"
 
 namespace reachlab::sessions {
@@ -116,75 +117,83 @@ Eigen::Matrix3d thoraxRotation(const std::array<Eigen::Vector3d, ik::kJointCount
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 constexpr double kMetresToBvh = 100.0;  // centimetres
 
+// Each joint's world rotation in posture `p`, fitted to its rotation children (in `order`,
+// parents first): a leaf takes its parent's, the thorax its own frame (thoraxRotation).
+std::array<Eigen::Matrix3d, ik::kJointCount> worldRotations(
+    const std::array<Eigen::Vector3d, ik::kJointCount>& rest,
+    const std::array<Eigen::Vector3d, ik::kJointCount>& p, const std::vector<std::size_t>& order) {
+  std::array<Eigen::Matrix3d, ik::kJointCount> R_world;
+  for (std::size_t j : order) {
+    const auto children = rotationChildrenOf(j);
+    if (children.empty()) {
+      R_world[j] = R_world[static_cast<std::size_t>(kParent[j])];
+      continue;
+    }
+    if (j == ik::index(Joint::Thorax)) {
+      R_world[j] = thoraxRotation(rest, p);
+      continue;
+    }
+    std::vector<Eigen::Vector3d> a, b;
+    for (std::size_t c : children) {
+      a.push_back(rest[c] - rest[j]);
+      b.push_back(p[c] - p[j]);
+    }
+    R_world[j] = fitRotation(a, b);
+  }
+  return R_world;
+}
+
 }  // namespace
 
 void writePostureBvh(const std::string& path, const ik::Skeleton& skeleton,
                      const std::vector<ik::Posture>& postures, double frame_time_s) {
   if (postures.empty()) throw std::invalid_argument("BVH export needs at least one posture");
   if (!(frame_time_s > 0)) throw std::invalid_argument("BVH export needs a frame time > 0");
-  std::ofstream out(path);
-  if (!out) throw IoError("cannot write " + path);
+  using pipeline::BvhChannel;
   const auto& rest = skeleton.rest_W;
-  char buffer[256];
-  // Hierarchy, depth first.
-  out << "HIERARCHY\n";
+  // The hierarchy as a clip (parents before children, depth first), written by the one BVH
+  // writer (pipeline::writeBvh) that the reader's tests pin.
+  pipeline::BvhClip clip;
+  clip.frame_time = frame_time_s;
+  clip.frame_count = static_cast<int>(postures.size());
   std::vector<std::size_t> order;  // joints in channel order
-  std::function<void(std::size_t, int)> emit = [&](std::size_t j, int depth) {
-    const std::string indent(static_cast<std::size_t>(depth) * 2, ' ');
-    const Eigen::Vector3d offset =
-        kParent[j] < 0 ? rest[j] : Eigen::Vector3d(rest[j] - rest[static_cast<std::size_t>(kParent[j])]);
-    out << indent << (kParent[j] < 0 ? "ROOT " : "JOINT ") << ik::jointName(static_cast<Joint>(j)) << "\n"
-        << indent << "{\n";
-    std::snprintf(buffer, sizeof buffer, "%s  OFFSET %.6f %.6f %.6f\n", indent.c_str(),
-                  offset.x() * kMetresToBvh, offset.y() * kMetresToBvh, offset.z() * kMetresToBvh);
-    out << buffer;
-    out << indent
-        << (hasPositionChannels(j)
-                ? "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
-                : "  CHANNELS 3 Zrotation Xrotation Yrotation\n");
+  std::function<void(std::size_t, int)> add = [&](std::size_t j, int parent) {
+    pipeline::BvhJoint joint;
+    joint.name = std::string(ik::jointName(static_cast<Joint>(j)));
+    joint.parent = parent;
+    joint.offset =
+        kMetresToBvh *
+        (kParent[j] < 0 ? rest[j] : Eigen::Vector3d(rest[j] - rest[static_cast<std::size_t>(kParent[j])]));
+    if (hasPositionChannels(j))
+      joint.channels = {BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition};
+    joint.channels.insert(joint.channels.end(),
+                          {BvhChannel::Zrotation, BvhChannel::Xrotation, BvhChannel::Yrotation});
+    joint.first_channel = clip.channel_count;
+    clip.channel_count += static_cast<int>(joint.channels.size());
+    const int index = static_cast<int>(clip.joints.size());
+    clip.joints.push_back(joint);
     order.push_back(j);
     const auto children = childrenOf(j);
     if (children.empty()) {
       // End Site a short way along the segment, so viewers draw the last bone.
-      const Eigen::Vector3d dir =
-          (rest[j] - rest[static_cast<std::size_t>(kParent[j])]).normalized() * 0.08 * kMetresToBvh;
-      std::snprintf(buffer, sizeof buffer, "%s  End Site\n%s  {\n%s    OFFSET %.6f %.6f %.6f\n%s  }\n",
-                    indent.c_str(), indent.c_str(), indent.c_str(), dir.x(), dir.y(), dir.z(),
-                    indent.c_str());
-      out << buffer;
+      pipeline::BvhJoint end;
+      end.name = joint.name + "_End";
+      end.parent = index;
+      end.end_site = true;
+      end.offset = (rest[j] - rest[static_cast<std::size_t>(kParent[j])]).normalized() * 0.08 * kMetresToBvh;
+      clip.joints.push_back(end);
     }
-    for (std::size_t c : children) emit(c, depth + 1);
-    out << indent << "}\n";
+    for (std::size_t c : children) add(c, index);
   };
-  emit(0, 0);
-  out << "MOTION\nFrames: " << postures.size() << "\n";
-  std::snprintf(buffer, sizeof buffer, "Frame Time: %.8f\n", frame_time_s);
-  out << buffer;
+  add(0, -1);
+  clip.values.reserve(postures.size() * static_cast<std::size_t>(clip.channel_count));
 
   std::array<Eigen::Vector3d, ik::kJointCount> p = rest;  // last valid posture (rest before any)
   for (const ik::Posture& posture : postures) {
     if (posture.valid && std::all_of(posture.p_W.begin(), posture.p_W.end(),
                                      [](const Eigen::Vector3d& v) { return v.allFinite(); }))
       p = posture.p_W;
-    std::array<Eigen::Matrix3d, ik::kJointCount> R_world;
-    for (std::size_t j : order) {
-      const auto children = rotationChildrenOf(j);
-      if (children.empty()) {
-        R_world[j] = R_world[static_cast<std::size_t>(kParent[j])];
-        continue;
-      }
-      if (j == ik::index(Joint::Thorax)) {
-        R_world[j] = thoraxRotation(rest, p);
-        continue;
-      }
-      std::vector<Eigen::Vector3d> a, b;
-      for (std::size_t c : children) {
-        a.push_back(rest[c] - rest[j]);
-        b.push_back(p[c] - p[j]);
-      }
-      R_world[j] = fitRotation(a, b);
-    }
-    std::ostringstream line;
+    const std::array<Eigen::Matrix3d, ik::kJointCount> R_world = worldRotations(rest, p, order);
     for (std::size_t j : order) {
       const Eigen::Matrix3d local =
           kParent[j] < 0
@@ -200,18 +209,14 @@ void writePostureBvh(const std::string& path, const ik::Skeleton& skeleton,
                                           ? p[j]
                                           : Eigen::Vector3d(R_world[parent].transpose() * (p[j] - p[parent]) -
                                                             (rest[j] - rest[parent]));
-        std::snprintf(buffer, sizeof buffer, "%.6f %.6f %.6f ", value.x() * kMetresToBvh,
-                      value.y() * kMetresToBvh, value.z() * kMetresToBvh);
-        line << buffer;
+        for (int k = 0; k < 3; ++k) clip.values.push_back(value[k] * kMetresToBvh);
       }
-      std::snprintf(buffer, sizeof buffer, "%.8f %.8f %.8f ", zxy[0] * kRadToDeg, zxy[1] * kRadToDeg,
-                    zxy[2] * kRadToDeg);
-      line << buffer;
+      for (int k = 0; k < 3; ++k) clip.values.push_back(zxy[k] * kRadToDeg);
     }
-    std::string text = line.str();
-    text.pop_back();
-    out << text << "\n";
   }
+  std::ofstream out(path);
+  if (!out) throw IoError("cannot write " + path);
+  pipeline::writeBvh(clip, out);
   if (!out) throw IoError("writing " + path + " failed (disk full?)");
 }
 
