@@ -3,15 +3,32 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli/command.h"
+#include "reachlab/ik/enum_names.h"
 #include "reachlab/pipeline/io/input_file.h"
 #include "reachlab/pipeline/performer/simulated_operator.h"
 
 namespace reachlab::cli {
+
+// An option's allowed words, from the enum's table of names (ik/enum_names.h).
+template <std::size_t N>
+CLI::IsMember namesOf(const std::array<const char*, N>& names) {
+  return CLI::IsMember(std::vector<std::string>(names.begin(), names.end()));
+}
+// The value an option checked with namesOf(names) names.
+template <typename Enum, std::size_t N>
+Enum valueNamed(const std::string& name, const std::array<const char*, N>& names) {
+  const std::optional<Enum> value = ik::enumNamed<Enum>(name, names);
+  if (!value) throw CLI::ValidationError(name + " is not one of the allowed names");
+  return *value;
+}
 
 // "WxH" such as 640x480; throws CLI::ValidationError (exit 2) naming `option` otherwise.
 inline cv::Size parseResolution(const std::string& text, const std::string& option = "--resolution") {

@@ -167,7 +167,7 @@ void runCollide(const CollideArgs& a, const GlobalOptions& global) {
     pik.steps = a.pik_steps;
     ik::AnalyticSettings analytic_settings;
     analytic_settings.trunk_model =
-        a.analytic_trunk == "paper" ? ik::AnalyticTrunkModel::Paper : ik::AnalyticTrunkModel::Balanced;
+        valueNamed<ik::AnalyticTrunkModel>(a.analytic_trunk, ik::kAnalyticTrunkModelNames);
     auto analytic = std::make_unique<ik::AnalyticSolver>(skeleton, analytic_settings);
     auto numeric = std::make_unique<ik::PikSolver>(skeleton, pik);
     pipeline::FramePipeline pipe(source->rig(), skeleton, {}, vision ? std::move(analytic) : nullptr,
@@ -307,7 +307,7 @@ const CommandRegistration registration(40, [](CLI::App& root, const GlobalOption
       ->capture_default_str();
   cmd->add_option("--analytic-trunk", a->analytic_trunk,
                   "Analytic trunk model: balanced (lower body, back and thorax) or paper (rigid trunk, 5.1)")
-      ->check(CLI::IsMember({"balanced", "paper"}))
+      ->check(namesOf(ik::kAnalyticTrunkModelNames))
       ->capture_default_str();
   cmd->add_option("--write-scene", a->write_scene, "Also write the scene as a JSON file");
   cmd->add_option("--seed", a->seed, "Seed of the rendering noise and of the calibration clicks")

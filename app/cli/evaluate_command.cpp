@@ -274,10 +274,9 @@ void runEvaluate(const EvaluateArgs& a, const GlobalOptions& global) {
     }
   }
   o.analytic.use_cog = !a.analytic_no_cog;
-  o.pik_hierarchy = a.pik_hierarchy == "paper" ? ik::PikHierarchy::Paper : ik::PikHierarchy::ReachLab;
-  o.pik_layout = a.pik_body == "pelvis" ? ik::BodyLayout::Pelvis : ik::BodyLayout::VirtualFoot;
-  o.analytic.trunk_model =
-      a.analytic_trunk == "paper" ? ik::AnalyticTrunkModel::Paper : ik::AnalyticTrunkModel::Balanced;
+  o.pik_hierarchy = valueNamed<ik::PikHierarchy>(a.pik_hierarchy, ik::kPikHierarchyNames);
+  o.pik_layout = valueNamed<ik::BodyLayout>(a.pik_body, ik::kBodyLayoutNames);
+  o.analytic.trunk_model = valueNamed<ik::AnalyticTrunkModel>(a.analytic_trunk, ik::kAnalyticTrunkModelNames);
   o.goals_from_truth = a.truth_goals;
   o.pik_cold_start_steps = a.pik_cold_start;
   o.calibration = a.calibration;
@@ -385,20 +384,20 @@ const CommandRegistration registration(61, [](CLI::App& root, const GlobalOption
   cmd->add_option("--pik-hierarchy", a->pik_hierarchy,
                   "PIK task hierarchy: paper (Table 1, to reproduce Table 2) or reachlab (adds the vision "
                   "head goal and the thorax facing two-handed work)")
-      ->check(CLI::IsMember({"paper", "reachlab"}))
+      ->check(namesOf(ik::kPikHierarchyNames))
       ->capture_default_str();
   cmd->add_option(
          "--pik-body", a->pik_body,
          "Body of the reachlab PIKs: virtual_foot (rigid lower body on a virtual foot, paper 6.1) or "
          "pelvis (a floating pelvis on two-bone legs: knee bends, weight shifts; head height goal; "
          "balance over the feet toward the measured CoG). The paper hierarchy always uses virtual_foot")
-      ->check(CLI::IsMember({"virtual_foot", "pelvis"}))
+      ->check(namesOf(ik::kBodyLayoutNames))
       ->capture_default_str();
   cmd->add_option(
          "--analytic-trunk", a->analytic_trunk,
          "Analytic trunk model: balanced (lower body, back and thorax balance head and CoG) or paper "
          "(one rigid trunk along head - CoG, paper 5.1)")
-      ->check(CLI::IsMember({"balanced", "paper"}))
+      ->check(namesOf(ik::kAnalyticTrunkModelNames))
       ->capture_default_str();
   cmd->add_option("--pik-cold-start", a->pik_cold_start,
                   "Steps every PIK may take on the first frame, from the calibration posture; 0 = each PIK's "

@@ -3,6 +3,7 @@
 #include <QSettings>
 
 #include "reachlab/ik/analytic_solver.h"
+#include "reachlab/ik/enum_names.h"
 #include "reachlab/ik/pik_solver.h"
 
 namespace reachlab::app {
@@ -13,16 +14,9 @@ QString text(std::string_view s) {
 }
 
 // By name, as the CLI spells them; an unknown name keeps `fallback`.
-ik::PikHierarchy hierarchyNamed(const QString& name, ik::PikHierarchy fallback) {
-  for (ik::PikHierarchy h : {ik::PikHierarchy::Paper, ik::PikHierarchy::ReachLab})
-    if (name == text(ik::hierarchyName(h))) return h;
-  return fallback;
-}
-
-ik::AnalyticTrunkModel trunkModelNamed(const QString& name, ik::AnalyticTrunkModel fallback) {
-  for (std::size_t i = 0; i < ik::kAnalyticTrunkModelNames.size(); ++i)
-    if (name == ik::kAnalyticTrunkModelNames[i]) return static_cast<ik::AnalyticTrunkModel>(i);
-  return fallback;
+template <typename Enum, std::size_t N>
+Enum named(const QString& name, const std::array<const char*, N>& names, Enum fallback) {
+  return ik::enumNamed<Enum>(name.toStdString(), names).value_or(fallback);
 }
 
 widgets::OverlayOptions readOverlay(QSettings& s, widgets::OverlayOptions o) {
@@ -39,8 +33,10 @@ widgets::SolverTuning readTuning(QSettings& s, widgets::SolverTuning t) {
   t.pik_steps = s.value("solvers/pik_steps", t.pik_steps).toInt();
   t.pik_damping = s.value("solvers/pik_damping", t.pik_damping).toDouble();
   t.trunk_weight = s.value("solvers/trunk_weight", t.trunk_weight).toDouble();
-  t.pik_hierarchy = hierarchyNamed(s.value("solvers/pik_hierarchy").toString(), t.pik_hierarchy);
-  t.trunk_model = trunkModelNamed(s.value("solvers/analytic_trunk").toString(), t.trunk_model);
+  t.pik_hierarchy =
+      named(s.value("solvers/pik_hierarchy").toString(), ik::kPikHierarchyNames, t.pik_hierarchy);
+  t.trunk_model =
+      named(s.value("solvers/analytic_trunk").toString(), ik::kAnalyticTrunkModelNames, t.trunk_model);
   return t;
 }
 

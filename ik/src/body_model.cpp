@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "body_model_detail.h"
+#include "reachlab/ik/enum_names.h"
 #include "reachlab/ik/legs.h"
 
 namespace reachlab::ik {
@@ -154,7 +155,7 @@ std::string_view dofName(BodyLayout layout, int dof) {
 }
 
 std::string_view layoutName(BodyLayout layout) {
-  return layout == BodyLayout::Pelvis ? "pelvis" : "virtual_foot";
+  return enumName(layout, kBodyLayoutNames);
 }
 
 JointLimits JointLimits::anatomical() {

@@ -2,6 +2,7 @@
 
 #include "pik_task_config.h"
 #include "reachlab/ik/balance.h"
+#include "reachlab/ik/enum_names.h"
 
 #include <algorithm>
 #include <chrono>
@@ -63,7 +64,7 @@ bool finiteGoal(const std::optional<Eigen::Vector3d>& goal) {
 }  // namespace
 
 std::string_view hierarchyName(PikHierarchy hierarchy) {
-  return hierarchy == PikHierarchy::Paper ? "paper" : "reachlab";
+  return enumName(hierarchy, kPikHierarchyNames);
 }
 
 BodyVector defaultJointWeights(BodyLayout layout) {

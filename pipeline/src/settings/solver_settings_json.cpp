@@ -284,7 +284,7 @@ ik::PikSettings pikSettingsFromJson(const std::string& text) {
   ik::PikSettings s;
   ObjectReader r(root, "");
   // Index order of ik::PikHierarchy. A file without the key gets the current default.
-  r.choice("hierarchy", s.hierarchy, std::array<const char*, 2>{"paper", "reachlab"});
+  r.choice("hierarchy", s.hierarchy, ik::kPikHierarchyNames);
   readTask(r, "head", s.head);
   r.number("head_height_noise", s.head_height_noise, -kInf, kInf);
   if (const json* o = r.object("facing")) {

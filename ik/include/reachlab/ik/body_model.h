@@ -32,6 +32,7 @@ enum class BodyLayout : int {
   // dofs: they come from the feet each frame (BodyKinematics::pelvis_yaw, ankle_goal_W).
   Pelvis,
 };
+inline constexpr std::array<const char*, 2> kBodyLayoutNames = {"virtual_foot", "pelvis"};  // by value
 std::string_view layoutName(BodyLayout layout);  // "virtual_foot", "pelvis"
 
 // Dof order. Every angle is 0 in the calibration posture except the elbows, whose value is the

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 
 #include <memory>
 #include <string_view>
@@ -58,6 +59,7 @@ enum class PikHierarchy : int {
   // spots while the performer leans or turns (docs/results.md, "PIK task hierarchy").
   ReachLab = 1,
 };
+inline constexpr std::array<const char*, 2> kPikHierarchyNames = {"paper", "reachlab"};  // by value
 std::string_view hierarchyName(PikHierarchy hierarchy);  // "paper", "reachlab"
 
 // The ReachLab thorax-facing task: when both wrist goals lie in front of the neck by at least
