@@ -471,7 +471,6 @@ TEST(SessionWriter, CannotCreateFileIsIoError) {
   EXPECT_THROW(SessionWriter("/nonexistent-dir/x.h5", syntheticMetadata()), IoError);
 }
 
-
 // kill -9 while the writer builds the file (its metadata not flushed yet; HDF5 wrote the
 // superblock at once): before, the session path held a 48-byte file that no reader could open
 // ("bad object header version number", 9 kills of 10 right after the file appeared). The
@@ -530,7 +529,8 @@ TEST(SessionReaderBadInput, ASuperblockOnlyFileSaysNothingWasFlushed) {
     SessionReader reader(path);
     FAIL() << "opened a file holding only a superblock";
   } catch (const FormatError& e) {
-    EXPECT_NE(std::string(e.what()).find("nothing was flushed, no frame to read"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("nothing was flushed, no frame to read"), std::string::npos)
+        << e.what();
   }
 }
 

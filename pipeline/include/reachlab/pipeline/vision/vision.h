@@ -100,9 +100,9 @@ class Vision {
     TrackState state = TrackState::Lost;
     std::array<double, 2> area_px{};  // expected blob area per view
     int measured_left = -1, measured_right = -1, measured_candidate = -1;
-    int lost_frames = 0;             // frames since the track was lost
+    int lost_frames = 0;                  // frames since the track was lost
     double innovation_mahalanobis = 0.0;  // of this frame's accepted measurement, 0 when none
-    std::array<BlobReach, 2> reach;  // the head blob's reach per view, while clear (camouflage.h)
+    std::array<BlobReach, 2> reach;       // the head blob's reach per view, while clear (camouflage.h)
   };
 
   void splitMerged(const std::array<Labelling2D, 2>& labels,
