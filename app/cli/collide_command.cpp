@@ -19,6 +19,7 @@
 #include "reachlab/pipeline/evaluation/statistics.h"
 #include "reachlab/pipeline/frame/collision_stage.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
+#include "reachlab/pipeline/frame/pipeline_builder.h"
 #include "reachlab/pipeline/performer/simulated_operator.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
 #include "reachlab/pipeline/scene/scene_file.h"
@@ -168,14 +169,19 @@ void runCollide(const CollideArgs& a, const GlobalOptions& global) {
     ik::AnalyticSettings analytic_settings;
     analytic_settings.trunk_model =
         valueNamed<ik::AnalyticTrunkModel>(a.analytic_trunk, ik::kAnalyticTrunkModelNames);
-    auto analytic = std::make_unique<ik::AnalyticSolver>(skeleton, analytic_settings);
-    auto numeric = std::make_unique<ik::PikSolver>(skeleton, pik);
-    pipeline::FramePipeline pipe(source->rig(), skeleton, {}, vision ? std::move(analytic) : nullptr,
-                                 vision ? std::move(numeric) : nullptr);
+    // With vision the live chain runs (the one stage shared across the clips); with truth goals
+    // the two solvers and the stage are called directly.
+    ik::AnalyticSolver analytic(skeleton, analytic_settings);
+    ik::PikSolver numeric(skeleton, pik);
+    pipeline::BuiltPipeline built;
     if (vision) {
-      auto stages = pipeline::collisionPostureStages(stage);
-      pipe.addPostureStage(std::move(stages.first));
-      pipe.addPostureStage(std::move(stages.second));
+      pipeline::PipelineSpec spec;
+      spec.calibration = source->rig();
+      spec.skeleton = skeleton;
+      spec.analytic = analytic_settings;
+      spec.numeric = pik;
+      spec.shared_stage = stage;
+      built = pipeline::buildFramePipeline(spec);
     }
     std::array<int, 2> first_detected{-1, -1};
     int first_true = -1, frame_no = 0;
@@ -192,7 +198,7 @@ void runCollide(const CollideArgs& a, const GlobalOptions& global) {
       result.right = frame.right;
       result.truth = frame.truth;
       if (vision) {
-        pipe.process(frame, result);
+        built.pipeline->process(frame, result);
       } else {
         // Goals straight from the truth: isolates IK + collision from the vision errors.
         const auto& p = frame.truth->p_W;
@@ -200,8 +206,8 @@ void runCollide(const CollideArgs& a, const GlobalOptions& global) {
         result.goals.wrist_left_W = p[ik::index(ik::Joint::WristLeft)];
         result.goals.wrist_right_W = p[ik::index(ik::Joint::WristRight)];
         result.goals.cog_W = frame.truth->com_W;
-        result.analytic = analytic->solve(result.goals);
-        result.numeric = numeric->solve(result.goals);
+        result.analytic = analytic.solve(result.goals);
+        result.numeric = numeric.solve(result.goals);
         stage->process(result);
       }
       stage_us.push_back(result.timings.collision_us + result.timings.reach_us);

@@ -11,6 +11,7 @@
 #include "reachlab/ik/pik_solver.h"
 #include "reachlab/pipeline/frame/collision_stage.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
+#include "reachlab/pipeline/frame/pipeline_builder.h"
 #include "reachlab/pipeline/scene/scene_file.h"
 #include "reachlab/pipeline/settings/solver_settings_json.h"
 
@@ -72,23 +73,22 @@ RecordingSummary recordSession(RecordingRequest request) {
   if (request.scene) sessions::setScene(meta, *request.scene);  // JSON and a copy of every mesh
   RecordingSummary summary;
   summary.source = meta.source;
-  auto processor = std::make_unique<pipeline::FramePipeline>(
-      *calibration, skeleton, request.settings, std::make_unique<ik::AnalyticSolver>(skeleton, analytic),
-      std::make_unique<ik::PikSolver>(skeleton, pik));
-  if (request.background) {
-    try {
-      processor->vision().setBackground(*request.background);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(e.what());
-    }
+  pipeline::PipelineSpec spec;
+  spec.calibration = *calibration;
+  spec.skeleton = skeleton;
+  spec.settings = request.settings;
+  spec.analytic = analytic;
+  spec.numeric = pik;
+  spec.background = request.background;
+  spec.scene = request.scene;
+  pipeline::BuiltPipeline built;
+  try {
+    built = pipeline::buildFramePipeline(spec);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
   }
-  if (request.scene) {
-    try {
-      pipeline::addCollisionStages(*processor, *request.scene, skeleton);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(e.what());
-    }
-  }
+  if (!built.background_problem.empty()) throw InputError(built.background_problem);
+  std::unique_ptr<pipeline::FramePipeline> processor = std::move(built.pipeline);
   sessions::SessionWriterOptions writer_options = request.writer;
   // As fast as possible: the pipeline may wait for the disk, so no frame or image is dropped.
   writer_options.wait_when_full = !request.real_time;

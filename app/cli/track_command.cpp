@@ -17,6 +17,7 @@
 #include "reachlab/pipeline/evaluation/tracking_evaluation.h"
 #include "reachlab/pipeline/frame/collision_stage.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
+#include "reachlab/pipeline/frame/pipeline_builder.h"
 #include "reachlab/pipeline/frame/runner.h"
 #include "reachlab/pipeline/performer/simulated_operator.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
@@ -207,21 +208,20 @@ void runTrack(const TrackOptions& o, const GlobalOptions& global) {
     request.progress = !global.json && isatty(STDERR_FILENO);
     recorded = recordSession(std::move(request));
   } else {
-    auto pipeline = makeFramePipeline(calib, skeleton, settings);
-    if (background) {
-      try {
-        pipeline->vision().setBackground(*background);
-      } catch (const std::invalid_argument& e) {
-        throw InputError(std::string("--background: ") + e.what());
-      }
+    PipelineSpec spec;
+    spec.calibration = calib;
+    spec.skeleton = skeleton;
+    spec.settings = settings;
+    spec.background = background;
+    spec.scene = scene;
+    BuiltPipeline built;
+    try {
+      built = buildFramePipeline(spec);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(e.what());
     }
-    if (scene) {
-      try {
-        addCollisionStages(*pipeline, *scene, skeleton);
-      } catch (const std::invalid_argument& e) {
-        throw InputError(e.what());
-      }
-    }
+    if (!built.background_problem.empty()) throw InputError("--background: " + built.background_problem);
+    std::unique_ptr<FramePipeline> pipeline = std::move(built.pipeline);
     RunnerOptions options;
     options.real_time = o.real_time;
     options.max_frames = o.frames;

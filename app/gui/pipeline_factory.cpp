@@ -5,6 +5,7 @@
 #include "gui/retunable_solver.h"
 #include "reachlab/pipeline/frame/collision_stage.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
+#include "reachlab/pipeline/frame/pipeline_builder.h"
 #include "reachlab/pipeline/performer/performer_motion.h"
 #include "reachlab/pipeline/performer/simulated_operator.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
@@ -121,21 +122,21 @@ OpenedPipeline openPipeline(const widgets::SourceRequest& request,
   opened.tuning.trunk_weight = analytic->analyticSettings().trunk_hand_weight;
   opened.tuning.pik_hierarchy = numeric->pikSettings().hierarchy;
   opened.tuning.trunk_model = analytic->analyticSettings().trunk_model;
-  auto chain = std::make_unique<pipeline::FramePipeline>(*opened.calibration, skeleton, opened.settings,
-                                                         std::move(analytic), std::move(numeric));
-  if (opened.background) {
-    try {
-      chain->vision().setBackground(*opened.background);
-    } catch (const std::invalid_argument& e) {
-      // Captured for another rig or image size: this source needs its own.
-      opened.background_problem = e.what();
-      opened.background.reset();
-    }
-  }
+  pipeline::PipelineSpec spec;
+  spec.calibration = *opened.calibration;
+  spec.skeleton = skeleton;
+  spec.settings = opened.settings;
+  spec.background = opened.background;
   // The same collision and reach stages as the CLI's --scene (checks timed into collision_us,
   // tagging into reach_us), with the pipeline settings' thresholds. The chain keeps it alive.
-  opened.collision = pipeline::addCollisionStages(*chain, scene, skeleton).get();
-  opened.processor = std::move(chain);
+  spec.scene = scene;
+  pipeline::BuiltPipeline built = pipeline::buildFramePipeline(spec, std::move(analytic), std::move(numeric));
+  if (!built.background_problem.empty()) {
+    opened.background_problem = built.background_problem;
+    opened.background.reset();
+  }
+  opened.collision = built.collision.get();
+  opened.processor = std::move(built.pipeline);
   return opened;
 }
 

@@ -12,6 +12,7 @@
 #include "hdf5_errors.h"
 #include "reachlab/pipeline/frame/collision_stage.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
+#include "reachlab/pipeline/frame/pipeline_builder.h"
 #include "reachlab/pipeline/scene/scene_file.h"
 #include "reachlab/pipeline/settings/solver_settings_json.h"
 #include "reachlab/sessions/errors.h"
@@ -178,29 +179,30 @@ ReanalysisResult computeVisionReanalysis(const SessionReader& reader, const Rean
   const int live_steps = std::max(1, options.pik_settings.steps);
   ik::PikSettings live_pik = options.pik_settings;
   live_pik.steps = live_steps;
-  pipeline::FramePipeline pipe(*meta.calibration, skeleton, settings,
-                               std::make_unique<ik::AnalyticSolver>(skeleton, options.analytic_settings),
-                               std::make_unique<ik::PikSolver>(skeleton, live_pik));
-  // The empty scene the recording segmented against (the reader checked it fits the rig).
-  if (meta.background) pipe.vision().setBackground(*meta.background);
   if (settings.segmentation.method == pipeline::SegmentationMethod::EmptyScene && !meta.background)
     throw std::invalid_argument(
         reader.path() +
         " holds no /background: vision with segmentation.method empty_scene needs the empty "
         "scene captured before recording");
-  if (options.scene) {
-    pipeline::CollisionStageSettings stage_settings;
-    stage_settings.expected_samples = 4 * n + 4;
-    std::shared_ptr<pipeline::CollisionStage> stage;
-    try {
-      stage = std::make_shared<pipeline::CollisionStage>(*options.scene, skeleton, stage_settings);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("reanalysis scene: ") + e.what());
-    }
-    auto stages = pipeline::collisionPostureStages(stage);
-    pipe.addPostureStage(std::move(stages.first));
-    pipe.addPostureStage(std::move(stages.second));
+  pipeline::PipelineSpec spec;
+  spec.calibration = *meta.calibration;
+  spec.skeleton = skeleton;
+  spec.settings = settings;
+  spec.analytic = options.analytic_settings;
+  spec.numeric = live_pik;
+  // The empty scene the recording segmented against (the reader checked it fits the rig).
+  spec.background = meta.background;
+  spec.scene = options.scene;
+  spec.collision.expected_samples = 4 * n + 4;
+  pipeline::BuiltPipeline built;
+  try {
+    built = pipeline::buildFramePipeline(spec);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("reanalysis ") + e.what());
   }
+  if (!built.background_problem.empty())
+    throw std::invalid_argument(reader.path() + ": /background: " + built.background_problem);
+  pipeline::FramePipeline& pipe = *built.pipeline;
 
   // Tracks: the pipeline's analytic and live PIK, and every other PIK budget on the new goals.
   struct Extra {

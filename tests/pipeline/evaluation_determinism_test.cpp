@@ -10,6 +10,7 @@
 
 #include "reachlab/pipeline/evaluation/evaluation.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
+#include "reachlab/pipeline/frame/pipeline_builder.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
 
 namespace {
@@ -58,7 +59,11 @@ Goals goalsOf(const std::string& motion) {
   pipeline::SyntheticSource source(options);
   pipeline::PipelineSettings settings;
   settings.solvers.mode = pipeline::SolverMode::Analytic;  // its elbows feed vision back
-  const auto pipeline = pipeline::makeFramePipeline(source.rig(), source.trueSkeleton(), settings);
+  pipeline::PipelineSpec spec;
+  spec.calibration = source.rig();
+  spec.skeleton = source.trueSkeleton();
+  spec.settings = settings;
+  const auto pipeline = pipeline::buildFramePipeline(spec).pipeline;
   Goals goals;
   pipeline::StereoFrame frame;
   pipeline::FrameResult result;

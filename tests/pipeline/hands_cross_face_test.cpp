@@ -9,6 +9,7 @@
 #include "reachlab/pipeline/evaluation/evaluation.h"
 #include "reachlab/pipeline/evaluation/tracking_evaluation.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
+#include "reachlab/pipeline/frame/pipeline_builder.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
 
 namespace reachlab::pipeline {
@@ -102,7 +103,11 @@ TEST(HandsCrossFace, VisionKeepsLeftAndRightApartThroughMergesWithBoundedErrors)
   SyntheticSource source(options);
   PipelineSettings settings;
   settings.solvers.mode = SolverMode::Analytic;
-  const auto pipeline = makeFramePipeline(source.rig(), source.trueSkeleton(), settings);
+  PipelineSpec spec;
+  spec.calibration = source.rig();
+  spec.skeleton = source.trueSkeleton();
+  spec.settings = settings;
+  const auto pipeline = buildFramePipeline(spec).pipeline;
   TrackingEvaluation evaluation;
   StereoFrame frame;
   int occluded_hand_frames = 0;

@@ -7,6 +7,7 @@
 
 #include "reachlab/pipeline/evaluation/tracking_evaluation.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
+#include "reachlab/pipeline/frame/pipeline_builder.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
 
 namespace reachlab::pipeline {
@@ -19,7 +20,11 @@ TrackingEvaluation::Report runClip(const std::string& motion) {
   // Analytic IK in the loop: its elbows feed the next frame's wrist lines (paper §4).
   PipelineSettings settings;
   settings.solvers.mode = SolverMode::Analytic;
-  const auto pipeline_ptr = makeFramePipeline(source.rig(), source.trueSkeleton(), settings);
+  PipelineSpec spec;
+  spec.calibration = source.rig();
+  spec.skeleton = source.trueSkeleton();
+  spec.settings = settings;
+  const auto pipeline_ptr = buildFramePipeline(spec).pipeline;
   FramePipeline& pipeline = *pipeline_ptr;
   TrackingEvaluation evaluation;
   StereoFrame frame;

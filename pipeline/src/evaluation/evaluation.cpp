@@ -11,6 +11,7 @@
 #include "reachlab/pipeline/evaluation/statistics.h"
 #include "reachlab/pipeline/evaluation/tracking_evaluation.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
+#include "reachlab/pipeline/frame/pipeline_builder.h"
 #include "reachlab/pipeline/vision/scene_background.h"
 
 namespace reachlab::pipeline {
@@ -112,9 +113,16 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
   ik::PikSettings live_settings = pik_settings;
   live_settings.steps = options.live_pik_steps;
   coldStart(live_settings);
-  FramePipeline pipeline(source.rig(), skeleton, settings,
-                         std::make_unique<ik::AnalyticSolver>(skeleton, options.analytic),
-                         std::make_unique<ik::PikSolver>(skeleton, live_settings));
+  // The live chain without its collision stages: the evaluation checks every solver's posture
+  // (the side-by-side PIKs too) against the scene itself, below.
+  PipelineSpec spec;
+  spec.calibration = source.rig();
+  spec.skeleton = skeleton;
+  spec.settings = settings;
+  spec.analytic = options.analytic;
+  spec.numeric = live_settings;
+  const BuiltPipeline built = buildFramePipeline(spec);
+  FramePipeline& pipeline = *built.pipeline;
   // The other PIK budgets run beside the pipeline on the same vision goals.
   std::vector<std::unique_ptr<ik::PikSolver>> side_by_side;
   for (int steps : options.pik_steps) {

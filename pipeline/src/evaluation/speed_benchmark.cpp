@@ -18,6 +18,7 @@
 #include "reachlab/ik/reach.h"
 #include "reachlab/pipeline/evaluation/statistics.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
+#include "reachlab/pipeline/frame/pipeline_builder.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
 #include "reachlab/pipeline/vision/scene_background.h"
 #include "reachlab/pipeline/vision/vision.h"
@@ -109,47 +110,6 @@ ik::Scene benchmarkScene(int count) {
   }
   return scene;
 }
-
-// Collision of both solvers' postures with the scene (FrameResult::collision_*).
-class SceneCollisionStage final : public PostureStage {
- public:
-  SceneCollisionStage(const ik::Scene& scene, const ik::Skeleton& skeleton)
-      : m_world(scene), m_sizes(ik::bodySizesFor(skeleton)) {}
-  void process(FrameResult& result) override {
-    check(result.analytic, result.collision_analytic);
-    check(result.numeric, result.collision_numeric);
-  }
-  double StageTimings::*timingField() const override { return &StageTimings::collision_us; }
-
- private:
-  void check(const ik::Posture& posture, ik::CollisionReport& report) {
-    if (!posture.valid) {
-      report.evaluated = false;
-      return;
-    }
-    m_world.query(ik::bodyGeometryOf(posture, m_sizes), report);
-  }
-  ik::CollisionWorld m_world;
-  ik::BodySizes m_sizes;
-};
-
-// Reach tags of both wrists of both solvers (FrameResult::reach), from the collision reports.
-class ReachTagStage final : public PostureStage {
- public:
-  void process(FrameResult& result) override {
-    for (ik::Side side : {ik::Side::Left, ik::Side::Right}) {
-      const auto s = static_cast<std::size_t>(side);
-      result.reach.analytic[s] = ik::tagWrist(result.analytic, result.goals, side, result.collision_analytic,
-                                              m_settings, result.index);
-      result.reach.numeric[s] = ik::tagWrist(result.numeric, result.goals, side, result.collision_numeric,
-                                             m_settings, result.index);
-    }
-  }
-  double StageTimings::*timingField() const override { return &StageTimings::reach_us; }
-
- private:
-  ik::ReachSettings m_settings;
-};
 
 SyntheticSourceOptions sourceOptions(const std::string& motion, cv::Size size, bool room = false) {
   SyntheticSourceOptions o;
@@ -360,11 +320,13 @@ SpeedBenchmarkResult runSpeedBenchmark(const SpeedBenchmarkOptions& options,
   say("whole frame 640x480");
   {
     SyntheticSource source(sourceOptions(options.motion, {640, 480}));
-    // The live pipeline exactly as the application builds it, plus collision and reach.
-    const std::unique_ptr<FramePipeline> live = makeFramePipeline(source.rig(), skeleton);
-    FramePipeline& pipeline = *live;
-    pipeline.addPostureStage(std::make_unique<SceneCollisionStage>(scene, skeleton));
-    pipeline.addPostureStage(std::make_unique<ReachTagStage>());
+    // The live pipeline exactly as the application builds it, collision and reach included.
+    PipelineSpec spec;
+    spec.calibration = source.rig();
+    spec.skeleton = skeleton;
+    spec.scene = scene;
+    const BuiltPipeline live = buildFramePipeline(spec);
+    FramePipeline& pipeline = *live.pipeline;
     StereoFrame frame;
     FrameResult result;
     Samples frame_us;

@@ -4,8 +4,6 @@
 
 #include <chrono>
 
-#include "reachlab/ik/analytic_solver.h"
-#include "reachlab/ik/pik_solver.h"
 
 namespace reachlab::pipeline {
 namespace {
@@ -97,14 +95,6 @@ void FramePipeline::process(const StereoFrame& frame, FrameResult& result) {
     stage->process(result);
     result.timings.*(stage->timingField()) += microseconds(a, Clock::now());
   }
-}
-
-std::unique_ptr<FramePipeline> makeFramePipeline(const StereoCalibration& calibration,
-                                                 const ik::Skeleton& skeleton,
-                                                 const PipelineSettings& settings) {
-  return std::make_unique<FramePipeline>(calibration, skeleton, settings,
-                                         std::make_unique<ik::AnalyticSolver>(skeleton),
-                                         std::make_unique<ik::PikSolver>(skeleton));
 }
 
 Runner::Command applySettingsCommand(const PipelineSettings& settings) {

@@ -59,12 +59,6 @@ class FramePipeline : public FrameProcessor {
   std::optional<Eigen::Vector3d> m_cog_bias;
 };
 
-// The pipeline with both of ReachLab's solvers (ik::AnalyticSolver, ik::PikSolver, default
-// settings) on `skeleton`; settings.solvers.mode picks which run. Throws SettingsError.
-std::unique_ptr<FramePipeline> makeFramePipeline(const StereoCalibration& calibration,
-                                                 const ik::Skeleton& skeleton,
-                                                 const PipelineSettings& settings = {});
-
 // A Runner command that applies `settings` to the runner's FramePipeline at the next frame
 // boundary. Validates here, on the caller's thread: throws SettingsError when out of range,
 // so nothing can fail on the worker.
