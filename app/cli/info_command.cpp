@@ -1,6 +1,8 @@
 // `reachlab-cli info <session>`: what a session holds and whether it is valid.
 #include <nlohmann/json.hpp>
 
+#include <array>
+#include <cstdio>
 #include <iostream>
 
 #include "cli/command.h"
@@ -8,6 +10,32 @@
 
 namespace reachlab::cli {
 namespace {
+
+// Per effector (head, left hand, right hand): the share of the frames vision ran on in which it
+// was measured (tracked, or occluded inside another blob) and lost, from /frames/vision.
+struct TrackShares {
+  std::size_t frames = 0;  // with vision run
+  std::array<double, 3> measured{}, lost{};
+};
+
+TrackShares trackShares(const std::vector<sessions::FrameVision>& vision) {
+  TrackShares t;
+  std::array<std::size_t, 3> measured{}, lost{};
+  for (const sessions::FrameVision& v : vision) {
+    if (!v.valid) continue;
+    ++t.frames;
+    for (std::size_t e = 0; e < 3; ++e) {
+      measured[e] +=
+          v.state[e] == pipeline::TrackState::Tracked || v.state[e] == pipeline::TrackState::Occluded;
+      lost[e] += v.state[e] == pipeline::TrackState::Lost;
+    }
+  }
+  for (std::size_t e = 0; e < 3 && t.frames > 0; ++e) {
+    t.measured[e] = static_cast<double>(measured[e]) / static_cast<double>(t.frames);
+    t.lost[e] = static_cast<double>(lost[e]) / static_cast<double>(t.frames);
+  }
+  return t;
+}
 
 void runInfo(const std::string& path, bool json) {
   const auto reader = openSession(path, false);
@@ -36,6 +64,10 @@ void runInfo(const std::string& path, bool json) {
     out["recording"] = {{"frames_received", rec.frames_received}, {"frames_written", rec.frames_written},
                         {"frames_dropped", rec.frames_dropped},   {"images_dropped", rec.images_dropped},
                         {"closed_cleanly", rec.closed_cleanly},   {"state", rec.state}};
+    if (!f.vision.empty()) {
+      const TrackShares t = trackShares(f.vision);
+      out["vision"] = {{"frames", t.frames}, {"measured", t.measured}, {"lost", t.lost}};
+    }
     out["analyses"] = reader->analysisNames();
     out["warnings"] = reader->warnings();
     std::cout << out.dump() << '\n';
@@ -49,8 +81,19 @@ void runInfo(const std::string& path, bool json) {
             << "  ground truth " << (truth ? "yes" : "no") << ", calibration "
             << (m.calibration ? "yes" : "no") << ", skeleton " << (m.skeleton ? "yes" : "no") << "\n"
             << "  recording    " << rec.state << ": " << rec.frames_received << " received, "
-            << rec.frames_dropped << " frames dropped, " << rec.images_dropped << " images dropped\n"
-            << "  analyses    ";
+            << rec.frames_dropped << " frames dropped, " << rec.images_dropped << " images dropped\n";
+  if (!f.vision.empty()) {
+    const TrackShares t = trackShares(f.vision);
+    char line[200];
+    std::snprintf(
+        line, sizeof line,
+        "  vision       ran on %zu frames; measured head %.1f %%, left hand %.1f %%, right hand %.1f %%; "
+        "lost %.1f / %.1f / %.1f %%\n",
+        t.frames, 100 * t.measured[0], 100 * t.measured[1], 100 * t.measured[2], 100 * t.lost[0],
+        100 * t.lost[1], 100 * t.lost[2]);
+    std::cout << line;
+  }
+  std::cout << "  analyses    ";
   for (const auto& name : reader->analysisNames()) std::cout << ' ' << name;
   std::cout << (reader->analysisNames().empty() ? " none\n" : "\n");
   for (const auto& w : reader->warnings()) std::cout << "  warning: " << w << "\n";

@@ -300,6 +300,8 @@ void SessionReader::Impl::readFrames() {
     }
   }
   frames.reach = detail::readReachColumns(g, rows);
+  frames.vision = detail::readVisionColumns(g, rows);
+  frames.collision = detail::readCollisionColumns(g, rows);
   for (ik::FrameReach& reach : frames.reach)
     for (auto* samples : {&reach.analytic, &reach.numeric})
       for (ik::ReachSample& sample : *samples) sample.frame = frames.index[&reach - frames.reach.data()];

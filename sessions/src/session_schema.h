@@ -74,6 +74,10 @@ class FrameColumnsWriter {
 // names `frames` in messages (/frames or /analyses/<name>/frames).
 std::vector<ik::FrameReach> readReachColumns(const H5::Group& frames, std::size_t rows,
                                              const std::string& path = "/frames");
+// Vision's tracks and detections of /frames/vision and the collision checks of /frames/collision
+// (session_detail_io.cpp); empty when the group is absent.
+std::vector<FrameVision> readVisionColumns(const H5::Group& frames, std::size_t rows);
+std::vector<std::array<FrameCollision, 3>> readCollisionColumns(const H5::Group& frames, std::size_t rows);
 // The IK goals of <path>/goals (NaN rows are absent goals; the elbow goals absent throughout
 // when their datasets are, as in files written before the elbow cue) and the stage times of <path>/timings.
 std::vector<ik::EffectorGoals> readGoalColumns(const H5::Group& frames, std::size_t rows,

@@ -146,6 +146,10 @@ set_tests_properties(app.gui_screenshot_scene PROPERTIES LABELS "app;gui" PASS_R
 add_test(NAME app.gui_unknown_scene_fails COMMAND sh -c "$<TARGET_FILE:reachlab> --headless --demo arm-flex --scene no-such-scene --frames 5 2>&1 | grep -q 'behind-cube' && $<TARGET_FILE:reachlab> --headless --demo arm-flex --scene no-such-scene --frames 5; test $? -eq 3")
 set_tests_properties(app.gui_unknown_scene_fails PROPERTIES LABELS app)
 
+# `info` reads /frames/vision back: the share of frames each effector was measured in.
+add_test(NAME app.cli_info_reports_vision_tracks
+         COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/info_vision' && rm -rf \"$d\" && mkdir -p \"$d\" && $<TARGET_FILE:reachlab-cli> synth --motion arm-flex --seconds 0.5 --images none --out \"$d/s.h5\" > /dev/null && $<TARGET_FILE:reachlab-cli> info \"$d/s.h5\" | grep -E 'vision +ran on 1[0-9] frames; measured head 100.0 %'")
+set_tests_properties(app.cli_info_reports_vision_tracks PROPERTIES LABELS app)
 # A session whose /frames object header is damaged: `info` exits 3 with our message, and
 # libhdf5 stays quiet at exit (it printed "HDF5: infinite loop closing library" and a line of
 # interface names after such a failure while an automatic error function was installed).

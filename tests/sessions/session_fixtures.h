@@ -82,6 +82,26 @@ inline std::shared_ptr<pipeline::FrameResult> syntheticResult(std::int64_t index
   truth.effector_visible = {{{true, false}, {true, true}, {false, true}}};
   r->truth = truth;
   r->timings = {1.0 + index, 2.0, 3.0, 4.0 + u(rng), 5.0, 6.0, 21.0 + index};
+  // Vision's tracks and detections and the collision checks, from the index alone (no draw: the
+  // images below keep their values).
+  r->vision.valid = index % 7 != 0;
+  for (std::size_t e = 0; e < 3; ++e) {
+    r->vision.effectors[e].state =
+        static_cast<pipeline::TrackState>((index + static_cast<std::int64_t>(e)) % 4);
+    r->vision.effectors[e].confidence =
+        0.25 * static_cast<double>((index + static_cast<std::int64_t>(e)) % 5);
+    r->vision.effectors[e].p_W = Eigen::Vector3d(0.01 * index, 0.1 * e, 1.0 + 0.001 * index);
+  }
+  r->vision.views[0].wrist_found = {index % 2 == 0, true};
+  r->vision.views[1].wrist_found = {false, index % 3 == 0};
+  r->vision.views[1].cog_found = index % 3 != 0;
+  for (ik::CollisionReport* c : {&r->collision_analytic, &r->collision_numeric, &r->collision_truth}) {
+    const auto k = static_cast<std::int64_t>(c - &r->collision_analytic);
+    c->evaluated = (index + k) % 4 != 0;
+    c->contact_count = static_cast<std::int32_t>((index + k) % 3);
+    c->min_distance = 0.01 * static_cast<double>((index + k) % 10) - 0.02;
+    c->nearest_obstacle = static_cast<std::int32_t>((index + k) % 4) - 1;
+  }
   if (image_size.area() > 0) {
     for (cv::Mat* m : {&r->left, &r->right}) {
       *m = cv::Mat(image_size, CV_8UC3, cv::Scalar(40, 120, 40));

@@ -97,6 +97,28 @@ TEST(SessionWriter, RoundTripIsBitEqualOverSeeds) {
       EXPECT_EQ(f.truth[i]->effector_visible, expected->truth->effector_visible);
       EXPECT_EQ(f.timings[i].total_us, expected->timings.total_us);
       EXPECT_EQ(f.timings[i].numeric_us, expected->timings.numeric_us);
+      // /frames/vision and /frames/collision read back (they were written, never read).
+      ASSERT_EQ(f.vision.size(), static_cast<std::size_t>(count));
+      const pipeline::VisionResult& v = expected->vision;
+      EXPECT_EQ(f.vision[i].valid, v.valid);
+      for (std::size_t e = 0; e < 3; ++e) {
+        EXPECT_EQ(f.vision[i].state[e], v.effectors[e].state);
+        EXPECT_EQ(f.vision[i].confidence[e], v.effectors[e].confidence);
+        EXPECT_EQ(f.vision[i].p_W[e], v.effectors[e].p_W);
+      }
+      for (std::size_t view = 0; view < 2; ++view) {
+        EXPECT_EQ(f.vision[i].wrist_found[view], v.views[view].wrist_found);
+        EXPECT_EQ(f.vision[i].cog_found[view], v.views[view].cog_found);
+      }
+      ASSERT_EQ(f.collision.size(), static_cast<std::size_t>(count));
+      const ik::CollisionReport* reports[3] = {&expected->collision_analytic, &expected->collision_numeric,
+                                               &expected->collision_truth};
+      for (std::size_t k = 0; k < 3; ++k) {
+        EXPECT_EQ(f.collision[i][k].evaluated, reports[k]->evaluated);
+        EXPECT_EQ(f.collision[i][k].contact_count, reports[k]->contact_count + reports[k]->contacts_dropped);
+        EXPECT_EQ(f.collision[i][k].min_distance, reports[k]->min_distance);
+        EXPECT_EQ(f.collision[i][k].nearest_obstacle, reports[k]->nearest_obstacle);
+      }
     }
   }
 }

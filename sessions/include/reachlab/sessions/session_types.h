@@ -2,7 +2,9 @@
 // and exports: the session-wide metadata and the per-frame columns as loaded into memory.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -73,6 +75,26 @@ struct RecordingStatus {
 };
 
 // The per-frame data of a recording (or an analysis) as columns of equal length.
+// What vision reported in one frame (/frames/vision): the effectors' tracks (head, left hand,
+// right hand) and each view's wrist and CoG detections.
+struct FrameVision {
+  bool valid = false;
+  std::array<pipeline::TrackState, 3> state{pipeline::TrackState::Lost, pipeline::TrackState::Lost,
+                                            pipeline::TrackState::Lost};
+  std::array<double, 3> confidence{};
+  std::array<Eigen::Vector3d, 3> p_W{};
+  std::array<std::array<bool, 2>, 2> wrist_found{};  // [view][side]
+  std::array<bool, 2> cog_found{};                   // [view]
+};
+
+// One body's collision check in one frame (/frames/collision/<analytic|numeric|truth>).
+struct FrameCollision {
+  bool evaluated = false;
+  int contact_count = 0;  // including the contacts not listed
+  double min_distance = std::numeric_limits<double>::infinity();
+  int nearest_obstacle = -1;
+};
+
 struct FrameColumns {
   std::vector<std::int64_t> index;
   std::vector<double> t_s;
@@ -82,6 +104,9 @@ struct FrameColumns {
   std::vector<std::optional<pipeline::GroundTruth>> truth;  // empty when the source had none
   std::vector<pipeline::StageTimings> timings;
   std::vector<ik::FrameReach> reach;  // empty when the recording has no /frames/reach
+  std::vector<FrameVision> vision;    // empty when the recording has no /frames/vision
+  // [analytic, numeric, truth] per frame; empty when the recording has no /frames/collision.
+  std::vector<std::array<FrameCollision, 3>> collision;
   std::size_t size() const { return index.size(); }
 };
 
