@@ -48,6 +48,7 @@ struct SynthArgs {
   bool distortion = false;
   std::string truth_format = "json";
   std::string images = "jpeg";
+  bool images_given = false;  // --images on the command line (it applies to a session file only)
   std::string scene;
   bool real_time = false;
   bool loop = false;
@@ -158,6 +159,19 @@ void runSynth(const SynthArgs& a, const GlobalOptions& global) {
     const LightStep step = parseLightStep(a.light_step);
     o.appearance.light_step_frame = static_cast<std::int64_t>(std::lround(step.seconds * a.fps));
     o.appearance.light_step_gain = step.gain;
+  }
+
+  // A folder gets PNG pairs and ground_truth.json: the session-file options would be ignored
+  // silently (`--images none` still wrote every PNG).
+  if (fs::path(a.out).extension() != ".h5") {
+    const char* session_only = a.images_given     ? "--images"
+                               : !a.scene.empty() ? "--scene"
+                               : a.real_time      ? "--real-time"
+                                                  : nullptr;
+    if (session_only)
+      throw CLI::ValidationError(
+          session_only, std::string("applies to a session file (--out NAME.h5); the folder ") + a.out +
+                            " gets PNG pairs and ground_truth.json");
   }
 
   std::unique_ptr<pipeline::SyntheticSource> source;
@@ -278,9 +292,10 @@ const CommandRegistration registration(10, [](CLI::App& root, const GlobalOption
       ->capture_default_str();
   cmd->add_option("--out", a->out, "Output folder, or a session file x.h5 (full pipeline recorded)")
       ->required();
-  cmd->add_option("--images", a->images, "Images in a session file: none, raw, jpeg, png")
-      ->check(CLI::IsMember({"none", "raw", "jpeg", "png"}))
-      ->capture_default_str();
+  CLI::Option* images =
+      cmd->add_option("--images", a->images, "Session file only: images stored, none, raw, jpeg, png")
+          ->check(CLI::IsMember({"none", "raw", "jpeg", "png"}))
+          ->capture_default_str();
   cmd->add_option("--scene", a->scene,
                   "Session file only: collision + reach stage with a built-in scene or a scene file");
   cmd->add_flag("--real-time", a->real_time,
@@ -322,7 +337,10 @@ const CommandRegistration registration(10, [](CLI::App& root, const GlobalOption
   cmd->add_option("--truth-format", a->truth_format, "Ground truth file format")
       ->check(CLI::IsMember({"json", "csv"}))
       ->capture_default_str();
-  cmd->callback([a, &options] { runSynth(*a, options); });
+  cmd->callback([a, images, &options] {
+    a->images_given = images->count() > 0;
+    runSynth(*a, options);
+  });
 });
 
 }  // namespace

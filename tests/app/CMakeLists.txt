@@ -146,6 +146,10 @@ set_tests_properties(app.gui_screenshot_scene PROPERTIES LABELS "app;gui" PASS_R
 add_test(NAME app.gui_unknown_scene_fails COMMAND sh -c "$<TARGET_FILE:reachlab> --headless --demo arm-flex --scene no-such-scene --frames 5 2>&1 | grep -q 'behind-cube' && $<TARGET_FILE:reachlab> --headless --demo arm-flex --scene no-such-scene --frames 5; test $? -eq 3")
 set_tests_properties(app.gui_unknown_scene_fails PROPERTIES LABELS app)
 
+# Session-file options on a folder output are refused by name (--images none wrote every PNG).
+add_test(NAME app.cli_synth_session_options_need_a_session_file
+         COMMAND sh -c "out=$($<TARGET_FILE:reachlab-cli> synth --motion arm-flex --seconds 0.2 --images none --out '${CMAKE_CURRENT_BINARY_DIR}/synth_folder' 2>&1); rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q -- '--images: applies to a session file'")
+set_tests_properties(app.cli_synth_session_options_need_a_session_file PROPERTIES LABELS app)
 # `info` reads /frames/vision back: the share of frames each effector was measured in.
 add_test(NAME app.cli_info_reports_vision_tracks
          COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/info_vision' && rm -rf \"$d\" && mkdir -p \"$d\" && $<TARGET_FILE:reachlab-cli> synth --motion arm-flex --seconds 0.5 --images none --out \"$d/s.h5\" > /dev/null && $<TARGET_FILE:reachlab-cli> info \"$d/s.h5\" | grep -E 'vision +ran on 1[0-9] frames; measured head 100.0 %'")
