@@ -10,8 +10,8 @@
 
 #include "reachlab/pipeline/evaluation/evaluation.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
-#include "reachlab/pipeline/frame/pipeline_builder.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
+#include "support/live_pipeline.h"
 
 namespace {
 
@@ -59,11 +59,7 @@ Goals goalsOf(const std::string& motion) {
   pipeline::SyntheticSource source(options);
   pipeline::PipelineSettings settings;
   settings.solvers.mode = pipeline::SolverMode::Analytic;  // its elbows feed vision back
-  pipeline::PipelineSpec spec;
-  spec.calibration = source.rig();
-  spec.skeleton = source.trueSkeleton();
-  spec.settings = settings;
-  const auto pipeline = pipeline::buildFramePipeline(spec).pipeline;
+  const auto pipeline = reachlab::testing::livePipeline(source, settings);
   Goals goals;
   pipeline::StereoFrame frame;
   pipeline::FrameResult result;

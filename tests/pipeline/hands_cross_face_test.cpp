@@ -9,8 +9,8 @@
 #include "reachlab/pipeline/evaluation/evaluation.h"
 #include "reachlab/pipeline/evaluation/tracking_evaluation.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
-#include "reachlab/pipeline/frame/pipeline_builder.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
+#include "support/live_pipeline.h"
 
 namespace reachlab::pipeline {
 namespace {
@@ -103,11 +103,7 @@ TEST(HandsCrossFace, VisionKeepsLeftAndRightApartThroughMergesWithBoundedErrors)
   SyntheticSource source(options);
   PipelineSettings settings;
   settings.solvers.mode = SolverMode::Analytic;
-  PipelineSpec spec;
-  spec.calibration = source.rig();
-  spec.skeleton = source.trueSkeleton();
-  spec.settings = settings;
-  const auto pipeline = buildFramePipeline(spec).pipeline;
+  const auto pipeline = reachlab::testing::livePipeline(source, settings);
   TrackingEvaluation evaluation;
   StereoFrame frame;
   int occluded_hand_frames = 0;

@@ -7,8 +7,8 @@
 
 #include "reachlab/pipeline/evaluation/tracking_evaluation.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
-#include "reachlab/pipeline/frame/pipeline_builder.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
+#include "support/live_pipeline.h"
 
 namespace reachlab::pipeline {
 namespace {
@@ -20,11 +20,7 @@ TrackingEvaluation::Report runClip(const std::string& motion) {
   // Analytic IK in the loop: its elbows feed the next frame's wrist lines (paper §4).
   PipelineSettings settings;
   settings.solvers.mode = SolverMode::Analytic;
-  PipelineSpec spec;
-  spec.calibration = source.rig();
-  spec.skeleton = source.trueSkeleton();
-  spec.settings = settings;
-  const auto pipeline_ptr = buildFramePipeline(spec).pipeline;
+  const auto pipeline_ptr = reachlab::testing::livePipeline(source, settings);
   FramePipeline& pipeline = *pipeline_ptr;
   TrackingEvaluation evaluation;
   StereoFrame frame;
