@@ -344,8 +344,9 @@ const CommandRegistration registration(61, [](CLI::App& root, const GlobalOption
   cmd->add_option("--motion", a->motion,
                   "Built-in motion (" + pipeline::motionNamesText() + ") or a .bvh file")
       ->capture_default_str();
-  cmd->add_option("--skeleton-map", a->skeleton_map, "BVH joint mapping file for non-CMU skeletons")
-      ->check(CLI::ExistingFile);
+  // Checked by the map reader (exit 3 naming the file: missing, a directory, malformed), not
+  // by CLI11's ExistingFile (exit 2, a usage error, for a directory).
+  cmd->add_option("--skeleton-map", a->skeleton_map, "BVH joint mapping file for non-CMU skeletons");
   cmd->add_option("--resolution", a->resolution, "Image size WxH")->capture_default_str();
   cmd->add_option(
       "--scene", a->scene,

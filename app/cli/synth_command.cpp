@@ -308,8 +308,9 @@ const CommandRegistration registration(10, [](CLI::App& root, const GlobalOption
   cmd->add_flag("--loop", a->loop, "Repeat the motion until --seconds have been rendered");
   cmd->add_option("--seed", a->seed, "Seed of every random effect (same seed, same images)")
       ->capture_default_str();
-  cmd->add_option("--skeleton-map", a->skeleton_map, "BVH joint mapping file for non-CMU skeletons")
-      ->check(CLI::ExistingFile);
+  // Checked by the map reader (exit 3 naming the file: missing, a directory, malformed), not
+  // by CLI11's ExistingFile (exit 2, a usage error, for a directory).
+  cmd->add_option("--skeleton-map", a->skeleton_map, "BVH joint mapping file for non-CMU skeletons");
   cmd->add_option("--height", a->height, "Subject height in metres")
       ->check(CLI::Range(1.0, 2.5))
       ->capture_default_str();

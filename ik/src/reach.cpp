@@ -128,8 +128,15 @@ std::vector<VoxelEnvelope::Voxel> VoxelEnvelope::voxels() const {
   return out;
 }
 
+namespace {
+// The envelope's table is written when it is made (its memory resident at once), while the
+// samples' reserve is touched only as it fills: a long session's sample capacity need not size
+// the table. A session's hands visit a few thousand 2 cm voxels; the table doubles past this.
+constexpr std::size_t kExpectedVoxels = std::size_t{1} << 15;
+}  // namespace
+
 ReachCloud::ReachCloud(const ReachSettings& settings, std::size_t expected_samples)
-    : settings_(settings), envelope_(settings.voxel_size, expected_samples / 4) {
+    : settings_(settings), envelope_(settings.voxel_size, std::min(expected_samples / 4, kExpectedVoxels)) {
   samples_.reserve(expected_samples);
 }
 
