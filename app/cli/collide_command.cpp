@@ -15,7 +15,7 @@
 #include "cli/command.h"
 #include "reachlab/ik/analytic_solver.h"
 #include "reachlab/ik/pik_solver.h"
-#include "reachlab/pipeline/evaluation/evaluation.h"
+#include "reachlab/pipeline/evaluation/collision_evaluation.h"
 #include "reachlab/pipeline/evaluation/statistics.h"
 #include "reachlab/pipeline/frame/collision_stage.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
@@ -55,13 +55,6 @@ std::string percent(std::optional<double> r) {
   out << std::fixed << std::setprecision(1) << 100.0 * *r << " %";
   return out.str();
 }
-
-struct SolverScore {
-  pipeline::CollisionConfusion frames;  // frame by frame, the solver's collision flag against the truth's
-  std::vector<int> onset_error;         // frames between the true and the detected first contact, per clip
-  double depth_sum = 0.0;
-  int depth_frames = 0;
-};
 
 json summaryJson(const ik::ReachSummary& s, const ik::Scene& scene) {
   json j;
@@ -123,6 +116,36 @@ void printSummary(const char* solver, const ik::ReachSummary& s) {
   }
 }
 
+json collideJson(const pipeline::CollisionEvaluation& e, const ik::Scene& scene, bool vision) {
+  json out;
+  out["scene"] = scene.name;
+  out["goals"] = vision ? "vision" : "ground_truth";
+  out["clips"] = json::array();
+  for (const pipeline::CollisionClip& c : e.clips)
+    out["clips"].push_back({{"motion", c.motion},
+                            {"frames", c.frames},
+                            {"first_true_collision_frame", c.first_true_collision},
+                            {"truth_min_distance_m", c.truth_min_distance},
+                            {"first_detected_analytic", c.first_detected[0]},
+                            {"first_detected_numeric", c.first_detected[1]}});
+  out["frames"] = e.frames;
+  out["true_collision_frames"] = e.true_collision_frames;
+  for (std::size_t s = 0; s < 2; ++s) {
+    const pipeline::CollisionSolverScore& sc = e.score[s];
+    out[s == 0 ? "analytic" : "numeric"] = {{"tp", sc.frames.true_positive},
+                                            {"fp", sc.frames.false_positive},
+                                            {"fn", sc.frames.false_negative},
+                                            {"tn", sc.frames.true_negative},
+                                            {"precision", ratio(sc.frames.precision())},
+                                            {"recall", ratio(sc.frames.recall())},
+                                            {"onset_error_frames", sc.onset_error},
+                                            {"mean_depth_m", ratio(sc.meanDepth())}};
+  }
+  out["stage_us_median"] = pipeline::medianOf(e.stage_us);
+  out["reach"] = {{"analytic", summaryJson(e.reach[0], scene)}, {"numeric", summaryJson(e.reach[1], scene)}};
+  return out;
+}
+
 void runCollide(const CollideArgs& a, const GlobalOptions& global) {
   ik::Scene scene;
   try {
@@ -135,158 +158,48 @@ void runCollide(const CollideArgs& a, const GlobalOptions& global) {
     if (!global.json) std::cout << "wrote scene '" << scene.name << "' to " << a.write_scene << "\n";
   }
   const bool vision = a.goals == "vision";
-  const std::vector<std::string> motions =
-      a.motions.empty() ? std::vector<std::string>{"forward-reach"} : a.motions;
-
-  std::shared_ptr<pipeline::CollisionStage> stage;
-  std::array<SolverScore, 2> score;
-  std::vector<double> stage_us;
-  int frames_total = 0, truth_frames = 0;
-  json clips = json::array();
-  for (const std::string& motion : motions) {
-    pipeline::SyntheticSourceOptions o;
-    o.motion = motion;
-    o.frame_rate = a.fps;
-    o.seconds = a.seconds;
-    o.rig.image_size = parseResolution(a.resolution);
-    o.appearance.seed = a.seed;
-    std::unique_ptr<pipeline::SyntheticSource> source;
-    pipeline::OperatorOptions clicking = a.calibration;
-    clicking.seed = a.seed;
-    try {
-      source = std::make_unique<pipeline::SyntheticSource>(o);
-      source->truthAtFrame(source->emptyFrameCount() +
-                           clicking.frame);  // the calibration frame is in the clip
-    } catch (const std::invalid_argument& e) {
-      throw InputError(e.what());
-    }
-    // The skeleton an operator clicks on a frame of the clip, as on a person.
-    const ik::Skeleton skeleton = pipeline::clickCalibration(*source, clicking).skeleton;
-    if (!stage) stage = std::make_shared<pipeline::CollisionStage>(scene, skeleton);
-    stage->setSkeleton(skeleton);
-    ik::PikSettings pik;
-    pik.steps = a.pik_steps;
-    ik::AnalyticSettings analytic_settings;
-    analytic_settings.trunk_model =
-        valueNamed<ik::AnalyticTrunkModel>(a.analytic_trunk, ik::kAnalyticTrunkModelNames);
-    // With vision the live chain runs (the one stage shared across the clips); with truth goals
-    // the two solvers and the stage are called directly.
-    ik::AnalyticSolver analytic(skeleton, analytic_settings);
-    ik::PikSolver numeric(skeleton, pik);
-    pipeline::BuiltPipeline built;
-    if (vision) {
-      pipeline::PipelineSpec spec;
-      spec.calibration = source->rig();
-      spec.skeleton = skeleton;
-      spec.analytic = analytic_settings;
-      spec.numeric = pik;
-      spec.shared_stage = stage;
-      built = pipeline::buildFramePipeline(spec);
-    }
-    std::array<int, 2> first_detected{-1, -1};
-    int first_true = -1, frame_no = 0;
-    double truth_closest = std::numeric_limits<double>::infinity();
-    pipeline::StereoFrame frame;
-    for (;; ++frame_no) {
-      const pipeline::SourceStatus status = source->next(frame);
-      if (status.state == pipeline::SourceState::EndOfStream) break;
-      if (status.state != pipeline::SourceState::Ok) throw std::runtime_error(status.message);
-      pipeline::FrameResult result;
-      result.index = frame.index;
-      result.t_s = frame.t_s;
-      result.left = frame.left;
-      result.right = frame.right;
-      result.truth = frame.truth;
-      if (vision) {
-        built.pipeline->process(frame, result);
-      } else {
-        // Goals straight from the truth: isolates IK + collision from the vision errors.
-        const auto& p = frame.truth->p_W;
-        result.goals.head_W = p[ik::index(ik::Joint::Head)];
-        result.goals.wrist_left_W = p[ik::index(ik::Joint::WristLeft)];
-        result.goals.wrist_right_W = p[ik::index(ik::Joint::WristRight)];
-        result.goals.cog_W = frame.truth->com_W;
-        result.analytic = analytic.solve(result.goals);
-        result.numeric = numeric.solve(result.goals);
-        stage->process(result);
-      }
-      stage_us.push_back(result.timings.collision_us + result.timings.reach_us);
-      const bool truth = result.collision_truth.colliding();
-      truth_closest = std::min(truth_closest, result.collision_truth.min_distance);
-      if (truth && first_true < 0) first_true = frame_no;
-      truth_frames += truth;
-      const std::array<const ik::CollisionReport*, 2> reports = {&result.collision_analytic,
-                                                                 &result.collision_numeric};
-      for (std::size_t s = 0; s < 2; ++s) {
-        if (!reports[s]->evaluated) continue;
-        score[s].frames.add(reports[s]->colliding(), truth);
-        if (reports[s]->colliding() && first_detected[s] < 0) first_detected[s] = frame_no;
-        if (reports[s]->colliding() && truth) {
-          score[s].depth_sum += -reports[s]->min_distance;
-          ++score[s].depth_frames;
-        }
-      }
-      ++frames_total;
-    }
-    json clip = {{"motion", motion},
-                 {"frames", frame_no},
-                 {"first_true_collision_frame", first_true},
-                 {"truth_min_distance_m", truth_closest}};
-    for (std::size_t s = 0; s < 2; ++s) {
-      clip[s == 0 ? "first_detected_analytic" : "first_detected_numeric"] = first_detected[s];
-      if (first_true >= 0 && first_detected[s] >= 0)
-        score[s].onset_error.push_back(first_detected[s] - first_true);
-    }
-    clips.push_back(clip);
+  pipeline::CollisionEvaluationOptions options;
+  if (!a.motions.empty()) options.motions = a.motions;
+  options.fps = a.fps;
+  options.seconds = a.seconds;
+  options.image_size = parseResolution(a.resolution);
+  options.seed = a.seed;
+  options.calibration = a.calibration;
+  options.vision_goals = vision;
+  options.numeric.steps = a.pik_steps;
+  options.analytic.trunk_model =
+      valueNamed<ik::AnalyticTrunkModel>(a.analytic_trunk, ik::kAnalyticTrunkModelNames);
+  pipeline::CollisionEvaluation e;
+  try {
+    e = pipeline::evaluateCollisions(scene, options);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(error.what());
   }
-
-  const ik::ReachSummary analytic_summary = stage->summary(ik::SolverKind::Analytic);
-  const ik::ReachSummary numeric_summary = stage->summary(ik::SolverKind::Numeric);
+  const ik::ReachSummary& analytic_summary = e.reach[0];
+  const ik::ReachSummary& numeric_summary = e.reach[1];
   const char* goal_source =
       vision ? "vision pipeline on the rendered stereo pair"
              : "GROUND-TRUTH wrist/head/CoM goals (vision bypassed, not the vision-driven result)";
   if (global.json) {
-    json out;
-    out["scene"] = scene.name;
-    out["goals"] = vision ? "vision" : "ground_truth";
-    out["clips"] = clips;
-    out["frames"] = frames_total;
-    out["true_collision_frames"] = truth_frames;
-    for (std::size_t s = 0; s < 2; ++s) {
-      const SolverScore& sc = score[s];
-      out[s == 0 ? "analytic" : "numeric"] = {
-          {"tp", sc.frames.true_positive},
-          {"fp", sc.frames.false_positive},
-          {"fn", sc.frames.false_negative},
-          {"tn", sc.frames.true_negative},
-          {"precision", ratio(sc.frames.precision())},
-          {"recall", ratio(sc.frames.recall())},
-          {"onset_error_frames", sc.onset_error},
-          {"mean_depth_m", sc.depth_frames ? json(sc.depth_sum / sc.depth_frames) : json(nullptr)}};
-    }
-    out["stage_us_median"] = pipeline::medianOf(stage_us);
-    out["reach"] = {{"analytic", summaryJson(analytic_summary, scene)},
-                    {"numeric", summaryJson(numeric_summary, scene)}};
-    std::cout << out.dump() << '\n';
+    std::cout << collideJson(e, scene, vision).dump() << '\n';
     return;
   }
   std::cout << "scene " << scene.name << " (" << scene.obstacles.size() << " obstacles, "
             << scene.targets.size() << " targets); goals: " << goal_source << "\n";
-  for (const auto& c : clips)
-    std::cout << "  clip " << c["motion"].get<std::string>() << ": " << c["frames"]
-              << " frames, first true collision at frame " << c["first_true_collision_frame"]
-              << ", first detected: analytic " << c["first_detected_analytic"] << ", numeric "
-              << c["first_detected_numeric"] << "; truth body's closest approach "
-              << c["truth_min_distance_m"].get<double>() * 100 << " cm (negative: depth)\n";
-  std::cout << "  frames with a true collision (truth body): " << truth_frames << " / " << frames_total
+  for (const pipeline::CollisionClip& c : e.clips)
+    std::cout << "  clip " << c.motion << ": " << c.frames << " frames, first true collision at frame "
+              << c.first_true_collision << ", first detected: analytic " << c.first_detected[0]
+              << ", numeric " << c.first_detected[1] << "; truth body's closest approach "
+              << c.truth_min_distance * 100 << " cm (negative: depth)\n";
+  std::cout << "  frames with a true collision (truth body): " << e.true_collision_frames << " / " << e.frames
             << "\n";
   for (std::size_t s = 0; s < 2; ++s) {
-    const pipeline::CollisionConfusion& c = score[s].frames;
+    const pipeline::CollisionConfusion& c = e.score[s].frames;
     std::cout << "  " << (s == 0 ? "analytic" : "numeric ") << ": TP " << c.true_positive << "  FP "
               << c.false_positive << "  FN " << c.false_negative << "  TN " << c.true_negative
               << "   precision " << percent(c.precision()) << "   recall " << percent(c.recall()) << "\n";
   }
-  std::cout << "  collision + reach stage: median " << std::setprecision(3) << pipeline::medianOf(stage_us)
+  std::cout << "  collision + reach stage: median " << std::setprecision(3) << pipeline::medianOf(e.stage_us)
             << " us per frame\n";
   printSummary("analytic", analytic_summary);
   printSummary("numeric", numeric_summary);

@@ -1,0 +1,57 @@
+// `collide`'s scoring, moved out of the command into pipeline evaluation (issue 19): the forward
+// reach into the cube behind the bench, scored against the performer's true body.
+#include "reachlab/pipeline/evaluation/collision_evaluation.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include "reachlab/pipeline/scene/scene_file.h"
+
+namespace reachlab::pipeline {
+namespace {
+
+TEST(CollisionEvaluation, ForwardReachIntoTheCubeIsFoundOnTimeByBothSolvers) {
+  CollisionEvaluationOptions options;
+  options.vision_goals = false;  // true goals: IK and collision alone
+  const CollisionEvaluation e = evaluateCollisions(loadScene("behind-cube"), options);
+  ASSERT_EQ(e.clips.size(), 1u);
+  const CollisionClip& clip = e.clips[0];
+  EXPECT_EQ(clip.frames, e.frames);
+  EXPECT_GT(e.true_collision_frames, 30);
+  ASSERT_GE(clip.first_true_collision, 0);
+  EXPECT_LT(clip.truth_min_distance, 0.0);  // the true body goes into the cube
+  for (std::size_t s = 0; s < 2; ++s) {
+    const CollisionSolverScore& score = e.score[s];
+    EXPECT_EQ(score.frames.true_positive + score.frames.false_positive + score.frames.false_negative +
+                  score.frames.true_negative,
+              static_cast<std::size_t>(e.frames))
+        << s;
+    ASSERT_TRUE(score.frames.recall());
+    EXPECT_EQ(*score.frames.recall(), 1.0) << s;
+    ASSERT_TRUE(score.frames.precision());
+    EXPECT_GT(*score.frames.precision(), 0.75) << s;  // 0.88 and 0.82 when written
+    ASSERT_EQ(score.onset_error.size(), 1u);
+    EXPECT_LE(std::abs(score.onset_error[0]), 10) << s;  // frames early (−) or late
+    ASSERT_TRUE(score.meanDepth());
+    EXPECT_GT(*score.meanDepth(), 0.0);
+  }
+  EXPECT_EQ(e.stage_us.size(), static_cast<std::size_t>(e.frames));
+  EXPECT_GT(e.reach[0].sample_counts.total(), 0u);
+}
+
+TEST(CollisionEvaluation, AnUnknownMotionIsRefusedByName) {
+  CollisionEvaluationOptions options;
+  options.motions = {"no-such-motion"};
+  try {
+    evaluateCollisions(loadScene("behind-cube"), options);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no-such-motion"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace reachlab::pipeline
