@@ -14,6 +14,7 @@
 #include "cli/cli_values.h"
 #include "cli/command.h"
 #include "cli/session_recording.h"
+#include "reachlab/pipeline/evaluation/collision_evaluation.h"
 #include "reachlab/pipeline/evaluation/tracking_evaluation.h"
 #include "reachlab/pipeline/frame/collision_stage.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
@@ -43,23 +44,6 @@ struct TrackOptions {
   int room = -1;                          // synth: a textured room of this style (-1: the green studio)
   std::uint64_t seed = 1;                 // synthetic sources: rendering noise and calibration clicks
   pipeline::OperatorOptions calibration;  // synthetic sources: clicked on a frame of the clip
-};
-
-// Frames in which each body collided with the scene (solver postures and, on synthetic
-// sources, the true body).
-struct CollisionCounts {
-  std::int64_t frames = 0, analytic = 0, numeric = 0, truth = 0;
-  std::array<std::array<std::int64_t, ik::kReachTagCount>, 2> tags{};  // [analytic, numeric][tag]
-  void add(const FrameResult& r) {
-    ++frames;
-    analytic += r.collision_analytic.colliding() ? 1 : 0;
-    numeric += r.collision_numeric.colliding() ? 1 : 0;
-    truth += r.collision_truth.colliding() ? 1 : 0;
-    for (int side = 0; side < 2; ++side) {
-      if (r.reach.analytic[side].valid) ++tags[0][static_cast<std::size_t>(r.reach.analytic[side].tag)];
-      if (r.reach.numeric[side].valid) ++tags[1][static_cast<std::size_t>(r.reach.numeric[side].tag)];
-    }
-  }
 };
 
 nlohmann::json summaryJson(const ErrorSummary& s) {
@@ -111,10 +95,56 @@ void printText(const std::string& source, const TrackingEvaluation::Report& r) {
   std::cout << "silhouette CoG vs true CoM (mm): rmse " << mm(r.cog_to_com.rmse) << "\n";
 }
 
-void runTrack(const TrackOptions& o, const GlobalOptions& global) {
+// The --json report of a run: tracker states, errors against the truth, collisions and reach tags.
+nlohmann::json trackJson(const std::string& description, const TrackingEvaluation::Report& r,
+                         const std::optional<ik::Scene>& scene, const CollisionTally& collisions) {
+  nlohmann::json out;
+  out["source"] = description;
+  out["frames"] = r.frames;
+  out["vision_us_median"] = r.vision_us_median;
+  for (std::size_t e = 0; e < kEffectorCount; ++e) {
+    nlohmann::json states;
+    for (int s = 0; s < 4; ++s)
+      states[std::string(trackStateName(static_cast<TrackState>(s)))] = r.state_frames[e][s];
+    out["states"][std::string(effectorName(static_cast<Effector>(e)))] = states;
+  }
+  if (r.frames_with_truth > 0) {
+    const char* names[3] = {"head", "wrist_left", "wrist_right"};
+    for (int k = 0; k < 3; ++k)
+      out["error"][names[k]] = {{"all", summaryJson(r.all[k])},
+                                {"clear", summaryJson(r.clear[k])},
+                                {"close", summaryJson(r.close[k])},
+                                {"no_goal_frames", r.missing_goal[k]}};
+    out["close_frames"] = r.close_frames;
+    out["swap_frames"] = {r.swap_frames[0], r.swap_frames[1]};
+    out["cog_to_com"] = summaryJson(r.cog_to_com);
+  }
+  if (scene) {
+    const auto tags = [&](std::size_t solver) {
+      return nlohmann::json{{"reachable", collisions.tags[solver][0]},
+                            {"unreachable", collisions.tags[solver][1]},
+                            {"collision", collisions.tags[solver][2]}};
+    };
+    out["scene"] = scene->name;
+    out["collision"] = {
+        {"frames_colliding",
+         {{"analytic", collisions.analytic}, {"numeric", collisions.numeric}, {"truth", collisions.truth}}}};
+    out["reach"] = {{"analytic", tags(0)}, {"numeric", tags(1)}};
+  }
+  return out;
+}
+
+// The source `--source` names, its calibration and the skeleton the solvers use: on a synthetic
+// source the rig and what an operator clicks on a frame of the clip.
+struct TrackSource {
   std::unique_ptr<FrameSource> source;
   StereoCalibration calib;
-  ik::Skeleton skeleton = ik::defaultSkeleton(o.height);
+  ik::Skeleton skeleton;
+};
+
+TrackSource openTrackSource(const TrackOptions& o) {
+  TrackSource t;
+  t.skeleton = ik::defaultSkeleton(o.height);
   if (o.source.rfind("synth:", 0) == 0) {
     SyntheticSourceOptions options;
     options.motion = o.source.substr(6);
@@ -136,20 +166,61 @@ void runTrack(const TrackOptions& o, const GlobalOptions& global) {
     }
     // The synthetic rig is the calibration; the skeleton is what an operator clicks on a frame
     // of the clip, as on a person.
-    calib = synth->rig();
-    skeleton = clickCalibration(*synth, clicking).skeleton;
-    if (!o.calib.empty()) calib = loadCalibration(o.calib);
-    source = std::move(synth);
+    t.calib = synth->rig();
+    t.skeleton = clickCalibration(*synth, clicking).skeleton;
+    if (!o.calib.empty()) t.calib = loadCalibration(o.calib);
+    t.source = std::move(synth);
   } else {
     // The source first: a misspelt source is the problem to report, not the missing --calib.
     try {
-      source = openFrameSource(o.source);
+      t.source = openFrameSource(o.source);
     } catch (const FrameSourceError& e) {
       throw InputError(std::string("--source: ") + e.what());
     }
     if (o.calib.empty()) throw InputError("--calib is required for --source " + o.source);
-    calib = loadCalibration(o.calib);
+    t.calib = loadCalibration(o.calib);
   }
+  return t;
+}
+
+// The pipeline run without recording, every result handed to `observe`.
+void runLive(const TrackOptions& o, std::unique_ptr<FrameSource> source, const StereoCalibration& calib,
+             const ik::Skeleton& skeleton, const PipelineSettings& settings,
+             const std::optional<StereoBackground>& background, const std::optional<ik::Scene>& scene,
+             const Runner::FrameSink& observe) {
+  PipelineSpec spec;
+  spec.calibration = calib;
+  spec.skeleton = skeleton;
+  spec.settings = settings;
+  spec.background = background;
+  spec.scene = scene;
+  BuiltPipeline built;
+  try {
+    built = buildFramePipeline(spec);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  if (!built.background_problem.empty()) throw InputError("--background: " + built.background_problem);
+  std::unique_ptr<FramePipeline> pipeline = std::move(built.pipeline);
+  RunnerOptions options;
+  options.real_time = o.real_time;
+  options.max_frames = o.frames;
+  Runner runner(std::move(source), std::move(pipeline), options);
+  runner.setFrameSink(observe);
+  runner.start();
+  RunnerState state = RunnerState::Running;
+  while ((state = runner.waitUntilNotRunning(1.0)) == RunnerState::Running) {
+  }
+  const RunnerStats stats = runner.stats();
+  runner.stop();
+  if (state == RunnerState::Failed) throw std::runtime_error("track: " + stats.last_message);
+}
+
+void runTrack(const TrackOptions& o, const GlobalOptions& global) {
+  TrackSource opened = openTrackSource(o);
+  std::unique_ptr<FrameSource>& source = opened.source;
+  const StereoCalibration& calib = opened.calib;
+  const ik::Skeleton& skeleton = opened.skeleton;
   PipelineSettings settings;
   if (!o.settings.empty()) {
     try {
@@ -183,7 +254,7 @@ void runTrack(const TrackOptions& o, const GlobalOptions& global) {
   if (!o.scene.empty()) scene = sceneArgument(o.scene);
   std::mutex mutex;
   TrackingEvaluation evaluation;
-  CollisionCounts collisions;
+  CollisionTally collisions;
   const auto observe = [&](const Runner::ResultPtr& r) {
     std::lock_guard lock(mutex);
     evaluation.add(*r);
@@ -208,70 +279,12 @@ void runTrack(const TrackOptions& o, const GlobalOptions& global) {
     request.progress = !global.json && isatty(STDERR_FILENO);
     recorded = recordSession(std::move(request));
   } else {
-    PipelineSpec spec;
-    spec.calibration = calib;
-    spec.skeleton = skeleton;
-    spec.settings = settings;
-    spec.background = background;
-    spec.scene = scene;
-    BuiltPipeline built;
-    try {
-      built = buildFramePipeline(spec);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(e.what());
-    }
-    if (!built.background_problem.empty()) throw InputError("--background: " + built.background_problem);
-    std::unique_ptr<FramePipeline> pipeline = std::move(built.pipeline);
-    RunnerOptions options;
-    options.real_time = o.real_time;
-    options.max_frames = o.frames;
-    Runner runner(std::move(source), std::move(pipeline), options);
-    runner.setFrameSink(observe);
-    runner.start();
-    RunnerState state = RunnerState::Running;
-    while ((state = runner.waitUntilNotRunning(1.0)) == RunnerState::Running) {
-    }
-    const RunnerStats stats = runner.stats();
-    runner.stop();
-    if (state == RunnerState::Failed) throw std::runtime_error("track: " + stats.last_message);
+    runLive(o, std::move(source), calib, skeleton, settings, background, scene, observe);
   }
   std::lock_guard lock(mutex);
   const TrackingEvaluation::Report r = evaluation.report();
   if (global.json) {
-    nlohmann::json out;
-    out["source"] = description;
-    out["frames"] = r.frames;
-    out["vision_us_median"] = r.vision_us_median;
-    for (std::size_t e = 0; e < kEffectorCount; ++e) {
-      nlohmann::json states;
-      for (int s = 0; s < 4; ++s)
-        states[std::string(trackStateName(static_cast<TrackState>(s)))] = r.state_frames[e][s];
-      out["states"][std::string(effectorName(static_cast<Effector>(e)))] = states;
-    }
-    if (r.frames_with_truth > 0) {
-      const char* names[3] = {"head", "wrist_left", "wrist_right"};
-      for (int k = 0; k < 3; ++k)
-        out["error"][names[k]] = {{"all", summaryJson(r.all[k])},
-                                  {"clear", summaryJson(r.clear[k])},
-                                  {"close", summaryJson(r.close[k])},
-                                  {"no_goal_frames", r.missing_goal[k]}};
-      out["close_frames"] = r.close_frames;
-      out["swap_frames"] = {r.swap_frames[0], r.swap_frames[1]};
-      out["cog_to_com"] = summaryJson(r.cog_to_com);
-    }
-    if (scene) {
-      const auto tags = [&](std::size_t solver) {
-        return nlohmann::json{{"reachable", collisions.tags[solver][0]},
-                              {"unreachable", collisions.tags[solver][1]},
-                              {"collision", collisions.tags[solver][2]}};
-      };
-      out["scene"] = scene->name;
-      out["collision"] = {{"frames_colliding",
-                           {{"analytic", collisions.analytic},
-                            {"numeric", collisions.numeric},
-                            {"truth", collisions.truth}}}};
-      out["reach"] = {{"analytic", tags(0)}, {"numeric", tags(1)}};
-    }
+    nlohmann::json out = trackJson(description, r, scene, collisions);
     if (recorded) out["session"] = recordingJson(o.out, *recorded);
     std::cout << out.dump() << '\n';
   } else {

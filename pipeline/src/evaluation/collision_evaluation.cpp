@@ -16,6 +16,17 @@ std::optional<double> CollisionSolverScore::meanDepth() const {
   return depth_sum / depth_frames;
 }
 
+void CollisionTally::add(const FrameResult& r) {
+  ++frames;
+  analytic += r.collision_analytic.colliding() ? 1 : 0;
+  numeric += r.collision_numeric.colliding() ? 1 : 0;
+  truth += r.collision_truth.colliding() ? 1 : 0;
+  for (std::size_t side = 0; side < 2; ++side) {
+    if (r.reach.analytic[side].valid) ++tags[0][static_cast<std::size_t>(r.reach.analytic[side].tag)];
+    if (r.reach.numeric[side].valid) ++tags[1][static_cast<std::size_t>(r.reach.numeric[side].tag)];
+  }
+}
+
 namespace {
 
 // One clip through the shared stage: with vision the live chain, with truth goals the two

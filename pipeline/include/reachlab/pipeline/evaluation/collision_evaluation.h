@@ -16,6 +16,7 @@
 #include "reachlab/ik/reach.h"
 #include "reachlab/ik/scene.h"
 #include "reachlab/pipeline/evaluation/evaluation.h"
+#include "reachlab/pipeline/frame/frame_result.h"
 #include "reachlab/pipeline/performer/simulated_operator.h"
 
 namespace reachlab::pipeline {
@@ -54,6 +55,14 @@ struct CollisionEvaluation {
   std::vector<double> stage_us;               // collision + reach per frame
   int frames = 0, true_collision_frames = 0;
   std::array<ik::ReachSummary, 2> reach;  // over every clip, per solver
+};
+
+// Over a run's frames (`track --scene`): the frames in which each body collided with the scene
+// (the solvers' postures and, on synthetic sources, the true body) and the wrists' reach tags.
+struct CollisionTally {
+  std::int64_t frames = 0, analytic = 0, numeric = 0, truth = 0;
+  std::array<std::array<std::int64_t, ik::kReachTagCount>, 2> tags{};  // [analytic, numeric][tag]
+  void add(const FrameResult& r);
 };
 
 // Throws std::invalid_argument for a motion or calibration frame that does not exist, and
