@@ -117,8 +117,10 @@ Eigen::Vector3d restHipCentre(const Eigen::Vector3d& back, const Eigen::Vector3d
              Eigen::Vector3d::UnitZ();
 }
 
-SkeletonResult buildSkeleton(const CalibrationJoints& joints, const SkeletonOptions& options) {
-  SkeletonResult result;
+namespace {
+
+// A click that is not a finite position, or a typed height out of range: what is wrong, or "".
+std::string clickedJointsProblem(const CalibrationJoints& joints) {
   const std::array<std::pair<const char*, const Eigen::Vector3d*>, 6> clicked = {{
       {"left shoulder", &joints.shoulder_left_W},
       {"right shoulder", &joints.shoulder_right_W},
@@ -129,42 +131,41 @@ SkeletonResult buildSkeleton(const CalibrationJoints& joints, const SkeletonOpti
   }};
   for (const auto& [name, position] : clicked) {
     if (!isFinite(*position)) {
-      result.error = std::string("the ") + name + " position is not a finite number";
-      return result;
+      return std::string("the ") + name + " position is not a finite number";
     }
   }
   if ((joints.back_W && !isFinite(*joints.back_W)) || (joints.head_W && !isFinite(*joints.head_W))) {
-    result.error = "the back or head position is not a finite number";
-    return result;
+    return "the back or head position is not a finite number";
   }
   for (int s = 0; s < 2; ++s) {
     const char* side = s == 0 ? "left" : "right";
     for (const auto& [what, click] :
          {std::pair{"knee", &joints.knee_W[s]}, std::pair{"ankle", &joints.ankle_W[s]}})
       if (*click && !isFinite(**click)) {
-        result.error = std::string("the ") + side + " " + what + " position is not a finite number";
-        return result;
+        return std::string("the ") + side + " " + what + " position is not a finite number";
       }
   }
   if (joints.subject_height && !(std::isfinite(*joints.subject_height) && *joints.subject_height > 1.0 &&
                                  *joints.subject_height < 2.5)) {
-    result.error = "the subject height must be between 1.0 m and 2.5 m";
-    return result;
+    return "the subject height must be between 1.0 m and 2.5 m";
   }
 
-  Skeleton skeleton;
+  return {};
+}
+
+// Shoulder width and arm segment lengths from the clicks, checked and (optionally) averaged
+// left/right: what is wrong, or "".
+std::string armLengths(const CalibrationJoints& joints, const SkeletonOptions& options, Skeleton& skeleton) {
   const Eigen::Vector3d& sl = joints.shoulder_left_W;
   const Eigen::Vector3d& sr = joints.shoulder_right_W;
   skeleton.shoulder_width = (sl - sr).norm();
   if (skeleton.shoulder_width < 0.15 || skeleton.shoulder_width > 0.70) {
-    result.error = describeLength("a shoulder width", skeleton.shoulder_width) +
-                   " is implausible (expected 15 to 70 cm)";
-    return result;
+    return describeLength("a shoulder width", skeleton.shoulder_width) +
+           " is implausible (expected 15 to 70 cm)";
   }
   if (sl.y() <= sr.y()) {
-    result.error =
-        "the left shoulder is not on the subject's left (+y) of the right one: were left and right swapped?";
-    return result;
+    return "the left shoulder is not on the subject's left (+y) of the right one: were left and right "
+           "swapped?";
   }
 
   const std::array<const Eigen::Vector3d*, 2> shoulder = {&sl, &sr};
@@ -181,16 +182,14 @@ SkeletonResult buildSkeleton(const CalibrationJoints& joints, const SkeletonOpti
         out << "a " << side_name[s] << " " << describeLength(what, length) << " is implausible (expected "
             << options.min_segment_length * 100 << " to " << options.max_segment_length * 100
             << " cm): check the clicks on that arm";
-        result.error = out.str();
-        return result;
+        return out.str();
       }
     }
   }
   for (const auto& [what, lengths] :
        {std::pair{"upper arm", skeleton.upper_arm_length}, std::pair{"forearm", skeleton.forearm_length}}) {
     if (std::string error = leftRightMismatch(what, lengths, options.max_left_right_ratio); !error.empty()) {
-      result.error = std::move(error);
-      return result;
+      return error;
     }
   }
   if (options.average_left_right) {
@@ -200,6 +199,17 @@ SkeletonResult buildSkeleton(const CalibrationJoints& joints, const SkeletonOpti
     skeleton.forearm_length = {fore, fore};
   }
 
+  return {};
+}
+
+// The height and the rest posture of the trunk and arms (the clicked directions at the skeleton's
+// lengths): what is wrong, or "".
+std::string placeRest(const CalibrationJoints& joints, const SkeletonOptions& options, Skeleton& skeleton) {
+  const Eigen::Vector3d& sl = joints.shoulder_left_W;
+  const Eigen::Vector3d& sr = joints.shoulder_right_W;
+  const std::array<const Eigen::Vector3d*, 2> shoulder = {&sl, &sr};
+  const std::array<const Eigen::Vector3d*, 2> elbow = {&joints.elbow_left_W, &joints.elbow_right_W};
+  const std::array<const Eigen::Vector3d*, 2> wrist = {&joints.wrist_left_W, &joints.wrist_right_W};
   const Eigen::Vector3d mid = 0.5 * (sl + sr);
   if (joints.subject_height) {
     skeleton.subject_height = *joints.subject_height;
@@ -212,8 +222,7 @@ SkeletonResult buildSkeleton(const CalibrationJoints& joints, const SkeletonOpti
     std::ostringstream out;
     out << "the estimated subject height of " << skeleton.subject_height
         << " m is implausible: is the floor at z = 0 in the rig transform? Enter the height instead";
-    result.error = out.str();
-    return result;
+    return out.str();
   }
   const double height = skeleton.subject_height;
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
@@ -222,8 +231,7 @@ SkeletonResult buildSkeleton(const CalibrationJoints& joints, const SkeletonOpti
                     : Eigen::Vector3d(mid - (options.mid_shoulder_height_ratio - options.back_height_ratio) *
                                                 height * up);
   if (back.z() >= mid.z() - 0.1) {
-    result.error = "the back joint must lie at least 10 cm below the mid-shoulder point";
-    return result;
+    return "the back joint must lie at least 10 cm below the mid-shoulder point";
   }
   const Eigen::Vector3d foot(back.x(), back.y(), 0.0);
   const Eigen::Vector3d thorax = back + options.thorax_fraction * (mid - back);
@@ -253,11 +261,19 @@ SkeletonResult buildSkeleton(const CalibrationJoints& joints, const SkeletonOpti
   skeleton.back_to_thorax = (thorax - back).norm();
   skeleton.thorax_to_neck = (mid - thorax).norm();
   skeleton.neck_to_head = (head - mid).norm();
-  if (std::string error = buildLegs(joints, options, skeleton); !error.empty()) {
-    result.error = std::move(error);
-    return result;
-  }
-  result.skeleton = skeleton;
+  return {};
+}
+
+}  // namespace
+
+SkeletonResult buildSkeleton(const CalibrationJoints& joints, const SkeletonOptions& options) {
+  SkeletonResult result;
+  Skeleton skeleton;
+  result.error = clickedJointsProblem(joints);
+  if (result.error.empty()) result.error = armLengths(joints, options, skeleton);
+  if (result.error.empty()) result.error = placeRest(joints, options, skeleton);
+  if (result.error.empty()) result.error = buildLegs(joints, options, skeleton);
+  if (result.error.empty()) result.skeleton = skeleton;
   return result;
 }
 
