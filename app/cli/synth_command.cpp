@@ -134,7 +134,8 @@ std::string csvRow(const pipeline::StereoFrame& f, const std::string& left, cons
   return r.str();
 }
 
-void runSynth(const SynthArgs& a, const GlobalOptions& global) {
+// The synthetic source the options describe.
+pipeline::SyntheticSourceOptions synthSourceOptions(const SynthArgs& a) {
   pipeline::SyntheticSourceOptions o;
   o.motion = a.motion;
   o.skeleton_map = a.skeleton_map;
@@ -160,6 +161,113 @@ void runSynth(const SynthArgs& a, const GlobalOptions& global) {
     o.appearance.light_step_frame = static_cast<std::int64_t>(std::lround(step.seconds * a.fps));
     o.appearance.light_step_gain = step.gain;
   }
+  return o;
+}
+
+// A session: the full pipeline recorded (cli/session_recording.h).
+void recordSynth(const SynthArgs& a, const GlobalOptions& global,
+                 std::unique_ptr<pipeline::SyntheticSource> source) {
+  RecordingRequest request;
+  request.writer.images = sessions::parseImageStorage(a.images);
+  pipeline::OperatorOptions clicking = a.calibration;
+  clicking.seed = a.seed;
+  try {
+    request.skeleton = pipeline::clickCalibration(*source, clicking).skeleton;
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--calibration-frame: ") + e.what());
+  }
+  request.source = std::move(source);
+  request.path = a.out;
+  request.progress = !global.json && isatty(STDERR_FILENO);
+  request.real_time = a.real_time;
+  if (!a.scene.empty()) request.scene = sceneArgument(a.scene);
+  const auto r = recordSession(std::move(request));
+  const json s = recordingJson(a.out, r);
+  std::cout << (global.json ? s.dump() : "recorded " + s.dump()) << '\n';
+}
+
+// What the folder output wrote.
+struct FolderWritten {
+  std::int64_t frames = 0;
+  double render_s = 0.0;  // rendering alone
+  double elapsed_s = 0.0;
+  fs::path folder, truth_path, calib_path;
+};
+
+// PNG pairs, ground truth (JSON or CSV), the rig's calibration file and the true calibration.
+FolderWritten writeFolder(const SynthArgs& a, const GlobalOptions& global,
+                          const pipeline::SyntheticSourceOptions& o, pipeline::SyntheticSource& source) {
+  const fs::path out(a.out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out)) throw std::runtime_error("cannot create output folder " + out.string());
+
+  const bool csv = a.truth_format == "csv";
+  const fs::path truth_path = out / (csv ? "ground_truth.csv" : "ground_truth.json");
+  std::ofstream csv_out;
+  if (csv) {
+    csv_out.open(truth_path);
+    csv_out << csvHeader() << '\n';
+  }
+  json frames = json::array();
+  const bool progress = !global.json && isatty(STDERR_FILENO);
+  const std::int64_t total = source.frameCount();
+  pipeline::StereoFrame frame;
+  std::int64_t written = 0;
+  double render_s = 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  for (;;) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const pipeline::SourceStatus status = source.next(frame);
+    render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (status.state == pipeline::SourceState::EndOfStream) break;
+    if (status.state != pipeline::SourceState::Ok) throw std::runtime_error(status.message);
+    char name[64];
+    std::snprintf(name, sizeof name, "left_%06lld.png", static_cast<long long>(frame.index));
+    const std::string left = name;
+    std::snprintf(name, sizeof name, "right_%06lld.png", static_cast<long long>(frame.index));
+    const std::string right = name;
+    if (!cv::imwrite((out / left).string(), frame.left) || !cv::imwrite((out / right).string(), frame.right))
+      throw std::runtime_error("cannot write images into " + out.string());
+    if (csv)
+      csv_out << csvRow(frame, left, right) << '\n';
+    else
+      frames.push_back(frameJson(frame, left, right));
+    ++written;
+    if (progress && (written % 5 == 0 || written == total))
+      std::cerr << "\rsynth: frame " << written << " / " << total << std::flush;
+  }
+  if (progress) std::cerr << '\n';
+
+  // The same file format as a real stereo calibration, so the pipeline cannot tell them apart.
+  const fs::path calib_path = out / "rig_calibration.yml";
+  pipeline::saveStereoCalibration(source.rig(), calib_path.string());
+  const json truth_calib = calibrationJointsJson(source.trueCalibration(), source.trueSkeleton());
+  std::ofstream(out / "true_calibration.json") << truth_calib.dump(2) << '\n';
+  if (!csv) {
+    json doc;
+    doc["motion"] = source.motion().name();
+    doc["frame_rate"] = o.frame_rate;
+    doc["image_size"] = {o.rig.image_size.width, o.rig.image_size.height};
+    doc["seed"] = a.seed;
+    doc["world_frame"] =
+        "z up, x forward from the subject toward the cameras, y to the subject's left, metres";
+    doc["true_calibration"] = truth_calib;
+    doc["frames"] = std::move(frames);
+    std::ofstream(truth_path) << doc.dump() << '\n';
+  }
+  FolderWritten w;
+  w.frames = written;
+  w.render_s = render_s;
+  w.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  w.folder = out;
+  w.truth_path = truth_path;
+  w.calib_path = calib_path;
+  return w;
+}
+
+void runSynth(const SynthArgs& a, const GlobalOptions& global) {
+  const pipeline::SyntheticSourceOptions o = synthSourceOptions(a);
 
   // A folder gets PNG pairs and ground_truth.json: the session-file options would be ignored
   // silently (`--images none` still wrote every PNG).
@@ -183,103 +291,27 @@ void runSynth(const SynthArgs& a, const GlobalOptions& global) {
     throw InputError(e.what());
   }
 
-  if (fs::path(a.out).extension() ==
-      ".h5") {  // a session: the full pipeline recorded (cli/session_recording.h)
-    RecordingRequest request;
-    request.writer.images = sessions::parseImageStorage(a.images);
-    pipeline::OperatorOptions clicking = a.calibration;
-    clicking.seed = a.seed;
-    try {
-      request.skeleton = pipeline::clickCalibration(*source, clicking).skeleton;
-    } catch (const std::invalid_argument& e) {
-      throw InputError(std::string("--calibration-frame: ") + e.what());
-    }
-    request.source = std::move(source);
-    request.path = a.out;
-    request.progress = !global.json && isatty(STDERR_FILENO);
-    request.real_time = a.real_time;
-    if (!a.scene.empty()) request.scene = sceneArgument(a.scene);
-    const auto r = recordSession(std::move(request));
-    const json s = recordingJson(a.out, r);
-    std::cout << (global.json ? s.dump() : "recorded " + s.dump()) << '\n';
+  if (fs::path(a.out).extension() == ".h5") {
+    recordSynth(a, global, std::move(source));
     return;
   }
-  const fs::path out(a.out);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec || !fs::is_directory(out)) throw std::runtime_error("cannot create output folder " + out.string());
-
-  const bool csv = a.truth_format == "csv";
-  const fs::path truth_path = out / (csv ? "ground_truth.csv" : "ground_truth.json");
-  std::ofstream csv_out;
-  if (csv) {
-    csv_out.open(truth_path);
-    csv_out << csvHeader() << '\n';
-  }
-  json frames = json::array();
-  const bool progress = !global.json && isatty(STDERR_FILENO);
-  const std::int64_t total = source->frameCount();
-  pipeline::StereoFrame frame;
-  std::int64_t written = 0;
-  double render_s = 0.0;
-  const auto start = std::chrono::steady_clock::now();
-  for (;;) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const pipeline::SourceStatus status = source->next(frame);
-    render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (status.state == pipeline::SourceState::EndOfStream) break;
-    if (status.state != pipeline::SourceState::Ok) throw std::runtime_error(status.message);
-    char name[64];
-    std::snprintf(name, sizeof name, "left_%06lld.png", static_cast<long long>(frame.index));
-    const std::string left = name;
-    std::snprintf(name, sizeof name, "right_%06lld.png", static_cast<long long>(frame.index));
-    const std::string right = name;
-    if (!cv::imwrite((out / left).string(), frame.left) || !cv::imwrite((out / right).string(), frame.right))
-      throw std::runtime_error("cannot write images into " + out.string());
-    if (csv)
-      csv_out << csvRow(frame, left, right) << '\n';
-    else
-      frames.push_back(frameJson(frame, left, right));
-    ++written;
-    if (progress && (written % 5 == 0 || written == total))
-      std::cerr << "\rsynth: frame " << written << " / " << total << std::flush;
-  }
-  if (progress) std::cerr << '\n';
-
-  // The same file format as a real stereo calibration, so the pipeline cannot tell them apart.
-  const fs::path calib_path = out / "rig_calibration.yml";
-  pipeline::saveStereoCalibration(source->rig(), calib_path.string());
-  const json truth_calib = calibrationJointsJson(source->trueCalibration(), source->trueSkeleton());
-  std::ofstream(out / "true_calibration.json") << truth_calib.dump(2) << '\n';
-  if (!csv) {
-    json doc;
-    doc["motion"] = source->motion().name();
-    doc["frame_rate"] = o.frame_rate;
-    doc["image_size"] = {o.rig.image_size.width, o.rig.image_size.height};
-    doc["seed"] = a.seed;
-    doc["world_frame"] =
-        "z up, x forward from the subject toward the cameras, y to the subject's left, metres";
-    doc["true_calibration"] = truth_calib;
-    doc["frames"] = std::move(frames);
-    std::ofstream(truth_path) << doc.dump() << '\n';
-  }
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const FolderWritten w = writeFolder(a, global, o, *source);
   if (global.json) {
     json s;
     s["motion"] = source->motion().name();
-    s["frames"] = written;
-    s["out"] = out.string();
-    s["ground_truth"] = truth_path.string();
-    s["calibration"] = calib_path.string();
+    s["frames"] = w.frames;
+    s["out"] = w.folder.string();
+    s["ground_truth"] = w.truth_path.string();
+    s["calibration"] = w.calib_path.string();
     s["image_size"] = {o.rig.image_size.width, o.rig.image_size.height};
-    s["render_fps"] = render_s > 0 ? written / render_s : 0.0;
-    s["elapsed_s"] = elapsed;
+    s["render_fps"] = w.render_s > 0 ? w.frames / w.render_s : 0.0;
+    s["elapsed_s"] = w.elapsed_s;
     std::cout << s.dump() << '\n';
   } else {
-    std::cout << "wrote " << written << " stereo pairs of '" << source->motion().name() << "' to "
-              << out.string() << " (ground truth " << truth_path.filename().string() << ", rig "
-              << calib_path.filename().string() << "); rendering " << std::fixed << std::setprecision(0)
-              << (render_s > 0 ? written / render_s : 0.0) << " pairs/s\n";
+    std::cout << "wrote " << w.frames << " stereo pairs of '" << source->motion().name() << "' to "
+              << w.folder.string() << " (ground truth " << w.truth_path.filename().string() << ", rig "
+              << w.calib_path.filename().string() << "); rendering " << std::fixed << std::setprecision(0)
+              << (w.render_s > 0 ? w.frames / w.render_s : 0.0) << " pairs/s\n";
   }
 }
 
