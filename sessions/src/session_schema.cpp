@@ -170,88 +170,94 @@ void FrameColumnsWriter::append(const pipeline::FrameResult& r) {
   putElbowGoal(m_elbow_goals[1], m_elbow_confidence[1], r.goals.elbow_right);
   if (m_analytic) m_analytic->append(r.analytic);
   if (m_numeric) m_numeric->append(r.numeric);
-  {
-    const pipeline::VisionResult& v = r.vision;
-    *static_cast<std::uint8_t*>(m_vision_valid.appendRow()) = v.valid ? 1 : 0;
-    auto* state = static_cast<std::int8_t*>(m_track_state.appendRow());
-    auto* confidence = static_cast<double*>(m_track_confidence.appendRow());
-    auto* p = static_cast<double*>(m_track_p.appendRow());
-    auto* px = static_cast<double*>(m_track_px.appendRow());
-    for (std::size_t e = 0; e < 3; ++e) {
-      state[e] = static_cast<std::int8_t>(v.effectors[e].state);
-      confidence[e] = v.effectors[e].confidence;
-      putVector(p + 3 * e, v.effectors[e].p_W);
-      for (std::size_t view = 0; view < 2; ++view) {
-        px[e * 4 + view * 2] = v.effectors[e].px[view].x;
-        px[e * 4 + view * 2 + 1] = v.effectors[e].px[view].y;
-      }
-    }
-    auto* wrist_found = static_cast<std::uint8_t*>(m_wrist_found.appendRow());
-    auto* wrist_px = static_cast<double*>(m_wrist_px.appendRow());
-    auto* cog_found = static_cast<std::uint8_t*>(m_cog_found.appendRow());
-    auto* cog_px = static_cast<double*>(m_cog_px.appendRow());
+  appendVisionAndContacts(r);
+  if (m_with_truth) appendTruth(r.truth);
+}
+
+// /frames/vision, /frames/collision and /frames/reach of one frame.
+void FrameColumnsWriter::appendVisionAndContacts(const pipeline::FrameResult& r) {
+  const pipeline::VisionResult& v = r.vision;
+  *static_cast<std::uint8_t*>(m_vision_valid.appendRow()) = v.valid ? 1 : 0;
+  auto* state = static_cast<std::int8_t*>(m_track_state.appendRow());
+  auto* confidence = static_cast<double*>(m_track_confidence.appendRow());
+  auto* p = static_cast<double*>(m_track_p.appendRow());
+  auto* px = static_cast<double*>(m_track_px.appendRow());
+  for (std::size_t e = 0; e < 3; ++e) {
+    state[e] = static_cast<std::int8_t>(v.effectors[e].state);
+    confidence[e] = v.effectors[e].confidence;
+    putVector(p + 3 * e, v.effectors[e].p_W);
     for (std::size_t view = 0; view < 2; ++view) {
-      const pipeline::ViewOverlay& o = v.views[view];
-      for (std::size_t side = 0; side < 2; ++side) {
-        wrist_found[view * 2 + side] = o.wrist_found[side] ? 1 : 0;
-        wrist_px[view * 4 + side * 2] = o.wrist_px[side].x;
-        wrist_px[view * 4 + side * 2 + 1] = o.wrist_px[side].y;
-      }
-      cog_found[view] = o.cog_found ? 1 : 0;
-      cog_px[view * 2] = o.cog_px.x;
-      cog_px[view * 2 + 1] = o.cog_px.y;
+      px[e * 4 + view * 2] = v.effectors[e].px[view].x;
+      px[e * 4 + view * 2 + 1] = v.effectors[e].px[view].y;
     }
-    const ik::CollisionReport* reports[3] = {&r.collision_analytic, &r.collision_numeric, &r.collision_truth};
-    for (std::size_t k = 0; k < 3; ++k) {
-      *static_cast<std::uint8_t*>(m_collision[k][0].appendRow()) = reports[k]->evaluated ? 1 : 0;
-      *static_cast<std::int32_t*>(m_collision[k][1].appendRow()) =
-          reports[k]->contact_count + reports[k]->contacts_dropped;
-      *static_cast<double*>(m_collision[k][2].appendRow()) = reports[k]->min_distance;
-      *static_cast<std::int32_t*>(m_collision[k][3].appendRow()) = reports[k]->nearest_obstacle;
-    }
-    auto* valid = static_cast<std::uint8_t*>(m_reach_valid.appendRow());
-    auto* tag = static_cast<std::int8_t*>(m_reach_tag.appendRow());
-    auto* position = static_cast<double*>(m_reach_position.appendRow());
-    auto* achieved = static_cast<double*>(m_reach_achieved.appendRow());
-    auto* residual = static_cast<double*>(m_reach_residual.appendRow());
-    auto* free = static_cast<std::uint8_t*>(m_reach_free.appendRow());
-    const std::array<ik::ReachSample, 2>* solvers[2] = {&r.reach.analytic, &r.reach.numeric};
-    for (std::size_t sv = 0; sv < 2; ++sv)
-      for (std::size_t h = 0; h < 2; ++h) {
-        const ik::ReachSample& sample = (*solvers[sv])[h];
-        const std::size_t k = sv * 2 + h;
-        valid[k] = sample.valid ? 1 : 0;
-        tag[k] = static_cast<std::int8_t>(sample.tag);
-        putVector(position + 3 * k, sample.position_W);
-        putVector(achieved + 3 * k, sample.achieved_W);
-        residual[k] = sample.residual;
-        free[k] = sample.collision_free ? 1 : 0;
-      }
   }
-  if (m_with_truth) {
-    *static_cast<std::uint8_t*>(m_truth_present.appendRow()) = r.truth ? 1 : 0;
-    auto* p = static_cast<double*>(m_truth_p.appendRow());
-    auto* com = static_cast<double*>(m_truth_com.appendRow());
-    auto* lpx = static_cast<double*>(m_truth_left_px.appendRow());
-    auto* rpx = static_cast<double*>(m_truth_right_px.appendRow());
-    auto* vis = static_cast<std::uint8_t*>(m_truth_visible.appendRow());
-    if (r.truth) {
-      const pipeline::GroundTruth& g = *r.truth;
-      for (std::size_t j = 0; j < kJoints; ++j) {
-        putVector(p + 3 * j, g.p_W[j]);
-        lpx[2 * j] = g.left_px[j].x;
-        lpx[2 * j + 1] = g.left_px[j].y;
-        rpx[2 * j] = g.right_px[j].x;
-        rpx[2 * j + 1] = g.right_px[j].y;
-      }
-      putVector(com, g.com_W);
-      for (int e = 0; e < 3; ++e)
-        for (int v = 0; v < 2; ++v) vis[2 * e + v] = g.effector_visible[e][v] ? 1 : 0;
-    } else {
-      for (std::size_t k = 0; k < 3 * kJoints; ++k) p[k] = kNaN;
-      for (std::size_t k = 0; k < 2 * kJoints; ++k) lpx[k] = rpx[k] = kNaN;
-      com[0] = com[1] = com[2] = kNaN;
+  auto* wrist_found = static_cast<std::uint8_t*>(m_wrist_found.appendRow());
+  auto* wrist_px = static_cast<double*>(m_wrist_px.appendRow());
+  auto* cog_found = static_cast<std::uint8_t*>(m_cog_found.appendRow());
+  auto* cog_px = static_cast<double*>(m_cog_px.appendRow());
+  for (std::size_t view = 0; view < 2; ++view) {
+    const pipeline::ViewOverlay& o = v.views[view];
+    for (std::size_t side = 0; side < 2; ++side) {
+      wrist_found[view * 2 + side] = o.wrist_found[side] ? 1 : 0;
+      wrist_px[view * 4 + side * 2] = o.wrist_px[side].x;
+      wrist_px[view * 4 + side * 2 + 1] = o.wrist_px[side].y;
     }
+    cog_found[view] = o.cog_found ? 1 : 0;
+    cog_px[view * 2] = o.cog_px.x;
+    cog_px[view * 2 + 1] = o.cog_px.y;
+  }
+  const ik::CollisionReport* reports[3] = {&r.collision_analytic, &r.collision_numeric, &r.collision_truth};
+  for (std::size_t k = 0; k < 3; ++k) {
+    *static_cast<std::uint8_t*>(m_collision[k][0].appendRow()) = reports[k]->evaluated ? 1 : 0;
+    *static_cast<std::int32_t*>(m_collision[k][1].appendRow()) =
+        reports[k]->contact_count + reports[k]->contacts_dropped;
+    *static_cast<double*>(m_collision[k][2].appendRow()) = reports[k]->min_distance;
+    *static_cast<std::int32_t*>(m_collision[k][3].appendRow()) = reports[k]->nearest_obstacle;
+  }
+  auto* valid = static_cast<std::uint8_t*>(m_reach_valid.appendRow());
+  auto* tag = static_cast<std::int8_t*>(m_reach_tag.appendRow());
+  auto* position = static_cast<double*>(m_reach_position.appendRow());
+  auto* achieved = static_cast<double*>(m_reach_achieved.appendRow());
+  auto* residual = static_cast<double*>(m_reach_residual.appendRow());
+  auto* free = static_cast<std::uint8_t*>(m_reach_free.appendRow());
+  const std::array<ik::ReachSample, 2>* solvers[2] = {&r.reach.analytic, &r.reach.numeric};
+  for (std::size_t sv = 0; sv < 2; ++sv)
+    for (std::size_t h = 0; h < 2; ++h) {
+      const ik::ReachSample& sample = (*solvers[sv])[h];
+      const std::size_t k = sv * 2 + h;
+      valid[k] = sample.valid ? 1 : 0;
+      tag[k] = static_cast<std::int8_t>(sample.tag);
+      putVector(position + 3 * k, sample.position_W);
+      putVector(achieved + 3 * k, sample.achieved_W);
+      residual[k] = sample.residual;
+      free[k] = sample.collision_free ? 1 : 0;
+    }
+}
+
+// /frames/truth of one frame (NaN rows when the frame has none).
+void FrameColumnsWriter::appendTruth(const std::optional<pipeline::GroundTruth>& truth) {
+  *static_cast<std::uint8_t*>(m_truth_present.appendRow()) = truth ? 1 : 0;
+  auto* p = static_cast<double*>(m_truth_p.appendRow());
+  auto* com = static_cast<double*>(m_truth_com.appendRow());
+  auto* lpx = static_cast<double*>(m_truth_left_px.appendRow());
+  auto* rpx = static_cast<double*>(m_truth_right_px.appendRow());
+  auto* vis = static_cast<std::uint8_t*>(m_truth_visible.appendRow());
+  if (truth) {
+    const pipeline::GroundTruth& g = *truth;
+    for (std::size_t j = 0; j < kJoints; ++j) {
+      putVector(p + 3 * j, g.p_W[j]);
+      lpx[2 * j] = g.left_px[j].x;
+      lpx[2 * j + 1] = g.left_px[j].y;
+      rpx[2 * j] = g.right_px[j].x;
+      rpx[2 * j + 1] = g.right_px[j].y;
+    }
+    putVector(com, g.com_W);
+    for (int e = 0; e < 3; ++e)
+      for (int v = 0; v < 2; ++v) vis[2 * e + v] = g.effector_visible[e][v] ? 1 : 0;
+  } else {
+    for (std::size_t k = 0; k < 3 * kJoints; ++k) p[k] = kNaN;
+    for (std::size_t k = 0; k < 2 * kJoints; ++k) lpx[k] = rpx[k] = kNaN;
+    com[0] = com[1] = com[2] = kNaN;
   }
 }
 

@@ -56,6 +56,8 @@ class FrameColumnsWriter {
   std::size_t rowsBuffered() const { return m_index.rowsBuffered(); }
 
  private:
+  void appendVisionAndContacts(const pipeline::FrameResult& r);
+  void appendTruth(const std::optional<pipeline::GroundTruth>& truth);
   Column m_index, m_t, m_loop;
   std::array<Column, kStageNames.size()> m_timings;
   std::array<Column, kGoalNames.size()> m_goals;
