@@ -90,6 +90,7 @@ struct SessionReader::Impl {
   void readRecording();
   void readFrames();
   void readImageIndex(const H5::Group& images, std::size_t rows);
+  void readTruth(const H5::Group& truth, std::size_t rows, const ik::Skeleton& legs);
 };
 
 SessionReader::SessionReader(const std::string& path) : m_impl(std::make_unique<Impl>()) {
@@ -274,31 +275,7 @@ void SessionReader::Impl::readFrames() {
         "format 1 stores no leg joints: the legs of its postures and ground truth are placed "
         "under the rigid lower body of that time (straight under the hips, ankles at the "
         "calibration stance), not measured");
-  if (g.nameExists("truth")) {
-    H5::Group truth = g.openGroup("truth");
-    const auto present = readInts(truth, "present", "/frames/truth", rows, {});
-    const std::size_t joints = detail::jointColumns(truth, "p_W", "/frames/truth");
-    const auto p = readDoubles(truth, "p_W", "/frames/truth", rows, {joints, 3});
-    const auto com = readDoubles(truth, "com_W", "/frames/truth", rows, {3});
-    const auto lpx = readDoubles(truth, "left_px", "/frames/truth", rows, {joints, 2});
-    const auto rpx = readDoubles(truth, "right_px", "/frames/truth", rows, {joints, 2});
-    const auto vis = readInts(truth, "effector_visible", "/frames/truth", rows, {3, 2});
-    frames.truth.resize(rows);
-    for (std::size_t i = 0; i < rows; ++i) {
-      if (!present[i]) continue;
-      pipeline::GroundTruth gt;
-      for (std::size_t j = 0; j < joints; ++j) {
-        gt.p_W[j] = {p[(i * joints + j) * 3], p[(i * joints + j) * 3 + 1], p[(i * joints + j) * 3 + 2]};
-        gt.left_px[j] = {lpx[(i * joints + j) * 2], lpx[(i * joints + j) * 2 + 1]};
-        gt.right_px[j] = {rpx[(i * joints + j) * 2], rpx[(i * joints + j) * 2 + 1]};
-      }
-      if (joints < kJoints) inferLegs(legs, gt);
-      gt.com_W = {com[3 * i], com[3 * i + 1], com[3 * i + 2]};
-      for (int e = 0; e < 3; ++e)
-        for (int v = 0; v < 2; ++v) gt.effector_visible[e][v] = vis[i * 6 + e * 2 + v] != 0;
-      frames.truth[i] = gt;
-    }
-  }
+  if (g.nameExists("truth")) readTruth(g.openGroup("truth"), rows, legs);
   frames.reach = detail::readReachColumns(g, rows);
   frames.vision = detail::readVisionColumns(g, rows);
   frames.collision = detail::readCollisionColumns(g, rows);
@@ -306,6 +283,33 @@ void SessionReader::Impl::readFrames() {
     for (auto* samples : {&reach.analytic, &reach.numeric})
       for (ik::ReachSample& sample : *samples) sample.frame = frames.index[&reach - frames.reach.data()];
   if (has_images) readImageIndex(images, rows);
+}
+
+// /frames/truth: the performer's true joints per frame (a format-1 file's legs placed under its
+// rigid lower body).
+void SessionReader::Impl::readTruth(const H5::Group& truth, std::size_t rows, const ik::Skeleton& legs) {
+  const auto present = readInts(truth, "present", "/frames/truth", rows, {});
+  const std::size_t joints = detail::jointColumns(truth, "p_W", "/frames/truth");
+  const auto p = readDoubles(truth, "p_W", "/frames/truth", rows, {joints, 3});
+  const auto com = readDoubles(truth, "com_W", "/frames/truth", rows, {3});
+  const auto lpx = readDoubles(truth, "left_px", "/frames/truth", rows, {joints, 2});
+  const auto rpx = readDoubles(truth, "right_px", "/frames/truth", rows, {joints, 2});
+  const auto vis = readInts(truth, "effector_visible", "/frames/truth", rows, {3, 2});
+  frames.truth.resize(rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    if (!present[i]) continue;
+    pipeline::GroundTruth gt;
+    for (std::size_t j = 0; j < joints; ++j) {
+      gt.p_W[j] = {p[(i * joints + j) * 3], p[(i * joints + j) * 3 + 1], p[(i * joints + j) * 3 + 2]};
+      gt.left_px[j] = {lpx[(i * joints + j) * 2], lpx[(i * joints + j) * 2 + 1]};
+      gt.right_px[j] = {rpx[(i * joints + j) * 2], rpx[(i * joints + j) * 2 + 1]};
+    }
+    if (joints < kJoints) inferLegs(legs, gt);
+    gt.com_W = {com[3 * i], com[3 * i + 1], com[3 * i + 2]};
+    for (int e = 0; e < 3; ++e)
+      for (int v = 0; v < 2; ++v) gt.effector_visible[e][v] = vis[i * 6 + e * 2 + v] != 0;
+    frames.truth[i] = gt;
+  }
 }
 
 void SessionReader::Impl::readImageIndex(const H5::Group& images, std::size_t rows) {
