@@ -65,6 +65,34 @@ json optionalJson(const std::optional<double>& v) {
   return v ? json(*v) : json(nullptr);
 }
 
+// One solver's errors (to the goals, to the truth), statuses and, with a scene, collisions and reach.
+json solverJson(const pipeline::SolverEvaluation& s, bool has_scene) {
+  json solver;
+  solver["goal"] = {{"wrist_left_mm", errorJson(s.goal[0])}, {"wrist_right_mm", errorJson(s.goal[1])}};
+  solver["goal_reachable"] = {{"wrist_left_mm", errorJson(s.goal_reachable[0])},
+                              {"wrist_right_mm", errorJson(s.goal_reachable[1])}};
+  for (std::size_t p = 0; p < ik::kComparedPointCount; ++p) {
+    const auto point = static_cast<ik::ComparedPoint>(p);
+    solver["truth"][std::string(ik::comparedPointName(point)) + "_mm"] = errorJson(s.truth.of(point));
+  }
+  for (std::size_t k = 0; k < s.status_counts.size(); ++k)
+    if (s.status_counts[k])
+      solver["status"][std::string(ik::statusName(static_cast<ik::SolveStatus>(k)))] = s.status_counts[k];
+  if (s.steps) solver["steps"] = s.steps;
+  if (has_scene) {
+    solver["collision"] = {{"frames_colliding", s.collision.predicted_colliding()},
+                           {"true_positive", s.collision.true_positive},
+                           {"false_positive", s.collision.false_positive},
+                           {"false_negative", s.collision.false_negative},
+                           {"precision", optionalJson(s.collision.precision())},
+                           {"recall", optionalJson(s.collision.recall())}};
+    solver["reach"] = {{"reachable", s.reach[ik::ReachTag::Reachable]},
+                       {"unreachable", s.reach[ik::ReachTag::Unreachable]},
+                       {"collision", s.reach[ik::ReachTag::Collision]}};
+  }
+  return solver;
+}
+
 }  // namespace
 
 json evaluationJson(const pipeline::EvaluationResult& r) {
@@ -118,32 +146,7 @@ json evaluationJson(const pipeline::EvaluationResult& r) {
         {"head_mm", errorJson(r.vision_head_merged)},
         {"wrist_left_mm", errorJson(r.vision_wrist_merged[0])},
         {"wrist_right_mm", errorJson(r.vision_wrist_merged[1])}}}};
-  for (const pipeline::SolverEvaluation& s : r.solvers) {
-    json solver;
-    solver["goal"] = {{"wrist_left_mm", errorJson(s.goal[0])}, {"wrist_right_mm", errorJson(s.goal[1])}};
-    solver["goal_reachable"] = {{"wrist_left_mm", errorJson(s.goal_reachable[0])},
-                                {"wrist_right_mm", errorJson(s.goal_reachable[1])}};
-    for (std::size_t p = 0; p < ik::kComparedPointCount; ++p) {
-      const auto point = static_cast<ik::ComparedPoint>(p);
-      solver["truth"][std::string(ik::comparedPointName(point)) + "_mm"] = errorJson(s.truth.of(point));
-    }
-    for (std::size_t k = 0; k < s.status_counts.size(); ++k)
-      if (s.status_counts[k])
-        solver["status"][std::string(ik::statusName(static_cast<ik::SolveStatus>(k)))] = s.status_counts[k];
-    if (s.steps) solver["steps"] = s.steps;
-    if (r.has_scene) {
-      solver["collision"] = {{"frames_colliding", s.collision.predicted_colliding()},
-                             {"true_positive", s.collision.true_positive},
-                             {"false_positive", s.collision.false_positive},
-                             {"false_negative", s.collision.false_negative},
-                             {"precision", optionalJson(s.collision.precision())},
-                             {"recall", optionalJson(s.collision.recall())}};
-      solver["reach"] = {{"reachable", s.reach[ik::ReachTag::Reachable]},
-                         {"unreachable", s.reach[ik::ReachTag::Unreachable]},
-                         {"collision", s.reach[ik::ReachTag::Collision]}};
-    }
-    j["solvers"][s.name] = solver;
-  }
+  for (const pipeline::SolverEvaluation& s : r.solvers) j["solvers"][s.name] = solverJson(s, r.has_scene);
   if (r.has_scene) {
     // Top level: the live numeric solver (PIK 5 steps); every solver under solvers.<name>.
     const pipeline::SolverEvaluation* live = r.solver("pik5");
