@@ -174,6 +174,28 @@ std::string label(const pipeline::SolverEvaluation& s) {
   return s.steps ? "PIK + " + std::to_string(s.steps) : "Analytic IK";
 }
 
+// (c): each solver's collisions with the scene against the true body's, and its reach tags.
+void printCollisionTable(const pipeline::EvaluationResult& r) {
+  std::printf("\n(c) collision with scene '%s' (%zu obstacles): true body colliding in %zu frames\n",
+              r.scene_name.c_str(), r.obstacles, r.truth_colliding_frames);
+  std::printf("  %-12s %9s %9s %7s %10s %10s %10s\n", "solver", "colliding", "precision", "recall",
+              "reachable", "unreachable", "collision");
+  for (const pipeline::SolverEvaluation& s : r.solvers) {
+    const auto fmt = [](const std::optional<double>& v) {
+      char b[16];
+      if (v)
+        std::snprintf(b, sizeof b, "%.3f", *v);
+      else
+        std::snprintf(b, sizeof b, "n/a");
+      return std::string(b);
+    };
+    std::printf("  %-12s %9zu %9s %7s %10u %10u %10u\n", s.name.c_str(), s.collision.predicted_colliding(),
+                fmt(s.collision.precision()).c_str(), fmt(s.collision.recall()).c_str(),
+                s.reach[ik::ReachTag::Reachable], s.reach[ik::ReachTag::Unreachable],
+                s.reach[ik::ReachTag::Collision]);
+  }
+}
+
 void printText(const pipeline::EvaluationResult& r) {
   std::printf("evaluate '%s': %lld frames at %dx%d, seed %llu\n", r.motion.c_str(),
               static_cast<long long>(r.frames), r.image_width, r.image_height,
@@ -236,26 +258,7 @@ void printText(const pipeline::EvaluationResult& r) {
       "right wrist %.1f\n",
       r.merged_frames, 1e3 * r.vision_head_merged.rmse(), 1e3 * r.vision_wrist_merged[0].rmse(),
       1e3 * r.vision_wrist_merged[1].rmse());
-  if (r.has_scene) {
-    std::printf("\n(c) collision with scene '%s' (%zu obstacles): true body colliding in %zu frames\n",
-                r.scene_name.c_str(), r.obstacles, r.truth_colliding_frames);
-    std::printf("  %-12s %9s %9s %7s %10s %10s %10s\n", "solver", "colliding", "precision", "recall",
-                "reachable", "unreachable", "collision");
-    for (const pipeline::SolverEvaluation& s : r.solvers) {
-      const auto fmt = [](const std::optional<double>& v) {
-        char b[16];
-        if (v)
-          std::snprintf(b, sizeof b, "%.3f", *v);
-        else
-          std::snprintf(b, sizeof b, "n/a");
-        return std::string(b);
-      };
-      std::printf("  %-12s %9zu %9s %7s %10u %10u %10u\n", s.name.c_str(), s.collision.predicted_colliding(),
-                  fmt(s.collision.precision()).c_str(), fmt(s.collision.recall()).c_str(),
-                  s.reach[ik::ReachTag::Reachable], s.reach[ik::ReachTag::Unreachable],
-                  s.reach[ik::ReachTag::Collision]);
-    }
-  }
+  if (r.has_scene) printCollisionTable(r);
   std::printf("\nper-frame medians: vision %.0f us, analytic %.1f us, PIK5 %.1f us\n", r.vision_median_us,
               r.analytic_median_us, r.numeric_median_us);
 }
