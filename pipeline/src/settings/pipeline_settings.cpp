@@ -16,10 +16,8 @@ using detail::ObjectReader;
 constexpr std::array<const char*, 3> kMethodNames = {"chroma_key", "background_model", "empty_scene"};
 constexpr std::array<const char*, 4> kSolverModeNames = {"none", "analytic", "numeric", "both"};
 
-// Reads every field of `s` from `j` (when present) and checks ranges; with j = the JSON of
-// the defaults this doubles as the validator.
-void read(const json& j, PipelineSettings& s) {
-  ObjectReader root(j, "");
+// The image stages: segmentation, skin model, blobs.
+void readImageStages(ObjectReader& root, PipelineSettings& s) {
   constexpr double kBig = 1e9;
   if (const json* o = root.object("segmentation")) {
     ObjectReader r(*o, "segmentation");
@@ -61,6 +59,11 @@ void read(const json& j, PipelineSettings& s) {
     r.integer("max_blobs", s.blobs.max_blobs, 3, 16);
     r.finish();
   }
+}
+
+// The trackers: 2D labelling, 3D Kalman tracks, wrists, elbows.
+void readTrackers(ObjectReader& root, PipelineSettings& s) {
+  constexpr double kBig = 1e9;
   if (const json* o = root.object("tracking2d")) {
     ObjectReader r(*o, "tracking2d");
     r.number("gate_px_fraction", s.tracking2d.gate_px_fraction, 0.01, 1.0);
@@ -95,6 +98,14 @@ void read(const json& j, PipelineSettings& s) {
     r.number("smoothing", s.elbows.smoothing, 0.01, 1.0);
     r.finish();
   }
+}
+
+// Reads every field of `s` from `j` (when present) and checks ranges; with j = the JSON of
+// the defaults this doubles as the validator.
+void read(const json& j, PipelineSettings& s) {
+  ObjectReader root(j, "");
+  readImageStages(root, s);
+  readTrackers(root, s);
   if (const json* o = root.object("cog")) {
     ObjectReader r(*o, "cog");
     r.boolean("enabled", s.cog.enabled);
