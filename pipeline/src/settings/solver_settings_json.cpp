@@ -272,6 +272,37 @@ std::string pikSettingsToJson(const ik::PikSettings& s) {
   return j.dump(2);
 }
 
+namespace {
+
+// "body": the PIK body model's limits, masses and shoulder girdle.
+void readBodyModel(const json& body_json, ik::BodyModelOptions& body) {
+  ObjectReader b(body_json, "body");
+  if (const json* l = b.object("limits")) {
+    ObjectReader lr(*l, "body.limits");
+    readPerDof(lr, "lower", body.limits.lower);
+    readPerDof(lr, "upper", body.limits.upper);
+    lr.finish();
+  }
+  b.choice("mass_model", body.mass_model, kMassModelNames);
+  readBalanceMasses(b, "full_body", body.full_body);
+  if (const json* m = b.object("mass")) {
+    ObjectReader mr(*m, "body.mass");
+    mr.number("lower_body", body.mass.lower_body, -kInf, kInf);
+    mr.number("back", body.mass.back, -kInf, kInf);
+    mr.number("thorax", body.mass.thorax, -kInf, kInf);
+    mr.number("lower_body_fraction", body.mass.lower_body_fraction, -kInf, kInf);
+    mr.number("back_fraction", body.mass.back_fraction, -kInf, kInf);
+    mr.number("thorax_fraction", body.mass.thorax_fraction, -kInf, kInf);
+    mr.finish();
+  }
+  b.number("neck_lean", body.neck_lean, -kInf, kInf);
+  b.number("clavicle_elevation_ratio", body.clavicle_elevation_ratio, -kInf, kInf);
+  b.number("clavicle_onset", body.clavicle_onset, -kInf, kInf);
+  b.finish();
+}
+
+}  // namespace
+
 ik::PikSettings pikSettingsFromJson(const std::string& text) {
   json root;
   try {
@@ -339,31 +370,7 @@ ik::PikSettings pikSettingsFromJson(const std::string& text) {
       s.extra_tasks.push_back(task);
     }
   }
-  if (const json* o = r.object("body")) {
-    ObjectReader b(*o, "body");
-    if (const json* l = b.object("limits")) {
-      ObjectReader lr(*l, "body.limits");
-      readPerDof(lr, "lower", s.body.limits.lower);
-      readPerDof(lr, "upper", s.body.limits.upper);
-      lr.finish();
-    }
-    b.choice("mass_model", s.body.mass_model, kMassModelNames);
-    readBalanceMasses(b, "full_body", s.body.full_body);
-    if (const json* m = b.object("mass")) {
-      ObjectReader mr(*m, "body.mass");
-      mr.number("lower_body", s.body.mass.lower_body, -kInf, kInf);
-      mr.number("back", s.body.mass.back, -kInf, kInf);
-      mr.number("thorax", s.body.mass.thorax, -kInf, kInf);
-      mr.number("lower_body_fraction", s.body.mass.lower_body_fraction, -kInf, kInf);
-      mr.number("back_fraction", s.body.mass.back_fraction, -kInf, kInf);
-      mr.number("thorax_fraction", s.body.mass.thorax_fraction, -kInf, kInf);
-      mr.finish();
-    }
-    b.number("neck_lean", s.body.neck_lean, -kInf, kInf);
-    b.number("clavicle_elevation_ratio", s.body.clavicle_elevation_ratio, -kInf, kInf);
-    b.number("clavicle_onset", s.body.clavicle_onset, -kInf, kInf);
-    b.finish();
-  }
+  if (const json* o = r.object("body")) readBodyModel(*o, s.body);
   r.finish();
   try {
     const ik::PikSolver check(ik::defaultSkeleton(), s);
