@@ -160,6 +160,50 @@ void writeMetadata(H5::H5File& file, const SessionMetadata& m, ImageStorage imag
   writeSceneMeshes(scene, m.scene_meshes);
 }
 
+namespace {
+
+// /skeleton: the lengths (attribute json) and the rest posture; a format-1 file's legs follow
+// the height.
+ik::Skeleton readSkeleton(const H5::H5File& file) {
+  H5::Group g = file.openGroup("skeleton");
+  const auto text = readStringAttribute(g, "json");
+  if (!text) throw FormatError("missing attribute /skeleton json");
+  const nlohmann::json j = parseJson(*text, "/skeleton json");
+  ik::Skeleton s;
+  try {
+    s.subject_height = j.at("subject_height").get<double>();
+    s.upper_arm_length = {j.at("upper_arm_length").at(0).get<double>(),
+                          j.at("upper_arm_length").at(1).get<double>()};
+    s.forearm_length = {j.at("forearm_length").at(0).get<double>(),
+                        j.at("forearm_length").at(1).get<double>()};
+    s.shoulder_width = j.at("shoulder_width").get<double>();
+    s.back_to_thorax = j.at("back_to_thorax").get<double>();
+    s.thorax_to_neck = j.at("thorax_to_neck").get<double>();
+    s.foot_to_back = j.at("foot_to_back").get<double>();
+    s.neck_to_head = j.at("neck_to_head").get<double>();
+    if (j.contains("thigh_length")) {
+      s.thigh_length = {j.at("thigh_length").at(0).get<double>(), j.at("thigh_length").at(1).get<double>()};
+      s.shank_length = {j.at("shank_length").at(0).get<double>(), j.at("shank_length").at(1).get<double>()};
+      s.hip_width = j.at("hip_width").get<double>();
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError(std::string("/skeleton json lacks a field: ") + e.what());
+  }
+  // Format 1 (11 joints, no legs in the json): the legs follow the height, as for a skeleton
+  // clicked without knees and ankles.
+  const bool legs = j.contains("thigh_length");
+  const std::size_t joints = legs ? ik::kJointCount : ik::kUpperJointCount;
+  const auto rest = readFixed(g, "rest_W", "/skeleton", {joints, 3});
+  for (std::size_t k = 0; k < joints; ++k) s.rest_W[k] = {rest[3 * k], rest[3 * k + 1], rest[3 * k + 2]};
+  if (!legs)
+    if (const std::string error = ik::addProportionalLegs(s); !error.empty())
+      throw FormatError("/skeleton (format 1, no legs): " + error);
+  checkSkeleton(s);
+  return s;
+}
+
+}  // namespace
+
 SessionMetadata readMetadata(const H5::H5File& file) {
   SessionMetadata m;
   H5::Group root = file.openGroup("/");
@@ -199,43 +243,7 @@ SessionMetadata readMetadata(const H5::H5File& file) {
     c.rms_px = readDoubleAttribute(g, "rms_px").value_or(0.0);
     m.calibration = c;
   }
-  if (file.nameExists("skeleton")) {
-    H5::Group g = file.openGroup("skeleton");
-    const auto text = readStringAttribute(g, "json");
-    if (!text) throw FormatError("missing attribute /skeleton json");
-    const nlohmann::json j = parseJson(*text, "/skeleton json");
-    ik::Skeleton s;
-    try {
-      s.subject_height = j.at("subject_height").get<double>();
-      s.upper_arm_length = {j.at("upper_arm_length").at(0).get<double>(),
-                            j.at("upper_arm_length").at(1).get<double>()};
-      s.forearm_length = {j.at("forearm_length").at(0).get<double>(),
-                          j.at("forearm_length").at(1).get<double>()};
-      s.shoulder_width = j.at("shoulder_width").get<double>();
-      s.back_to_thorax = j.at("back_to_thorax").get<double>();
-      s.thorax_to_neck = j.at("thorax_to_neck").get<double>();
-      s.foot_to_back = j.at("foot_to_back").get<double>();
-      s.neck_to_head = j.at("neck_to_head").get<double>();
-      if (j.contains("thigh_length")) {
-        s.thigh_length = {j.at("thigh_length").at(0).get<double>(), j.at("thigh_length").at(1).get<double>()};
-        s.shank_length = {j.at("shank_length").at(0).get<double>(), j.at("shank_length").at(1).get<double>()};
-        s.hip_width = j.at("hip_width").get<double>();
-      }
-    } catch (const nlohmann::json::exception& e) {
-      throw FormatError(std::string("/skeleton json lacks a field: ") + e.what());
-    }
-    // Format 1 (11 joints, no legs in the json): the legs follow the height, as for a skeleton
-    // clicked without knees and ankles.
-    const bool legs = j.contains("thigh_length");
-    const std::size_t joints = legs ? ik::kJointCount : ik::kUpperJointCount;
-    const auto rest = readFixed(g, "rest_W", "/skeleton", {joints, 3});
-    for (std::size_t k = 0; k < joints; ++k) s.rest_W[k] = {rest[3 * k], rest[3 * k + 1], rest[3 * k + 2]};
-    if (!legs)
-      if (const std::string error = ik::addProportionalLegs(s); !error.empty())
-        throw FormatError("/skeleton (format 1, no legs): " + error);
-    checkSkeleton(s);
-    m.skeleton = s;
-  }
+  if (file.nameExists("skeleton")) m.skeleton = readSkeleton(file);
   m.background = readBackground(
       file, m.calibration ? std::optional<cv::Size>(m.calibration->image_size) : std::optional<cv::Size>());
   if (file.nameExists("settings")) {
