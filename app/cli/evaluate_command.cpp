@@ -343,6 +343,34 @@ void runEvaluate(const EvaluateArgs& a, const GlobalOptions& global) {
     printText(r);
 }
 
+// The solver variants evaluate can run (diagnoses and the paper's protocol).
+void addSolverVariantOptions(CLI::App& cmd, EvaluateArgs& a) {
+  cmd.add_flag("--analytic-no-cog", a.analytic_no_cog,
+               "Diagnosis: analytic trunk without the silhouette CoG (paper's hand-attraction-only variant)");
+  cmd.add_option("--pik-hierarchy", a.pik_hierarchy,
+                 "PIK task hierarchy: paper (Table 1, to reproduce Table 2) or reachlab (adds the vision "
+                 "head goal and the thorax facing two-handed work)")
+      ->check(namesOf(ik::kPikHierarchyNames))
+      ->capture_default_str();
+  cmd.add_option(
+         "--pik-body", a.pik_body,
+         "Body of the reachlab PIKs: virtual_foot (rigid lower body on a virtual foot, paper 6.1) or "
+         "pelvis (a floating pelvis on two-bone legs: knee bends, weight shifts; head height goal; "
+         "balance over the feet toward the measured CoG). The paper hierarchy always uses virtual_foot")
+      ->check(namesOf(ik::kBodyLayoutNames))
+      ->capture_default_str();
+  cmd.add_option("--analytic-trunk", a.analytic_trunk,
+                 "Analytic trunk model: balanced (lower body, back and thorax balance head and CoG) or paper "
+                 "(one rigid trunk along head - CoG, paper 5.1)")
+      ->check(namesOf(ik::kAnalyticTrunkModelNames))
+      ->capture_default_str();
+  cmd.add_option("--pik-cold-start", a.pik_cold_start,
+                 "Steps every PIK may take on the first frame, from the calibration posture; 0 = each PIK's "
+                 "own budget (the paper's protocol, to reproduce Table 2's PIK + 1 lag)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+}
+
 const CommandRegistration registration(61, [](CLI::App& root, const GlobalOptions& options) {
   auto* cmd = root.add_subcommand(
       "evaluate", "Synthetic performer through the live pipeline: Table 2 and errors against ground truth");
@@ -385,32 +413,7 @@ const CommandRegistration registration(61, [](CLI::App& root, const GlobalOption
   cmd->add_option("--noise", a->noise, "Sensor noise sigma, grey levels")
       ->check(CLI::Range(0.0, 50.0))
       ->capture_default_str();
-  cmd->add_flag(
-      "--analytic-no-cog", a->analytic_no_cog,
-      "Diagnosis: analytic trunk without the silhouette CoG (paper's hand-attraction-only variant)");
-  cmd->add_option("--pik-hierarchy", a->pik_hierarchy,
-                  "PIK task hierarchy: paper (Table 1, to reproduce Table 2) or reachlab (adds the vision "
-                  "head goal and the thorax facing two-handed work)")
-      ->check(namesOf(ik::kPikHierarchyNames))
-      ->capture_default_str();
-  cmd->add_option(
-         "--pik-body", a->pik_body,
-         "Body of the reachlab PIKs: virtual_foot (rigid lower body on a virtual foot, paper 6.1) or "
-         "pelvis (a floating pelvis on two-bone legs: knee bends, weight shifts; head height goal; "
-         "balance over the feet toward the measured CoG). The paper hierarchy always uses virtual_foot")
-      ->check(namesOf(ik::kBodyLayoutNames))
-      ->capture_default_str();
-  cmd->add_option(
-         "--analytic-trunk", a->analytic_trunk,
-         "Analytic trunk model: balanced (lower body, back and thorax balance head and CoG) or paper "
-         "(one rigid trunk along head - CoG, paper 5.1)")
-      ->check(namesOf(ik::kAnalyticTrunkModelNames))
-      ->capture_default_str();
-  cmd->add_option("--pik-cold-start", a->pik_cold_start,
-                  "Steps every PIK may take on the first frame, from the calibration posture; 0 = each PIK's "
-                  "own budget (the paper's protocol, to reproduce Table 2's PIK + 1 lag)")
-      ->check(CLI::Range(0, 1000))
-      ->capture_default_str();
+  addSolverVariantOptions(*cmd, *a);
   addCalibrationOptions(*cmd, a->calibration);
   auto* suite = cmd->add_flag("--suite", a->suite,
                               "Every built-in motion (and every .bvh of --bvh-dir, each with NAME.map or "
