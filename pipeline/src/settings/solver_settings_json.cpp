@@ -59,6 +59,20 @@ json balanceMassesJson(const ik::BalanceMasses& b) {
           {"arm", b.arm}};
 }
 
+// The paper's three-body mass split (the analytic solver's "masses", the PIK body's "mass").
+void readMassDistribution(ObjectReader& parent, const char* key, ik::MassDistribution& d) {
+  if (const json* masses = parent.object(key)) {
+    ObjectReader m(*masses, parent.field(key));
+    m.number("lower_body", d.lower_body, -kInf, kInf);
+    m.number("back", d.back, -kInf, kInf);
+    m.number("thorax", d.thorax, -kInf, kInf);
+    m.number("lower_body_fraction", d.lower_body_fraction, -kInf, kInf);
+    m.number("back_fraction", d.back_fraction, -kInf, kInf);
+    m.number("thorax_fraction", d.thorax_fraction, -kInf, kInf);
+    m.finish();
+  }
+}
+
 void readBalanceMasses(ObjectReader& parent, const char* key, ik::BalanceMasses& b) {
   if (const json* masses = parent.object(key)) {
     ObjectReader m(*masses, parent.field(key));
@@ -197,16 +211,7 @@ ik::AnalyticSettings analyticSettingsFromJson(const std::string& text) {
   r.number("elbow_max", s.elbow_max, -kInf, kInf);
   r.number("limit_penalty", s.limit_penalty, -kInf, kInf);
   r.number("reach_tolerance", s.reach_tolerance, -kInf, kInf);
-  if (const json* masses = r.object("masses")) {
-    ObjectReader m(*masses, "masses");
-    m.number("lower_body", s.masses.lower_body, -kInf, kInf);
-    m.number("back", s.masses.back, -kInf, kInf);
-    m.number("thorax", s.masses.thorax, -kInf, kInf);
-    m.number("lower_body_fraction", s.masses.lower_body_fraction, -kInf, kInf);
-    m.number("back_fraction", s.masses.back_fraction, -kInf, kInf);
-    m.number("thorax_fraction", s.masses.thorax_fraction, -kInf, kInf);
-    m.finish();
-  }
+  readMassDistribution(r, "masses", s.masses);
   r.number("elbow_goal_sigma", s.elbow_goal_sigma, -kInf, kInf);
   r.number("clavicle_elevation_ratio", s.clavicle_elevation_ratio, -kInf, kInf);
   r.number("clavicle_onset", s.clavicle_onset, -kInf, kInf);
@@ -285,16 +290,7 @@ void readBodyModel(const json& body_json, ik::BodyModelOptions& body) {
   }
   b.choice("mass_model", body.mass_model, kMassModelNames);
   readBalanceMasses(b, "full_body", body.full_body);
-  if (const json* m = b.object("mass")) {
-    ObjectReader mr(*m, "body.mass");
-    mr.number("lower_body", body.mass.lower_body, -kInf, kInf);
-    mr.number("back", body.mass.back, -kInf, kInf);
-    mr.number("thorax", body.mass.thorax, -kInf, kInf);
-    mr.number("lower_body_fraction", body.mass.lower_body_fraction, -kInf, kInf);
-    mr.number("back_fraction", body.mass.back_fraction, -kInf, kInf);
-    mr.number("thorax_fraction", body.mass.thorax_fraction, -kInf, kInf);
-    mr.finish();
-  }
+  readMassDistribution(b, "mass", body.mass);
   b.number("neck_lean", body.neck_lean, -kInf, kInf);
   b.number("clavicle_elevation_ratio", body.clavicle_elevation_ratio, -kInf, kInf);
   b.number("clavicle_onset", body.clavicle_onset, -kInf, kInf);
