@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "head_outline.h"
+#include "reachlab/ik/body_geometry.h"
 #include "vision_internal.h"
 
 namespace reachlab::pipeline {
@@ -213,8 +214,8 @@ Vision::Item Vision::wholeBlobItem(int view, int blob, const std::array<Labellin
 }
 
 bool Vision::measureHeadOutline(Track& head) {
-  // The head's radius from the subject's height (ik::BodyProportions: breadth 0.116 H).
-  const double radius_m = 0.058 * m_skeleton.subject_height;
+  // The head's radius from the subject's height, the body model's proportion (breadth 0.116 H).
+  const double radius_m = ik::BodyProportions{}.head_radius * m_skeleton.subject_height;
   const Eigen::Vector3d predicted = head.kalman.position();
   std::array<cv::Point2d, 2> centre;
   for (int v = 0; v < 2; ++v) {
