@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "reachlab/pipeline/frame/collision_stage.h"
@@ -48,10 +49,13 @@ CollisionClip playClip(const std::string& motion, const CollisionEvaluationOptio
   const ik::Skeleton skeleton = clickCalibration(source, clicking).skeleton;
   if (!stage) stage = std::make_shared<CollisionStage>(scene, skeleton);
   stage->setSkeleton(skeleton);
-  ik::AnalyticSolver analytic(skeleton, options.analytic);
-  ik::PikSolver numeric(skeleton, options.numeric);
+  std::optional<ik::AnalyticSolver> analytic;  // truth goals: the solvers called directly
+  std::optional<ik::PikSolver> numeric;
   BuiltPipeline built;
-  if (options.vision_goals) {
+  if (!options.vision_goals) {
+    analytic.emplace(skeleton, options.analytic);
+    numeric.emplace(skeleton, options.numeric);
+  } else {
     PipelineSpec spec;
     spec.calibration = source.rig();
     spec.skeleton = skeleton;
@@ -82,8 +86,8 @@ CollisionClip playClip(const std::string& motion, const CollisionEvaluationOptio
       result.goals.wrist_left_W = p[ik::index(ik::Joint::WristLeft)];
       result.goals.wrist_right_W = p[ik::index(ik::Joint::WristRight)];
       result.goals.cog_W = frame.truth->com_W;
-      result.analytic = analytic.solve(result.goals);
-      result.numeric = numeric.solve(result.goals);
+      result.analytic = analytic->solve(result.goals);
+      result.numeric = numeric->solve(result.goals);
       stage->process(result);
     }
     out.stage_us.push_back(result.timings.collision_us + result.timings.reach_us);
