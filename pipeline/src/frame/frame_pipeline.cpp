@@ -4,7 +4,6 @@
 
 #include <chrono>
 
-
 namespace reachlab::pipeline {
 namespace {
 

@@ -19,7 +19,7 @@ namespace reachlab::pipeline {
 struct CollisionStageSettings {
   ik::CollisionSettings collision;
   ik::ReachSettings reach;
-  bool check_truth = true;                 // also check the body built from GroundTruth joints
+  bool check_truth = true;  // also check the body built from GroundTruth joints
   // Reach-cloud capacity reserved per solver: 2^20 samples, both hands at 30 fps for 4.8 h. Reserved
   // memory becomes resident only as the cloud fills (88 bytes a sample); 2^17 made the vector
   // double, copying ~11 MB on the pipeline thread, 36 minutes into a recording.
