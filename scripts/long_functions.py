@@ -17,15 +17,23 @@ import sys
 SIGNATURE_END = re.compile(r"\)\s*(const)?\s*(noexcept)?\s*(override)?\s*(->\s*[\w:<>, ]+)?\s*\{\s*$")
 
 
+def continues_signature(line):
+    """A line above a signature's last line that belongs to it (its start, wrapped)."""
+    return (bool(line) and not line[0].isspace() and not line.rstrip().endswith((";", "}", "{"))
+            and not line.startswith(("//", "#", "namespace", "template")))
+
+
 def functions(path):
     lines = open(path, encoding="utf-8", errors="replace").read().split("\n")
     i = 0
     while i < len(lines):
         line = lines[i]
-        if line and not line[0].isspace() and SIGNATURE_END.search(line) and not line.startswith(("namespace", "class", "struct", "enum", "}", "#", "//")):
+        top_level = line and not line[0].isspace()
+        if top_level and SIGNATURE_END.search(line) and not line.startswith(
+                ("namespace", "class", "struct", "enum", "}", "#", "//")):
             start = i
             # The signature may start a few lines up (wrapped parameters).
-            while start > 0 and lines[start - 1] and lines[start - 1][0].isspace() is False and not lines[start - 1].rstrip().endswith((";", "}", "{")) and not lines[start - 1].startswith(("//", "#", "namespace", "template")):
+            while start > 0 and continues_signature(lines[start - 1]):
                 start -= 1
             j = i + 1
             while j < len(lines) and not lines[j].startswith("}"):
