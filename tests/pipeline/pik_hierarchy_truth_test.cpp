@@ -49,7 +49,7 @@ const MotionErrors& run(const std::string& motion, ik::PikHierarchy h) {
 // The paper's Table 1 stack must stay what it was (Table 2 reproduction): on the two-handed
 // box, shoulders pinned to their calibration spots keep the thorax from twisting with the
 // performer, which costs ~10 cm at shoulders and elbows. Measured before the ReachLab hierarchy
-// existed (102.3 / 113.2 / 37.6 mm, docs/results.md), re-measured on 2026-12-22 when the
+// existed (102.3 / 113.2 / 37.6 mm, docs/results-history.md), re-measured on 2026-12-22 when the
 // performer's calibration took its soft-kneed stance (1.7 cm lower; the paper's rigid body
 // then stands at the right height), the performer's balance kept its CoM where it stands at
 // calibration (1.4 cm in front of the ankles, not over them: the true hips 2 cm further

@@ -84,7 +84,7 @@ struct AnalyticSettings {
   // 5–10 cm: support_weight there holds the hips over the calibration stance through a shift.
   // 0 chosen on the tuning subset
   // with the segment masses (worst tuning CoM / pelvis for 0.9, 0.6, 0.3, 0.15, 0: 64.7 / 115.4,
-  // 48.4 / 86.4, 33.0 / 58.7, 26.0 / 46.1, 25.9 / 44.3 mm; docs/results.md): the sideways
+  // 48.4 / 86.4, 33.0 / 58.7, 26.0 / 46.1, 25.9 / 44.3 mm; docs/results-history.md): the sideways
   // centroid is trusted as measured, and a sideways-raised arm's area in it goes through (the
   // held-out far-lateral-reach's pelvis 42 → 62 mm).
   double lateral_support_weight = 0.0;
@@ -99,7 +99,7 @@ struct AnalyticSettings {
   // rest on top of the pelvis. A bend from the hips is mostly hip flexion: the lumbar spine gives
   // 40–60° of a full forward bend, the hips 50–70° (lumbopelvic rhythm; Esola et al. 1996, Spine
   // 21:71). 0 = the pelvis stays upright (the back bends half of the thorax's lean). Chosen on the
-  // tuning subset (docs/results.md).
+  // tuning subset (docs/results-history.md).
   double pelvis_flexion_share = 0.55;
   SegmentMasses segment_masses;
   double swivel_coarse_step = 0.1;      // radians, over the full turn

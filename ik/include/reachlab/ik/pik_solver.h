@@ -56,7 +56,7 @@ enum class PikHierarchy : int {
   // the hands, only while both hands work in front) > shoulders to calibration > rest
   // attraction. The head fixes the trunk's lean and the facing task its twist, neither of
   // which the paper's goals observe: with truth goals its shoulders stay at their calibration
-  // spots while the performer leans or turns (docs/results.md, "PIK task hierarchy").
+  // spots while the performer leans or turns (docs/results-history.md, "PIK task hierarchy").
   ReachLab = 1,
 };
 inline constexpr std::array<const char*, 2> kPikHierarchyNames = {"paper", "reachlab"};  // by value

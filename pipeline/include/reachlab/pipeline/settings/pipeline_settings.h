@@ -106,7 +106,7 @@ struct CogSettings {
   // Take off the measured CoG the area-weighting bias of the last posture's arms
   // (SilhouetteCentroidModel): the solvers balance on a mass centre, not an image centroid. An
   // arm raised sideways is light but large in the image. Chosen on the tuning subset (worst
-  // CoM 25.9 -> 23.4, pelvis 44.3 -> 38.2, shoulders 37.0 -> 36.6 mm; docs/results.md).
+  // CoM 25.9 -> 23.4, pelvis 44.3 -> 38.2, shoulders 37.0 -> 36.6 mm; docs/results-history.md).
   bool area_correction = true;
 };
 
