@@ -2,20 +2,25 @@
 # Soak test of a real-time recording: `reachlab-cli synth --out` (full pipeline, 640x480, paced
 # at 30 fps like a camera, looping imaginary-box, JPEG images) for SECONDS. Samples the
 # recorder's resident memory every INTERVAL s and prints it, then the recording's counters: the
-# memory must stay flat after warm-up and no frame or image may be dropped.
+# memory must stay flat after warm-up and no frame or image may be dropped. With a scene the
+# pipeline also checks collisions and tags every wrist sample into the reach clouds (which keep
+# every sample by design: ~38 MB per hour at 30 fps).
 #
-#   scripts/soak.sh build/release/app/reachlab-cli [seconds=3600] [images=jpeg] [dir=/tmp/reachlab_soak]
+#   scripts/soak.sh build/release/app/reachlab-cli [seconds=3600] [images=jpeg] [dir=/tmp/reachlab_soak] [scene]
 set -euo pipefail
 CLI=${1:?usage: $0 path/to/reachlab-cli [seconds] [images] [dir]}
 SECONDS_TOTAL=${2:-3600}
 IMAGES=${3:-jpeg}
 DIR=${4:-/tmp/reachlab_soak}
+SCENE=${5:-}
+scene_args=()
+[[ -n "$SCENE" ]] && scene_args=(--scene "$SCENE")
 INTERVAL=60
 mkdir -p "$DIR"
 out="$DIR/soak.h5"
 rm -f "$out"
 "$CLI" --json synth --motion imaginary-box --seconds "$SECONDS_TOTAL" --loop --real-time --images "$IMAGES" \
-  --resolution 640x480 --out "$out" >"$DIR/soak.json" 2>"$DIR/soak.err" &
+  --resolution 640x480 "${scene_args[@]}" --out "$out" >"$DIR/soak.json" 2>"$DIR/soak.err" &
 pid=$!
 start=$(date +%s)
 printf "%8s %10s %10s\n" elapsed_s rss_kib file_mib
