@@ -36,10 +36,11 @@ void addOptions(CLI::App& cli, StartupOptions& o) {
          "The synthetic performer in an ordinary room (0 office, 1 workshop, 2 lab) instead of the green "
          "studio: the clip starts with a second of the empty room, captured as the empty scene")
       ->check(CLI::Range(0, 2));
+  // Checked by the map reader (exit 3 naming the file: missing, a directory, malformed), as the
+  // CLI's, not by CLI11's ExistingFile (exit 105 for a directory).
   cli.add_option("--skeleton-map", o.skeleton_map,
                  "With --bvh: the BVH joint mapping file for non-CMU skeletons (default: NAME.map or "
-                 "skeleton.map beside the file, else CMU names)")
-      ->check(CLI::ExistingFile);
+                 "skeleton.map beside the file, else CMU names)");
   cli.add_option("--calibration-frame", o.calibration.frame,
                  "Synthetic performer: the frame of the clip the skeleton is clicked on")
       ->check(CLI::NonNegativeNumber);
@@ -95,6 +96,9 @@ bool openSessionAsked(MainWindow& window, const StartupOptions& o) {
               << window.sessionWindowPanel().errorText().toStdString() << '\n';
     return false;
   }
+  // What the window warns about (a damaged analysis, a recording cut short), the terminal too.
+  for (const QString& warning : window.sessionPlayer().warnings())
+    std::cerr << "reachlab: warning: " << warning.toStdString() << '\n';
   window.sessionPlayer().seek(o.seek);
   return true;
 }
@@ -145,7 +149,9 @@ void screenshotWhenDone(MainWindow& window, const StartupOptions& o, bool opened
         std::cerr << "wrote " << o.screenshot << '\n';
       else
         std::cerr << "reachlab: could not write the screenshot " << o.screenshot << '\n';
-      QApplication::exit(ok && opened && steps_ok ? 0 : 1);
+      // 3: the source or the scene (a file, a motion name) could not be opened, as --headless
+      // and --open-session say; 1: it ran, but the picture or an ergonomics step failed.
+      QApplication::exit(!opened ? 3 : ok && steps_ok ? 0 : 1);
     });
   });
   poll->start(50);

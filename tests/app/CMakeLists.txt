@@ -145,6 +145,18 @@ add_test(NAME app.gui_screenshot_scene COMMAND reachlab --demo forward-reach --s
 set_tests_properties(app.gui_screenshot_scene PROPERTIES LABELS "app;gui" PASS_REGULAR_EXPRESSION "with GUI: 20 frames.*wrote ")
 add_test(NAME app.gui_unknown_scene_fails COMMAND sh -c "$<TARGET_FILE:reachlab> --headless --demo arm-flex --scene no-such-scene --frames 5 2>&1 | grep -q 'behind-cube' && $<TARGET_FILE:reachlab> --headless --demo arm-flex --scene no-such-scene --frames 5; test $? -eq 3")
 set_tests_properties(app.gui_unknown_scene_fails PROPERTIES LABELS app)
+# The window run on a bad input file (scripts/gui_trials.py): exit 3 as --headless and
+# --open-session say, the reader's message on the terminal, and still the screenshot of the window
+# with its error banner. A scene, a BVH path that is a directory (it said "unknown motion"), and
+# a skeleton map that is a directory (CLI11's exit 105 before).
+add_test(NAME app.gui_bad_input_files_exit_3
+         COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/gui_bad_input' && rm -rf \"$d\" && mkdir -p \"$d/folder.bvh\" \"$d/map\" && echo garbage > \"$d/scene.json\" && \
+for args in \"--scene $d/scene.json\" \"--bvh $d/folder.bvh\" \"--bvh ${shared_bvh_dir}/cmu_115_02.bvh --skeleton-map $d/map\"; do \
+  rm -f \"$d/shot.png\"; out=$($<TARGET_FILE:reachlab> --no-settings $args --frames 5 --screenshot \"$d/shot.png\" 2>&1); rc=$?; echo \"$args -> exit $rc: $out\"; \
+  test $rc -eq 3 && test -s \"$d/shot.png\" || exit 1; \
+  case \"$args\" in --scene*) echo \"$out\" | grep -q 'scene.json: not valid JSON' || exit 1;; --bvh*--skeleton*) echo \"$out\" | grep -q 'map.*is a directory' || exit 1;; *) echo \"$out\" | grep -q 'folder.bvh.*is a directory' || exit 1;; esac; \
+done")
+set_tests_properties(app.gui_bad_input_files_exit_3 PROPERTIES LABELS "app;gui")
 
 # Session-file options on a folder output are refused by name (--images none wrote every PNG).
 add_test(NAME app.cli_synth_session_options_need_a_session_file

@@ -15,6 +15,7 @@
 #include <QTest>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "reachlab/ik/analytic_solver.h"
 #include "reachlab/ik/pik_solver.h"
@@ -22,6 +23,7 @@
 #include "reachlab/pipeline/frame/runner.h"
 #include "reachlab/pipeline/performer/performer_model.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
+#include "reachlab/sessions/reanalysis.h"
 #include "reachlab/sessions/session_writer.h"
 #include "reachlab/widgets/palette.h"
 #include "reachlab/widgets/reanalysis_panel.h"
@@ -327,6 +329,37 @@ TEST(ReanalysisPanel, RerunsVisionOnTheStoredFramesWithProgress) {
     QTest::qWait(300);  // the rebuilt report's layout and its new chart view settle first
     panel.grab().save(QDir(QString::fromUtf8(dir)).filePath("reanalysis_vision.png"));
   }
+}
+
+// A stored analysis that cannot be read is said when the session opens (as `report` warns on
+// stderr), not only when it is picked: it opened with no word about it.
+TEST(SessionPlayer, SaysOnOpeningWhichStoredAnalysisIsDamaged) {
+  const QString path = QDir::temp().filePath("reachlab_damaged_analysis_test.h5");
+  QFile::remove(path);
+  ASSERT_NO_FATAL_FAILURE(writeGoalsSession(path, 30));
+  sessions::ReanalysisOptions options;
+  options.name = "swept";
+  options.analytic = true;
+  options.pik_steps = {5};
+  sessions::reanalyze(path.toStdString(), options);
+  {
+    SessionPlayer intact;
+    ASSERT_TRUE(intact.open(path)) << intact.statusText().toStdString();
+    EXPECT_FALSE(intact.statusText().contains("is damaged")) << intact.statusText().toStdString();
+  }
+  const std::string cut =
+      "/usr/bin/python3 -c \"import h5py,sys; f=h5py.File(sys.argv[1],'r+'); "
+      "del f['analyses/swept/analytic/p_W']; f.close()\" '" +
+      path.toStdString() + "'";
+  ASSERT_EQ(std::system(cut.c_str()), 0) << cut;
+  SessionPlayer player;
+  ASSERT_TRUE(player.open(path)) << player.statusText().toStdString();
+  EXPECT_TRUE(player.statusText().contains("Analysis 'swept' is damaged"))
+      << player.statusText().toStdString();
+  EXPECT_TRUE(player.statusText().contains("analytic/p_W")) << player.statusText().toStdString();
+  ASSERT_EQ(player.warnings().size(), 1) << player.warnings().join("; ").toStdString();
+  EXPECT_TRUE(player.warnings().front().contains("swept")) << player.warnings().front().toStdString();
+  EXPECT_FALSE(player.showAnalysis("swept"));
 }
 
 }  // namespace

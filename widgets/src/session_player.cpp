@@ -109,11 +109,34 @@ bool SessionPlayer::open(const QString& path) {
   m_slider->setRange(0, std::max(0, frameCount() - 1));
   m_quiet = false;
   refreshAnalysisList();
+  noteDamagedAnalyses();
   m_frame = 0;
   showFrame();
   m_scene->resetCamera();
   emit opened(path);
   return true;
+}
+
+// A damaged analysis is said on opening (as `report` warns), not only when it is picked.
+void SessionPlayer::noteDamagedAnalyses() {
+  m_analysis_notes.clear();
+  for (const auto& name : m_reader->analysisNames()) {
+    try {
+      m_reader->readAnalysis(name);
+    } catch (const std::exception& e) {
+      m_analysis_notes << QString("Analysis '%1' is damaged and cannot be shown: %2")
+                              .arg(QString::fromStdString(name), QString::fromStdString(e.what()));
+    }
+  }
+}
+
+QStringList SessionPlayer::warnings() const {
+  QStringList out;
+  if (!m_reader) return out;
+  for (const auto& w : m_reader->warnings()) out << QString::fromStdString(w);
+  out << m_analysis_notes;
+  if (!m_scene_note.isEmpty()) out << m_scene_note;
+  return out;
 }
 
 void SessionPlayer::showRecordedScene() {
@@ -373,6 +396,8 @@ void SessionPlayer::showStatus(const QString& tracks) {
     text += "<br><span style='color:#e0b050'>" + m_scene_note.toHtmlEscaped() + "</span>";
   for (const auto& w : m_reader->warnings())
     text += "<br><span style='color:#e0b050'>" + QString::fromStdString(w).toHtmlEscaped() + "</span>";
+  for (const auto& note : m_analysis_notes)
+    text += "<br><span style='color:#e0b050'>" + note.toHtmlEscaped() + "</span>";
   if (!m_error.isEmpty())
     text += "<br><span style='color:#ff7070'><b>" + m_error.toHtmlEscaped() + "</b></span>";
   m_status->setText(text);

@@ -289,9 +289,9 @@ BvhClip parseBvh(std::istream& in, const std::string& source) {
 }
 
 BvhClip readBvh(const std::string& path) {
-  if (const auto problem = inputFileProblem(path, kMaxBvhBytes)) throw BvhError(path + ":0: " + *problem);
+  if (const auto problem = inputFileProblem(path, kMaxBvhBytes)) throw BvhError(path + ": " + *problem);
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw BvhError(path + ":0: cannot open the file");
+  if (!in) throw BvhError(path + ": cannot open the file");
   return parseBvh(in, path);
 }
 
@@ -333,9 +333,9 @@ void writeBvh(const BvhClip& clip, std::ostream& out) {
 
 void writeBvh(const BvhClip& clip, const std::string& path) {
   std::ofstream out(path, std::ios::binary);
-  if (!out) throw BvhError(path + ":0: cannot write the file");
+  if (!out) throw BvhError(path + ": cannot write the file");
   writeBvh(clip, out);
-  if (!out) throw BvhError(path + ":0: writing failed");
+  if (!out) throw BvhError(path + ": writing failed");
 }
 
 }  // namespace reachlab::pipeline

@@ -169,15 +169,15 @@ BvhMotion::BvhMotion(const BvhClip& clip, const SkeletonMap& map, double subject
   }
   for (RetargetPoint r : kRequired) {
     if (map.joint[pi(r)].empty())
-      throw BvhError(m_name + ":0: the skeleton map gives no BVH joint for '" + retargetPointName(r) + "'");
+      throw BvhError(m_name + ": the skeleton map gives no BVH joint for '" + retargetPointName(r) + "'");
     if (joint[pi(r)] < 0)
-      throw BvhError(m_name + ":0: the skeleton map names joint '" + map.joint[pi(r)] + "' for '" +
+      throw BvhError(m_name + ": the skeleton map names joint '" + map.joint[pi(r)] + "' for '" +
                      retargetPointName(r) +
                      "', but the file has no such joint (a file with other joint names needs a skeleton map: "
                      "--skeleton-map, or the map beside the BVH file in the window)");
     for (RetargetPoint other : kRequired)
       if (other != r && joint[pi(other)] == joint[pi(r)])
-        throw BvhError(m_name + ":0: the skeleton map sends both '" + retargetPointName(r) + "' and '" +
+        throw BvhError(m_name + ": the skeleton map sends both '" + retargetPointName(r) + "' and '" +
                        retargetPointName(other) + "' to joint '" + clip.joints[joint[pi(r)]].name +
                        "': every performer point needs a joint of its own");
   }
@@ -187,7 +187,7 @@ BvhMotion::BvhMotion(const BvhClip& clip, const SkeletonMap& map, double subject
 
 void BvhMotion::scaleTo(const StandingHeightInfo& standing, const SkeletonMap& map, double subject_height) {
   if (!(standing.units > 0.0))
-    throw BvhError(m_name + ":0: the mapped points give the subject no height (head not above the ankles)");
+    throw BvhError(m_name + ": the mapped points give the subject no height (head not above the ankles)");
   m_rest_upright = standing.rest_upright;
   m_standing_units = standing.units;
   m_note = standing.note;
@@ -302,7 +302,7 @@ std::unique_ptr<BvhMotion> loadBvhMotion(const std::string& path, const std::str
   try {
     return std::make_unique<BvhMotion>(clip, map, subject_height, path);
   } catch (const std::invalid_argument& e) {
-    throw BvhError(path + ":0: " + e.what());
+    throw BvhError(path + ": " + e.what());
   }
 }
 

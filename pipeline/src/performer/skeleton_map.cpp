@@ -70,9 +70,9 @@ SkeletonMap cmuSkeletonMap() {
 }
 
 SkeletonMap readSkeletonMap(const std::string& path) {
-  if (const auto problem = inputFileProblem(path, kMaxMapBytes)) throw BvhError(path + ":0: " + *problem);
+  if (const auto problem = inputFileProblem(path, kMaxMapBytes)) throw BvhError(path + ": " + *problem);
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw BvhError(path + ":0: cannot open the skeleton map");
+  if (!in) throw BvhError(path + ": cannot open the skeleton map");
   SkeletonMap map;
   map.joint.fill("");
   std::string line;
@@ -118,7 +118,7 @@ SkeletonMap readSkeletonMap(const std::string& path) {
     }
   }
   if (std::abs(map.up.dot(map.forward)) > 1e-9)
-    throw BvhError(path + ":0: 'up' and 'forward' must be different axes");
+    throw BvhError(path + ": 'up' and 'forward' must be different axes");
   return map;
 }
 

@@ -1,6 +1,7 @@
 #include "reachlab/pipeline/performer/synthetic_source.h"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -118,8 +119,14 @@ std::string SyntheticSource::describe() const {
 
 std::unique_ptr<PerformerMotion> makeMotion(const SyntheticSourceOptions& options) {
   const std::string& m = options.motion;
+  // A name that is no built-in motion but a path (a folder in it, or something on disk) is a
+  // file the user meant: its reader says what is wrong with it ("is a directory", "no such
+  // file") instead of "unknown motion".
+  const bool path_like =
+      !isBuiltinMotion(m) && (m.find('/') != std::string::npos || std::filesystem::exists(m));
   const bool bvh =
-      m.size() > 4 && (m.compare(m.size() - 4, 4, ".bvh") == 0 || m.compare(m.size() - 4, 4, ".BVH") == 0);
+      path_like ||
+      (m.size() > 4 && (m.compare(m.size() - 4, 4, ".bvh") == 0 || m.compare(m.size() - 4, 4, ".BVH") == 0));
   if (bvh)
     return loadBvhMotion(m, options.skeleton_map.empty() ? skeletonMapBeside(m) : options.skeleton_map,
                          options.subject_height);

@@ -69,6 +69,9 @@ class SessionPlayer : public QWidget {
   SceneView& sceneView() { return *m_scene; }
   QString statusText() const;
   QString errorText() const { return m_error; }  // why the last open or read failed (plain text)
+  // What the open session's status line warns about (plain text): the reader's warnings (a
+  // recording cut short), stored analyses that cannot be read, a recorded scene not shown.
+  QStringList warnings() const;
 
  signals:
   void frameShown(int frame);
@@ -80,6 +83,7 @@ class SessionPlayer : public QWidget {
   void showStatus(const QString& tracks);                        // the line under the timeline
   void refreshAnalysisList();
   void showRecordedScene();
+  void noteDamagedAnalyses();
   void updateCloud(std::size_t frame);  // samples of frames [0, frame]; targets reached so far
   const std::vector<ik::FrameReach>* reachColumn() const;
 
@@ -91,7 +95,8 @@ class SessionPlayer : public QWidget {
   pipeline::FrameResult m_result;  // the frame on screen, rebuilt from the session's columns
   bool m_has_images = false;
   QString m_error;
-  QString m_scene_note;  // why the recorded scene is not shown, when it is not
+  QString m_scene_note;          // why the recorded scene is not shown, when it is not
+  QStringList m_analysis_notes;  // the stored analyses that cannot be read, and why
   ik::Scene m_scene_recorded;
   ik::ReachCloud m_cloud{ik::ReachSettings{}, 1 << 12};
   std::size_t m_cloud_frames = 0;  // frames [0, m_cloud_frames) are in the cloud
