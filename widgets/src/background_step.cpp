@@ -75,10 +75,6 @@ BackgroundStep::BackgroundStep(QWidget* parent) : QWidget(parent), m_timer(new Q
   showStatus();
 }
 
-void BackgroundStep::setFrameGrabber(FrameGrabber grabber) {
-  m_grabber = std::move(grabber);
-}
-
 void BackgroundStep::setSettings(const pipeline::PipelineSettings& settings) {
   m_settings = settings;
 }

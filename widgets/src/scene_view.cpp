@@ -33,6 +33,7 @@
 
 #include "reachlab/widgets/palette.h"
 #include "scene_view_impl.h"
+#include "vtk_embedding.h"
 
 namespace reachlab::widgets {
 namespace {
@@ -184,12 +185,7 @@ void SceneView::Impl::frameBody(double view_aspect) {
 SceneView::SceneView(const QString& title, QWidget* parent)
     : QWidget(parent), m_impl(std::make_unique<Impl>()) {
   Impl& d = *m_impl;
-  auto* layout = new QVBoxLayout(this);
-  layout->setContentsMargins(0, 0, 0, 0);
-  d.vtk_widget = new QVTKOpenGLNativeWidget(this);
-  d.vtk_widget->setRenderWindow(d.window);
-  d.vtk_widget->setMinimumSize(240, 180);
-  layout->addWidget(d.vtk_widget);
+  d.vtk_widget = embedRenderWindow(*this, d.window, QSize(240, 180));
   d.window->AddRenderer(d.renderer);
   d.renderer->SetBackground(colours::kBackground.rf(), colours::kBackground.gf(), colours::kBackground.bf());
   d.renderer->SetBackground2(0.08, 0.09, 0.11);

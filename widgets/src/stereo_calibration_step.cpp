@@ -202,10 +202,6 @@ StereoCalibrationStep::~StereoCalibrationStep() {
   if (m_worker) m_worker->wait();
 }
 
-void StereoCalibrationStep::setFrameGrabber(FrameGrabber grabber) {
-  m_grabber = std::move(grabber);
-}
-
 void StereoCalibrationStep::setBoard(const pipeline::ChessboardSpec& board) {
   m_board = board;
   const pipeline::ChessboardSpec copy = board;

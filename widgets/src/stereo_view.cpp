@@ -28,6 +28,7 @@
 #include <cmath>
 
 #include "reachlab/widgets/image_conversion.h"
+#include "vtk_embedding.h"
 
 namespace reachlab::widgets {
 namespace {
@@ -183,14 +184,9 @@ struct StereoView::Impl {
 StereoView::StereoView(const QString& title, QWidget* parent)
     : QWidget(parent), m_impl(std::make_unique<Impl>()) {
   Impl& d = *m_impl;
-  auto* layout = new QVBoxLayout(this);
-  layout->setContentsMargins(0, 0, 0, 0);
-  d.vtk_widget = new QVTKOpenGLNativeWidget(this);
-  d.vtk_widget->setRenderWindow(d.window);
+  d.vtk_widget = embedRenderWindow(*this, d.window, QSize(200, 150));
   d.vtk_widget->setMouseTracking(true);
   d.vtk_widget->installEventFilter(this);
-  d.vtk_widget->setMinimumSize(200, 150);
-  layout->addWidget(d.vtk_widget);
 
   d.window->AddRenderer(d.renderer);
   d.renderer->SetBackground(colours::kBackground.rf(), colours::kBackground.gf(), colours::kBackground.bf());

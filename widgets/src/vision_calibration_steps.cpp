@@ -149,10 +149,6 @@ ChromaKeyStep::ChromaKeyStep(QWidget* parent) : QWidget(parent) {
   showSettings();
 }
 
-void ChromaKeyStep::setFrameGrabber(FrameGrabber grabber) {
-  m_grabber = std::move(grabber);
-}
-
 void ChromaKeyStep::setSettings(const pipeline::PipelineSettings& settings) {
   m_settings = settings;
   showSettings();
@@ -288,10 +284,6 @@ SkinSamplingStep::SkinSamplingStep(QWidget* parent) : QWidget(parent) {
   connect(grab, &QPushButton::clicked, this, [this] { grabFrame(); });
   connect(clear, &QPushButton::clicked, this, [this] { clearSamples(); });
   showPreview();
-}
-
-void SkinSamplingStep::setFrameGrabber(FrameGrabber grabber) {
-  m_grabber = std::move(grabber);
 }
 
 void SkinSamplingStep::setSettings(const pipeline::PipelineSettings& settings) {

@@ -8,6 +8,7 @@
 #include <QWidget>
 #include <opencv2/core.hpp>
 #include <optional>
+#include <utility>
 
 #include "reachlab/pipeline/settings/pipeline_settings.h"
 #include "reachlab/pipeline/vision/scene_background.h"
@@ -26,7 +27,7 @@ class BackgroundStep : public QWidget {
  public:
   explicit BackgroundStep(QWidget* parent = nullptr);
 
-  void setFrameGrabber(FrameGrabber grabber);
+  void setFrameGrabber(FrameGrabber grabber) { m_grabber = std::move(grabber); }
   void setSettings(const pipeline::PipelineSettings& settings);  // thresholds of the preview
 
   // Collects `frames` distinct pairs from the grabber (on a timer at ~30 Hz; tests call

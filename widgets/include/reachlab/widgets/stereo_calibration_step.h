@@ -6,6 +6,7 @@
 #include <QWidget>
 #include <array>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "reachlab/pipeline/calibration/chessboard_calibration.h"
@@ -46,7 +47,7 @@ class StereoCalibrationStep : public QWidget {
   explicit StereoCalibrationStep(QWidget* parent = nullptr);
   ~StereoCalibrationStep() override;
 
-  void setFrameGrabber(FrameGrabber grabber);
+  void setFrameGrabber(FrameGrabber grabber) { m_grabber = std::move(grabber); }
   void setBoard(const pipeline::ChessboardSpec& board);
   void setWorkingDistance(double metres);
   // Live detection grabs a frame every 0.3 s while the step is shown (on by default).

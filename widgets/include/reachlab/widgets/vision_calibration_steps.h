@@ -5,6 +5,7 @@
 
 #include <QWidget>
 #include <opencv2/core.hpp>
+#include <utility>
 #include <vector>
 
 #include "reachlab/pipeline/settings/pipeline_settings.h"
@@ -39,7 +40,7 @@ class ChromaKeyStep : public QWidget {
  public:
   explicit ChromaKeyStep(QWidget* parent = nullptr);
 
-  void setFrameGrabber(FrameGrabber grabber);
+  void setFrameGrabber(FrameGrabber grabber) { m_grabber = std::move(grabber); }
   void setSettings(const pipeline::PipelineSettings& settings);  // shows them without emitting
   const pipeline::PipelineSettings& settings() const { return m_settings; }
 
@@ -81,7 +82,7 @@ class SkinSamplingStep : public QWidget {
  public:
   explicit SkinSamplingStep(QWidget* parent = nullptr);
 
-  void setFrameGrabber(FrameGrabber grabber);
+  void setFrameGrabber(FrameGrabber grabber) { m_grabber = std::move(grabber); }
   void setSettings(const pipeline::PipelineSettings& settings);  // shows them without emitting
   const pipeline::PipelineSettings& settings() const { return m_settings; }
 
