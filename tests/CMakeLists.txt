@@ -33,6 +33,8 @@ function(reachlab_add_test_suite name)
     target_link_libraries(${target} PRIVATE GTest::gtest_main)
   endif()
   reachlab_target_defaults(${target})
+  # A library's tests may reach its private headers (src/): the parts no other library uses.
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/${name}/src)
   target_compile_definitions(${target} PRIVATE
     REACHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     REACHLAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
@@ -57,7 +59,7 @@ reachlab_target_defaults(reachlab_test_support)
 reachlab_add_test_suite(ik LIBS reachlab::ik)
 reachlab_add_test_suite(pipeline LIBS reachlab::pipeline)
 reachlab_add_test_suite(sessions LIBS reachlab::sessions)
-reachlab_add_test_suite(widgets LIBS reachlab::widgets Qt5::Test MAIN ${CMAKE_CURRENT_SOURCE_DIR}/widgets/gui_main.cpp
+reachlab_add_test_suite(widgets LIBS reachlab::widgets Qt5::Test ${VTK_LIBRARIES} MAIN ${CMAKE_CURRENT_SOURCE_DIR}/widgets/gui_main.cpp
                         LABELS "widgets;gui")
 if(NOT REACHLAB_TESTS_GUI AND TARGET reachlab_widgets_tests)
   # Still registered, but disabled, so nothing silently vanishes from the list.

@@ -1,4 +1,4 @@
-#include "reachlab/ik/balance.h"
+#include "balance.h"
 
 #include <cmath>
 

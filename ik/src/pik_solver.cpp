@@ -1,7 +1,7 @@
 #include "reachlab/ik/pik_solver.h"
 
+#include "balance.h"
 #include "pik_task_config.h"
-#include "reachlab/ik/balance.h"
 #include "reachlab/ik/enum_names.h"
 
 #include <algorithm>

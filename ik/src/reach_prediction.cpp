@@ -7,8 +7,8 @@
 // goal even when nothing is touched.
 #include "reachlab/ik/reach_prediction.h"
 
+#include "balance.h"
 #include "pik_task_config.h"
-#include "reachlab/ik/balance.h"
 
 #include <algorithm>
 #include <chrono>

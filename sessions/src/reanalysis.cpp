@@ -16,7 +16,7 @@
 #include "reachlab/pipeline/scene/scene_file.h"
 #include "reachlab/pipeline/settings/solver_settings_json.h"
 #include "reachlab/sessions/errors.h"
-#include "reachlab/sessions/session_frame_source.h"
+#include "session_frame_source.h"
 #include "session_schema.h"
 
 namespace reachlab::sessions {

@@ -1,4 +1,4 @@
-#include "reachlab/sessions/session_frame_source.h"
+#include "session_frame_source.h"
 
 #include "reachlab/sessions/errors.h"
 

@@ -123,6 +123,8 @@ file(GLOB app_gui_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp
 if(app_gui_tests)
   add_executable(reachlab_app_gui_tests ${app_gui_tests} ${CMAKE_CURRENT_SOURCE_DIR}/../widgets/gui_main.cpp)
   target_link_libraries(reachlab_app_gui_tests PRIVATE reachlab_app_gui reachlab_test_support Qt5::Test GTest::gtest)
+  # What the tests inspect in the widgets (widgets/src/scene_view_access.h).
+  target_include_directories(reachlab_app_gui_tests PRIVATE ${PROJECT_SOURCE_DIR}/widgets/src)
   # The executables, for tests that run them as a user would (bvh_rest_pose_app_test.cpp).
   target_compile_definitions(reachlab_app_gui_tests PRIVATE REACHLAB_CLI="$<TARGET_FILE:reachlab-cli>")
   add_dependencies(reachlab_app_gui_tests reachlab-cli)

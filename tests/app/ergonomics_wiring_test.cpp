@@ -25,6 +25,7 @@
 #include "reachlab/widgets/prediction_panel.h"
 #include "reachlab/widgets/scene_view.h"
 #include "reachlab/widgets/session_player.h"
+#include "scene_view_access.h"
 #include "support/qt_wait.h"
 #include "widgets/workbench_session.h"
 
@@ -114,11 +115,12 @@ TEST(ErgonomicsWiring, LivePredictionNeedsASourceThenAnswersTheWorkbenchForF05) 
   ASSERT_TRUE(panel.envelope().has_value()) << panel.jobProgress().text().toStdString();
   EXPECT_EQ(panel.envelope()->cells.size(), 216u);
   widgets::SceneView& view = window.sceneView(0);
-  EXPECT_GT(view.predictedSurfaceTriangleCount(), 0);
+  EXPECT_GT(widgets::SceneViewAccess::predictedSurfaceTriangleCount(view), 0);
   panel.envelopeControls().setStyle(widgets::EnvelopeStyle::Voxels);
-  EXPECT_EQ(view.predictedCubeCount(), static_cast<int>(panel.envelope()->reachable_count));
+  EXPECT_EQ(widgets::SceneViewAccess::predictedCubeCount(view),
+            static_cast<int>(panel.envelope()->reachable_count));
   panel.envelopeControls().setEnvelopeShown(false);
-  EXPECT_EQ(view.predictedCubeCount(), 0);
+  EXPECT_EQ(widgets::SceneViewAccess::predictedCubeCount(view), 0);
 
   QTemporaryDir dir;
   const QString vtp = dir.filePath("f05.vtp");
@@ -136,7 +138,7 @@ TEST(ErgonomicsWiring, LivePredictionNeedsASourceThenAnswersTheWorkbenchForF05) 
   EXPECT_EQ(panel.table()->rowCount(), 0);
   EXPECT_FALSE(panel.envelope().has_value());
   panel.envelopeControls().setEnvelopeShown(true);
-  EXPECT_EQ(view.predictedCubeCount(), 0);
+  EXPECT_EQ(widgets::SceneViewAccess::predictedCubeCount(view), 0);
 }
 
 TEST(ErgonomicsWiring, SessionTabEvaluatesAndDrawsTheEnvelopeInThePlayer) {
@@ -161,7 +163,7 @@ TEST(ErgonomicsWiring, SessionTabEvaluatesAndDrawsTheEnvelopeInThePlayer) {
   EXPECT_EQ(panel.reportView().targetTable()->rowCount(), 4);
   widgets::SceneView& view = window.sessionPlayer().sceneView();
   ASSERT_NE(panel.shownEnvelope(), nullptr);
-  EXPECT_GT(view.predictedSurfaceTriangleCount(), 0);
+  EXPECT_GT(widgets::SceneViewAccess::predictedSurfaceTriangleCount(view), 0);
 
   const QString vtp = QString::fromStdString(dir.filePath("m95.vtp").toStdString());
   EXPECT_TRUE(window.sessionErgonomics().exportEnvelope(vtp)) << panel.jobProgress().text().toStdString();

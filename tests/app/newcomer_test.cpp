@@ -20,6 +20,7 @@
 #include "reachlab/widgets/scene_view.h"
 #include "reachlab/widgets/session_player.h"
 #include "reachlab/widgets/stereo_view.h"
+#include "scene_view_access.h"
 #include "support/qt_wait.h"
 
 namespace reachlab::app {
@@ -78,14 +79,16 @@ TEST(Newcomer, AFailedSourceClearsTheViews) {
     EXPECT_NE(window.stereoView(side).imageSize(), cv::Size(640, 480)) << side;
     EXPECT_EQ(window.stereoView(side).overlayLineCount(), 0) << side;
   }
-  EXPECT_FALSE(window.sceneView(0).skeletonVisible(widgets::SkeletonSlot::Analytic));
+  EXPECT_FALSE(
+      widgets::SceneViewAccess::skeletonVisible(window.sceneView(0), widgets::SkeletonSlot::Analytic));
   EXPECT_TRUE(window.errorBanner().isVisible());
   EXPECT_TRUE(window.errorBanner().text().contains("no-such-motion"));
   // A good source afterwards shows frames again.
   ASSERT_TRUE(window.openSource(demo("arm-flex", false), 5));
   RL_WAIT_FOR(window.lastShownIndex() >= 0, 30000);
   EXPECT_EQ(window.stereoView(0).imageSize(), cv::Size(640, 480));
-  EXPECT_TRUE(window.sceneView(0).skeletonVisible(widgets::SkeletonSlot::Analytic));
+  EXPECT_TRUE(
+      widgets::SceneViewAccess::skeletonVisible(window.sceneView(0), widgets::SkeletonSlot::Analytic));
 }
 
 // `reachlab --open-session F` and `--calibrate` did nothing without --screenshot.

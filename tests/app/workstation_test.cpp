@@ -23,6 +23,7 @@
 #include "reachlab/widgets/scene_view.h"
 #include "reachlab/widgets/solver_stats_panel.h"
 #include "reachlab/widgets/stereo_view.h"
+#include "scene_view_access.h"
 #include "support/qt_wait.h"
 
 namespace reachlab::app {
@@ -69,9 +70,10 @@ TEST(Workstation, TheDemoProcessesFramesAndTheViewsUpdate) {
     EXPECT_GT(window.stereoView(side).overlayLineCount(), 50);  // silhouette, blobs, two skeletons
     EXPECT_GE(window.stereoView(side).labelCount(), 1);         // at least the head label
   }
-  EXPECT_TRUE(window.sceneView(0).skeletonVisible(widgets::SkeletonSlot::Analytic));
-  EXPECT_TRUE(window.sceneView(0).skeletonVisible(widgets::SkeletonSlot::Numeric));
-  EXPECT_EQ(window.sceneView(0).cameraFrustumCount(), 2);
+  EXPECT_TRUE(
+      widgets::SceneViewAccess::skeletonVisible(window.sceneView(0), widgets::SkeletonSlot::Analytic));
+  EXPECT_TRUE(widgets::SceneViewAccess::skeletonVisible(window.sceneView(0), widgets::SkeletonSlot::Numeric));
+  EXPECT_EQ(widgets::SceneViewAccess::cameraFrustumCount(window.sceneView(0)), 2);
   EXPECT_GT(window.errorChart().sampleCount(), 0);
   EXPECT_NE(window.statsPanel().cellText("status", 0), "–");
   EXPECT_NE(window.statsPanel().cellText("iterations", 1), "–");
@@ -94,17 +96,20 @@ TEST(Workstation, SideBySidePutsEachSolverInItsOwnView) {
   window.controller().flush();
   RL_WAIT_FOR(window.lastShownIndex() == 9, 5000);
   EXPECT_TRUE(window.sceneView(1).isVisible());
-  EXPECT_TRUE(window.sceneView(0).skeletonVisible(widgets::SkeletonSlot::Analytic));
-  EXPECT_FALSE(window.sceneView(0).skeletonVisible(widgets::SkeletonSlot::Numeric));
-  EXPECT_TRUE(window.sceneView(1).skeletonVisible(widgets::SkeletonSlot::Numeric));
-  EXPECT_FALSE(window.sceneView(1).skeletonVisible(widgets::SkeletonSlot::Analytic));
+  EXPECT_TRUE(
+      widgets::SceneViewAccess::skeletonVisible(window.sceneView(0), widgets::SkeletonSlot::Analytic));
+  EXPECT_FALSE(
+      widgets::SceneViewAccess::skeletonVisible(window.sceneView(0), widgets::SkeletonSlot::Numeric));
+  EXPECT_TRUE(widgets::SceneViewAccess::skeletonVisible(window.sceneView(1), widgets::SkeletonSlot::Numeric));
+  EXPECT_FALSE(
+      widgets::SceneViewAccess::skeletonVisible(window.sceneView(1), widgets::SkeletonSlot::Analytic));
   // Each half is framed on the body: the chest near the middle of both views.
   QTest::qWait(100);  // the split's layout settles
   window.controller().flush();
   const ik::Skeleton& skeleton = window.pipelineSkeleton();
   const Eigen::Vector3d chest = (skeleton.rest(ik::Joint::Neck) + skeleton.rest(ik::Joint::Back)) / 2.0;
   for (int v = 0; v < 2; ++v) {
-    const Eigen::Vector2d p = window.sceneView(v).viewportPosition(chest);
+    const Eigen::Vector2d p = widgets::SceneViewAccess::viewportPosition(window.sceneView(v), chest);
     EXPECT_NEAR(p.x(), 0.5, 0.12) << "view " << v;
     EXPECT_NEAR(p.y(), 0.5, 0.2) << "view " << v;
   }
@@ -208,18 +213,20 @@ TEST(Workstation, ObstacleEditsChangeTheCollisionResults) {
   scene.targets.push_back({"shelf", Eigen::Vector3d(0.45, -0.2, 1.2), 0.05});
   window.setScene(scene);
   ASSERT_TRUE(window.openSource(demo("imaginary-box", true)));
-  RL_WAIT_FOR(window.sceneView(0).collidingObstacleCount() == 1, 30000);
-  EXPECT_GT(window.sceneView(0).highlightedBoneCount(widgets::SkeletonSlot::Analytic) +
-                window.sceneView(0).highlightedBoneCount(widgets::SkeletonSlot::Numeric),
-            0);
+  RL_WAIT_FOR(widgets::SceneViewAccess::collidingObstacleCount(window.sceneView(0)) == 1, 30000);
+  EXPECT_GT(
+      widgets::SceneViewAccess::highlightedBoneCount(window.sceneView(0), widgets::SkeletonSlot::Analytic) +
+          widgets::SceneViewAccess::highlightedBoneCount(window.sceneView(0), widgets::SkeletonSlot::Numeric),
+      0);
   // Side by side each view colours the box by its own solver: both touch it here (the numeric
   // view's box stayed grey while its body was red).
   widgets::ViewOptions view = window.controlPanel().viewOptions();
   view.side_by_side = true;
   window.setViewOptions(view);
-  RL_WAIT_FOR(window.sceneView(1).collidingObstacleCount() == 1, 30000);
-  EXPECT_EQ(window.sceneView(0).collidingObstacleCount(), 1);
-  EXPECT_GT(window.sceneView(1).highlightedBoneCount(widgets::SkeletonSlot::Numeric), 0);
+  RL_WAIT_FOR(widgets::SceneViewAccess::collidingObstacleCount(window.sceneView(1)) == 1, 30000);
+  EXPECT_EQ(widgets::SceneViewAccess::collidingObstacleCount(window.sceneView(0)), 1);
+  EXPECT_GT(
+      widgets::SceneViewAccess::highlightedBoneCount(window.sceneView(1), widgets::SkeletonSlot::Numeric), 0);
   view.side_by_side = false;
   window.setViewOptions(view);
   // Move it 2 m behind the subject, as the box widget or the panel would.
@@ -230,11 +237,14 @@ TEST(Workstation, ObstacleEditsChangeTheCollisionResults) {
   // The worker may be ahead of the display: wait for frames it processes after the edit.
   const std::int64_t edited_at = window.controller().stats().frames_processed;
   waitForAFrameProcessedAfter(window, edited_at + 3);
-  EXPECT_EQ(window.sceneView(0).collidingObstacleCount(), 0);
-  EXPECT_EQ(window.sceneView(0).highlightedBoneCount(widgets::SkeletonSlot::Analytic), 0);
-  EXPECT_EQ(window.sceneView(0).highlightedBoneCount(widgets::SkeletonSlot::Numeric), 0);
+  EXPECT_EQ(widgets::SceneViewAccess::collidingObstacleCount(window.sceneView(0)), 0);
+  EXPECT_EQ(
+      widgets::SceneViewAccess::highlightedBoneCount(window.sceneView(0), widgets::SkeletonSlot::Analytic),
+      0);
+  EXPECT_EQ(
+      widgets::SceneViewAccess::highlightedBoneCount(window.sceneView(0), widgets::SkeletonSlot::Numeric), 0);
   // The reach cloud arrives from the worker on the status timer.
-  RL_WAIT_FOR(window.sceneView(0).reachPointCount() > 0, 30000);
+  RL_WAIT_FOR(widgets::SceneViewAccess::reachPointCount(window.sceneView(0)) > 0, 30000);
 }
 
 }  // namespace
@@ -270,7 +280,8 @@ TEST(Workstation, SceneFilesAndMeshesLoadSaveAndReachTheWorker) {
   const ik::Scene workbench = window.scene();
   ASSERT_FALSE(workbench.obstacles.empty());
   EXPECT_EQ(window.obstaclePanel().scene().obstacles.size(), workbench.obstacles.size());
-  EXPECT_EQ(window.sceneView(0).obstacleActorCount(), static_cast<int>(workbench.obstacles.size()));
+  EXPECT_EQ(widgets::SceneViewAccess::obstacleActorCount(window.sceneView(0)),
+            static_cast<int>(workbench.obstacles.size()));
 
   // Saved and read back: the same obstacles and targets.
   const QString file = dir.filePath("bench.json");
@@ -308,7 +319,7 @@ TEST(Workstation, SceneFilesAndMeshesLoadSaveAndReachTheWorker) {
   EXPECT_EQ(window.scene().obstacles[0].shape, ik::ObstacleShape::Mesh);
   EXPECT_EQ(window.scene().obstacles[0].name, "wall");
   ASSERT_TRUE(window.openSource(demo("imaginary-box", true)));
-  RL_WAIT_FOR(window.sceneView(0).collidingObstacleCount() == 1, 30000);
+  RL_WAIT_FOR(widgets::SceneViewAccess::collidingObstacleCount(window.sceneView(0)) == 1, 30000);
   // Saved with the mesh next to the scene file, it refers to it relatively and loads again.
   const QString with_mesh = dir.filePath("wall_scene.json");
   ASSERT_TRUE(window.saveScene(with_mesh));
@@ -406,14 +417,14 @@ TEST(Workstation, EveryProcessedFramesReachSamplesReachTheViews) {
   RL_WAIT_FOR(window.controller().stats().state == pipeline::RunnerState::Finished, 60000);
   window.drainResults();
   EXPECT_EQ(window.controller().framesPublished(), frames);
-  EXPECT_EQ(window.sceneView(0).reachPointCount(), expected[0]);
-  EXPECT_EQ(window.sceneView(1).reachPointCount(), expected[1]);
-  EXPECT_GT(window.sceneView(1).envelopeTriangleCount(), 0);
+  EXPECT_EQ(widgets::SceneViewAccess::reachPointCount(window.sceneView(0)), expected[0]);
+  EXPECT_EQ(widgets::SceneViewAccess::reachPointCount(window.sceneView(1)), expected[1]);
+  EXPECT_GT(widgets::SceneViewAccess::envelopeTriangleCount(window.sceneView(1)), 0);
   // Overlaid: the one view shows the Reach panel's solver (numeric by default).
   view.side_by_side = false;
   window.setViewOptions(view);
-  EXPECT_EQ(window.sceneView(0).reachPointCount(), expected[1]);
-  EXPECT_EQ(window.sceneView(1).reachPointCount(), 0);
+  EXPECT_EQ(widgets::SceneViewAccess::reachPointCount(window.sceneView(0)), expected[1]);
+  EXPECT_EQ(widgets::SceneViewAccess::reachPointCount(window.sceneView(1)), 0);
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "reachlab/pipeline/performer/convex_fill.h"
+#include "performer/convex_fill.h"
 #include "support/allocation_counter.h"
 
 namespace reachlab::pipeline {

@@ -6,8 +6,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "reachlab/pipeline/sources/frame_source_spec.h"
-#include "reachlab/pipeline/sources/image_folder_source.h"
-#include "reachlab/pipeline/sources/video_pair_source.h"
+#include "sources/image_folder_source.h"
+#include "sources/video_pair_source.h"
 
 namespace reachlab::pipeline {
 namespace {

@@ -9,11 +9,11 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "reachlab/pipeline/sources/camera_pair_source.h"
 #include "reachlab/pipeline/sources/frame_source_spec.h"
 #include "reachlab/pipeline/sources/image_decode.h"
-#include "reachlab/pipeline/sources/image_folder_source.h"
-#include "reachlab/pipeline/sources/video_pair_source.h"
+#include "sources/camera_pair_source.h"
+#include "sources/image_folder_source.h"
+#include "sources/video_pair_source.h"
 #include "support/mat_allocation_counter.h"
 
 namespace reachlab::pipeline {

@@ -18,10 +18,10 @@
 #include "reachlab/pipeline/settings/solver_settings_json.h"
 #include "reachlab/sessions/errors.h"
 #include "reachlab/sessions/session_exports.h"
-#include "reachlab/sessions/session_frame_source.h"
 #include "reachlab/sessions/session_report.h"
 #include "reachlab/sessions/session_writer.h"
 #include "session_fixtures.h"
+#include "session_frame_source.h"
 
 namespace reachlab::sessions {
 namespace {

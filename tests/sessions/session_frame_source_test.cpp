@@ -3,9 +3,9 @@
 // into images a consumer still holds.
 #include <gtest/gtest.h>
 
-#include "reachlab/sessions/session_frame_source.h"
 #include "reachlab/sessions/session_writer.h"
 #include "session_fixtures.h"
+#include "session_frame_source.h"
 #include "support/mat_allocation_counter.h"
 
 namespace reachlab::sessions {

@@ -7,16 +7,16 @@
 #include <QDir>
 #include <QTest>
 
+#include "mask_preview.h"
 #include "reachlab/pipeline/performer/performer_model.h"
 #include "reachlab/pipeline/performer/performer_motion.h"
 #include "reachlab/pipeline/performer/performer_renderer.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
 #include "reachlab/widgets/calibration_flow.h"
-#include "reachlab/widgets/mask_preview.h"
 #include "reachlab/widgets/palette.h"
 #include "reachlab/widgets/skeleton_calibration_step.h"
-#include "reachlab/widgets/stereo_calibration_step.h"
-#include "reachlab/widgets/vision_calibration_steps.h"
+#include "stereo_calibration_step.h"
+#include "vision_calibration_steps.h"
 
 namespace reachlab::widgets {
 namespace {

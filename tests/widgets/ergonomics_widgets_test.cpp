@@ -21,10 +21,11 @@
 #include "reachlab/widgets/ergonomics_report_view.h"
 #include "reachlab/widgets/job_progress.h"
 #include "reachlab/widgets/prediction_panel.h"
-#include "reachlab/widgets/rula_timeline.h"
 #include "reachlab/widgets/scene_view.h"
 #include "reachlab/widgets/session_player.h"
-#include "reachlab/widgets/target_answers.h"
+#include "rula_timeline.h"
+#include "scene_view_access.h"
+#include "target_answers.h"
 #include "widgets/workbench_session.h"
 
 namespace reachlab::widgets {
@@ -41,26 +42,26 @@ TEST(ErgonomicsWidgets, PredictedEnvelopeAsSurfaceOrVoxels) {
   view.resize(400, 300);
   view.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
-  EXPECT_EQ(view.predictedCubeCount(), 0);
-  EXPECT_EQ(view.predictedSurfaceTriangleCount(), 0);
+  EXPECT_EQ(SceneViewAccess::predictedCubeCount(view), 0);
+  EXPECT_EQ(SceneViewAccess::predictedSurfaceTriangleCount(view), 0);
   const ik::ReachGridResult grid = workbenchGrid(8);
   ASSERT_GT(grid.reachable_count, 0u);
   view.setPredictedEnvelope(grid);
   EXPECT_EQ(view.predictedEnvelopeStyle(), EnvelopeStyle::Surface);
-  EXPECT_GT(view.predictedSurfaceTriangleCount(), 0);
-  EXPECT_EQ(view.predictedCubeCount(), 0);
+  EXPECT_GT(SceneViewAccess::predictedSurfaceTriangleCount(view), 0);
+  EXPECT_EQ(SceneViewAccess::predictedCubeCount(view), 0);
   view.setPredictedEnvelopeStyle(EnvelopeStyle::Voxels);
-  EXPECT_EQ(view.predictedSurfaceTriangleCount(), 0);
+  EXPECT_EQ(SceneViewAccess::predictedSurfaceTriangleCount(view), 0);
   // One cube per reachable point (every reachable point has its posture's RULA).
-  EXPECT_EQ(view.predictedCubeCount(), static_cast<int>(grid.reachable_count));
+  EXPECT_EQ(SceneViewAccess::predictedCubeCount(view), static_cast<int>(grid.reachable_count));
   view.render();
   view.setPredictedEnvelopeVisible(false);
-  EXPECT_EQ(view.predictedCubeCount(), 0);
+  EXPECT_EQ(SceneViewAccess::predictedCubeCount(view), 0);
   view.setPredictedEnvelopeVisible(true);
   view.clearPredictedEnvelope();
-  EXPECT_EQ(view.predictedCubeCount(), 0);
+  EXPECT_EQ(SceneViewAccess::predictedCubeCount(view), 0);
   view.setPredictedEnvelope(ik::ReachGridResult{});  // nothing reachable: hidden
-  EXPECT_EQ(view.predictedCubeCount(), 0);
+  EXPECT_EQ(SceneViewAccess::predictedCubeCount(view), 0);
   view.render();
 }
 
@@ -195,17 +196,18 @@ TEST_F(ErgonomicsSession, PlayerShowsTheRecordedSceneTargetsAndCloudSoFar) {
   player.show();
   ASSERT_TRUE(player.open(QString::fromStdString(s_path)));
   EXPECT_EQ(player.scene().name, "workbench");
-  EXPECT_EQ(player.sceneView().obstacleActorCount(), static_cast<int>(player.scene().obstacles.size()));
-  EXPECT_GT(player.sceneView().obstacleActorCount(), 0);
+  EXPECT_EQ(SceneViewAccess::obstacleActorCount(player.sceneView()),
+            static_cast<int>(player.scene().obstacles.size()));
+  EXPECT_GT(SceneViewAccess::obstacleActorCount(player.sceneView()), 0);
   const std::size_t at_start = player.cloudSampleCount();
   EXPECT_EQ(at_start, 4u) << "frame 0: both wrists of both solvers";
   player.seek(player.frameCount() - 1);
   const std::size_t at_end = player.cloudSampleCount();
   EXPECT_EQ(at_end, 4u * static_cast<std::size_t>(player.frameCount()));
-  EXPECT_EQ(player.sceneView().reachPointCount(), static_cast<int>(at_end));
+  EXPECT_EQ(SceneViewAccess::reachPointCount(player.sceneView()), static_cast<int>(at_end));
   player.seek(10);  // back in time: the cloud is that of frames 0..10 again
   EXPECT_EQ(player.cloudSampleCount(), 44u);
-  EXPECT_EQ(player.sceneView().reachPointCount(), 44);
+  EXPECT_EQ(SceneViewAccess::reachPointCount(player.sceneView()), 44);
 }
 
 TEST_F(ErgonomicsSession, TheTabShowsTheReportOfTheBodiesChosen) {

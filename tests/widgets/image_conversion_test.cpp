@@ -1,4 +1,4 @@
-#include "reachlab/widgets/image_conversion.h"
+#include "image_conversion.h"
 
 #include <gtest/gtest.h>
 #include <vtkImageData.h>

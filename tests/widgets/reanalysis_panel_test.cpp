@@ -28,7 +28,7 @@
 #include "reachlab/widgets/palette.h"
 #include "reachlab/widgets/reanalysis_panel.h"
 #include "reachlab/widgets/session_player.h"
-#include "reachlab/widgets/session_report_view.h"
+#include "session_report_view.h"
 #include "support/qt_wait.h"
 
 namespace reachlab::widgets {

@@ -11,6 +11,7 @@
 #include "reachlab/widgets/rolling_chart.h"
 #include "reachlab/widgets/scene_view.h"
 #include "reachlab/widgets/solver_stats_panel.h"
+#include "scene_view_access.h"
 
 namespace reachlab::widgets {
 namespace {
@@ -36,9 +37,9 @@ TEST(SceneViewLayers, ObstaclesColourWhenCollidingAndTheBoxWidgetEditsThem) {
   m.shape = ik::ObstacleShape::Mesh;
   m.mesh = mesh;
   view.setObstacles({box("a", {0.5, 0, 1}, {0.2, 0.3, 0.4}), box("b", {-0.4, 0, 0.5}, {0.3, 0.3, 0.3}), m});
-  EXPECT_EQ(view.obstacleActorCount(), 3);
+  EXPECT_EQ(SceneViewAccess::obstacleActorCount(view), 3);
   view.setObstaclesColliding({false, true, false});
-  EXPECT_EQ(view.collidingObstacleCount(), 1);
+  EXPECT_EQ(SceneViewAccess::collidingObstacleCount(view), 1);
   view.render();
 
   std::vector<std::pair<int, ik::Obstacle>> edits;
@@ -49,7 +50,7 @@ TEST(SceneViewLayers, ObstaclesColourWhenCollidingAndTheBoxWidgetEditsThem) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   X.translation() = Eigen::Vector3d(0.7, 0.1, 0.9);
-  view.simulateWidgetEdit(X, {0.25, 0.35, 0.5});
+  SceneViewAccess::simulateWidgetEdit(view, X, {0.25, 0.35, 0.5});
   ASSERT_EQ(edits.size(), 1u);
   EXPECT_EQ(edits[0].first, 0);
   EXPECT_NEAR((edits[0].second.position_W - X.translation()).norm(), 0.0, 1e-9);
@@ -76,13 +77,13 @@ TEST(SceneViewLayers, ReachCloudPointsAndTheEnvelopeSurface) {
     cloud.add(s);
   }
   view.addReachSamples(samples);
-  EXPECT_EQ(view.reachPointCount(), 45);
+  EXPECT_EQ(SceneViewAccess::reachPointCount(view), 45);
   view.setEnvelope(cloud.envelope());
-  EXPECT_GT(view.envelopeTriangleCount(), 0);
+  EXPECT_GT(SceneViewAccess::envelopeTriangleCount(view), 0);
   view.render();
   view.clearReachCloud();
-  EXPECT_EQ(view.reachPointCount(), 0);
-  EXPECT_EQ(view.envelopeTriangleCount(), 0);
+  EXPECT_EQ(SceneViewAccess::reachPointCount(view), 0);
+  EXPECT_EQ(SceneViewAccess::envelopeTriangleCount(view), 0);
   view.setTargets({{"button", {0.5, 0.2, 1.0}, 0.03}});
   view.setTargetsReached({true});
   view.render();

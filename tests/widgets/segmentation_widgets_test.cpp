@@ -11,10 +11,10 @@
 #include <QSignalSpy>
 #include <QTest>
 
+#include "background_step.h"
 #include "reachlab/pipeline/performer/performer_motion.h"
 #include "reachlab/pipeline/performer/performer_renderer.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
-#include "reachlab/widgets/background_step.h"
 #include "reachlab/widgets/calibration_flow.h"
 #include "reachlab/widgets/palette.h"
 #include "reachlab/widgets/segmentation_panel.h"

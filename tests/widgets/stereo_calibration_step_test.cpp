@@ -11,7 +11,7 @@
 #include <random>
 
 #include "reachlab/widgets/palette.h"
-#include "reachlab/widgets/stereo_calibration_step.h"
+#include "stereo_calibration_step.h"
 #include "support/test_paths.h"
 #include "support/test_rig.h"
 

@@ -20,6 +20,7 @@
 #include "reachlab/widgets/skeleton_bones.h"
 #include "reachlab/widgets/solver_stats_panel.h"
 #include "reachlab/widgets/stereo_view.h"
+#include "scene_view_access.h"
 #include "support/test_rig.h"
 
 namespace reachlab::widgets {
@@ -131,26 +132,27 @@ TEST(SceneView, ShowsCamerasSkeletonsGoalsAndCollisionHighlights) {
   view.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
   view.setCalibration(test::testRig());
-  EXPECT_EQ(view.cameraFrustumCount(), 2);
-  const int empty_actors = view.visibleActorCount();
+  EXPECT_EQ(SceneViewAccess::cameraFrustumCount(view), 2);
+  const int empty_actors = SceneViewAccess::visibleActorCount(view);
   const ik::Skeleton skeleton = ik::defaultSkeleton();
   view.setSkeleton(SkeletonSlot::Analytic, skeleton.rest_W);
-  EXPECT_TRUE(view.skeletonVisible(SkeletonSlot::Analytic));
-  EXPECT_FALSE(view.skeletonVisible(SkeletonSlot::Numeric));
+  EXPECT_TRUE(SceneViewAccess::skeletonVisible(view, SkeletonSlot::Analytic));
+  EXPECT_FALSE(SceneViewAccess::skeletonVisible(view, SkeletonSlot::Numeric));
   view.setSkeletonVisible(SkeletonSlot::Truth, false);
   view.setSkeleton(SkeletonSlot::Truth, skeleton.rest_W);
-  EXPECT_FALSE(view.skeletonVisible(SkeletonSlot::Truth));  // switched off in the view options
+  EXPECT_FALSE(
+      SceneViewAccess::skeletonVisible(view, SkeletonSlot::Truth));  // switched off in the view options
   ik::EffectorGoals goals;
   goals.head_W = skeleton.rest(ik::Joint::Head);
   view.setGoals(goals);
-  EXPECT_EQ(view.visibleGoalCount(), 1);
+  EXPECT_EQ(SceneViewAccess::visibleGoalCount(view), 1);
   std::array<bool, kBoneCount> hit{};
   hit[6] = hit[8] = true;
   view.setSkeletonHighlight(SkeletonSlot::Analytic, hit);
-  EXPECT_EQ(view.highlightedBoneCount(SkeletonSlot::Analytic), 2);
+  EXPECT_EQ(SceneViewAccess::highlightedBoneCount(view, SkeletonSlot::Analytic), 2);
   view.render();
   // Bones + joints of one skeleton and one goal sphere became visible.
-  EXPECT_EQ(view.visibleActorCount(), empty_actors + 3);
+  EXPECT_EQ(SceneViewAccess::visibleActorCount(view), empty_actors + 3);
 }
 
 TEST(SceneView, ShowsTheElbowCueAsOpaqueAsItIsConfident) {
@@ -161,17 +163,17 @@ TEST(SceneView, ShowsTheElbowCueAsOpaqueAsItIsConfident) {
   const ik::Skeleton skeleton = ik::defaultSkeleton();
   ik::EffectorGoals goals;
   view.setGoals(goals);
-  EXPECT_EQ(view.visibleElbowGoalCount(), 0);
+  EXPECT_EQ(SceneViewAccess::visibleElbowGoalCount(view), 0);
   goals.elbow_left = ik::ElbowGoal{skeleton.rest(ik::Joint::ElbowLeft), 0.9};
   goals.elbow_right = ik::ElbowGoal{skeleton.rest(ik::Joint::ElbowRight), 0.3};
   view.setGoals(goals);
-  EXPECT_EQ(view.visibleElbowGoalCount(), 2);
-  EXPECT_EQ(view.visibleGoalCount(), 0);  // head, wrists and CoG are absent
-  EXPECT_GT(view.elbowGoalOpacity(0), view.elbowGoalOpacity(1));
+  EXPECT_EQ(SceneViewAccess::visibleElbowGoalCount(view), 2);
+  EXPECT_EQ(SceneViewAccess::visibleGoalCount(view), 0);  // head, wrists and CoG are absent
+  EXPECT_GT(SceneViewAccess::elbowGoalOpacity(view, 0), SceneViewAccess::elbowGoalOpacity(view, 1));
   view.setElbowCueVisible(false);
-  EXPECT_EQ(view.visibleElbowGoalCount(), 0);
+  EXPECT_EQ(SceneViewAccess::visibleElbowGoalCount(view), 0);
   view.setGoals(goals);
-  EXPECT_EQ(view.visibleElbowGoalCount(), 0);  // stays off while the layer is off
+  EXPECT_EQ(SceneViewAccess::visibleElbowGoalCount(view), 0);  // stays off while the layer is off
   view.render();
 }
 
@@ -190,9 +192,9 @@ TEST(SceneView, FramesTheBodyInTheMiddleWhateverTheViewsShape) {
   a.setSkeleton(SkeletonSlot::Analytic, skeleton.rest_W);
   a.render();
   const Eigen::Vector3d middle = (skeleton.rest(ik::Joint::Head) + skeleton.rest(ik::Joint::Foot)) / 2.0;
-  Eigen::Vector2d p = a.viewportPosition(chest);
+  Eigen::Vector2d p = SceneViewAccess::viewportPosition(a, chest);
   EXPECT_NEAR(p.x(), 0.5, 0.1) << "wide view";
-  EXPECT_NEAR(a.viewportPosition(middle).y(), 0.5, 0.1);
+  EXPECT_NEAR(SceneViewAccess::viewportPosition(a, middle).y(), 0.5, 0.1);
   // Both halves, as in the side-by-side layout.
   a.resize(640, 450);
   b.resize(640, 450);
@@ -201,11 +203,11 @@ TEST(SceneView, FramesTheBodyInTheMiddleWhateverTheViewsShape) {
   a.render();
   b.render();
   for (SceneView* view : {&a, &b}) {
-    p = view->viewportPosition(chest);
+    p = SceneViewAccess::viewportPosition(*view, chest);
     EXPECT_NEAR(p.x(), 0.5, 0.1) << "half view";
     // The whole body (head to feet) and both hands at rest stay inside the view.
     for (const Eigen::Vector3d& joint : skeleton.rest_W) {
-      const Eigen::Vector2d q = view->viewportPosition(joint);
+      const Eigen::Vector2d q = SceneViewAccess::viewportPosition(*view, joint);
       EXPECT_GT(q.x(), 0.05);
       EXPECT_LT(q.x(), 0.95);
       EXPECT_GT(q.y(), 0.02);
@@ -214,8 +216,8 @@ TEST(SceneView, FramesTheBodyInTheMiddleWhateverTheViewsShape) {
   }
   // Zoomed out by the user (mouse wheel): that viewpoint is kept when the view changes shape.
   const auto height = [&](const SceneView& view) {
-    return view.viewportPosition(skeleton.rest(ik::Joint::Head)).y() -
-           view.viewportPosition(skeleton.rest(ik::Joint::Foot)).y();
+    return SceneViewAccess::viewportPosition(view, skeleton.rest(ik::Joint::Head)).y() -
+           SceneViewAccess::viewportPosition(view, skeleton.rest(ik::Joint::Foot)).y();
   };
   const double framed = height(a);
   auto* vtk = a.findChild<QVTKOpenGLNativeWidget*>();

@@ -1,4 +1,4 @@
-#include "reachlab/widgets/background_step.h"
+#include "background_step.h"
 
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -8,10 +8,10 @@
 #include <QVBoxLayout>
 #include <opencv2/imgproc.hpp>
 
-#include "reachlab/widgets/mask_preview.h"
+#include "mask_preview.h"
 #include "reachlab/widgets/palette.h"
 #include "reachlab/widgets/stereo_view.h"
-#include "reachlab/widgets/vision_calibration_steps.h"
+#include "vision_calibration_steps.h"
 
 namespace reachlab::widgets {
 namespace {

@@ -9,10 +9,10 @@
 #include <QStackedWidget>
 #include <QVBoxLayout>
 
-#include "reachlab/widgets/background_step.h"
+#include "background_step.h"
 #include "reachlab/widgets/skeleton_calibration_step.h"
-#include "reachlab/widgets/stereo_calibration_step.h"
-#include "reachlab/widgets/vision_calibration_steps.h"
+#include "stereo_calibration_step.h"
+#include "vision_calibration_steps.h"
 
 namespace reachlab::widgets {
 namespace {

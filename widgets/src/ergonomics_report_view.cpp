@@ -14,8 +14,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "reachlab/sessions/ergonomic_pictures.h"
-#include "reachlab/widgets/rula_timeline.h"
-#include "reachlab/widgets/target_answers.h"
+#include "rula_timeline.h"
+#include "target_answers.h"
 
 namespace reachlab::widgets {
 namespace {

@@ -1,4 +1,4 @@
-#include "reachlab/widgets/mask_preview.h"
+#include "mask_preview.h"
 
 #include <algorithm>
 #include <opencv2/imgproc.hpp>

@@ -11,7 +11,7 @@
 #include "reachlab/pipeline/ergonomics/anthropometry.h"
 #include "reachlab/widgets/envelope_controls.h"
 #include "reachlab/widgets/job_progress.h"
-#include "reachlab/widgets/target_answers.h"
+#include "target_answers.h"
 
 namespace reachlab::widgets {
 

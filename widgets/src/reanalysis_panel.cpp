@@ -16,7 +16,7 @@
 #include <QVBoxLayout>
 
 #include "reachlab/sessions/session_report.h"
-#include "reachlab/widgets/session_report_view.h"
+#include "session_report_view.h"
 
 namespace reachlab::widgets {
 

@@ -1,4 +1,4 @@
-#include "reachlab/widgets/rula_timeline.h"
+#include "rula_timeline.h"
 
 #include <QMouseEvent>
 #include <QPainter>

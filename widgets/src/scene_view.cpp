@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "reachlab/widgets/palette.h"
+#include "scene_view_access.h"
 #include "scene_view_impl.h"
 #include "vtk_embedding.h"
 
@@ -434,39 +435,39 @@ void SceneView::render() {
   d.window->Render();
 }
 
-Eigen::Vector2d SceneView::viewportPosition(const Eigen::Vector3d& p_W) const {
-  vtkCamera* camera = m_impl->renderer->GetActiveCamera();
-  vtkMatrix4x4* m = camera->GetCompositeProjectionTransformMatrix(m_impl->aspect(), -1.0, 1.0);
+Eigen::Vector2d SceneViewAccess::viewportPosition(const SceneView& view, const Eigen::Vector3d& p_W) {
+  vtkCamera* camera = view.m_impl->renderer->GetActiveCamera();
+  vtkMatrix4x4* m = camera->GetCompositeProjectionTransformMatrix(view.m_impl->aspect(), -1.0, 1.0);
   const double in[4] = {p_W.x(), p_W.y(), p_W.z(), 1.0};
   double out[4];
   m->MultiplyPoint(in, out);
   return {(out[0] / out[3] + 1.0) / 2.0, (out[1] / out[3] + 1.0) / 2.0};
 }
 
-bool SceneView::skeletonVisible(SkeletonSlot slot) const {
-  return m_impl->skeletons[static_cast<int>(slot)].visible();
+bool SceneViewAccess::skeletonVisible(const SceneView& view, SkeletonSlot slot) {
+  return view.m_impl->skeletons[static_cast<int>(slot)].visible();
 }
-int SceneView::highlightedBoneCount(SkeletonSlot slot) const {
-  return m_impl->skeletons[static_cast<int>(slot)].highlightedCount();
+int SceneViewAccess::highlightedBoneCount(const SceneView& view, SkeletonSlot slot) {
+  return view.m_impl->skeletons[static_cast<int>(slot)].highlightedCount();
 }
-int SceneView::visibleGoalCount() const {
+int SceneViewAccess::visibleGoalCount(const SceneView& view) {
   int n = 0;
-  for (const auto& goal : m_impl->goals) n += goal->GetVisibility() ? 1 : 0;
+  for (const auto& goal : view.m_impl->goals) n += goal->GetVisibility() ? 1 : 0;
   return n;
 }
-int SceneView::visibleElbowGoalCount() const {
+int SceneViewAccess::visibleElbowGoalCount(const SceneView& view) {
   int n = 0;
-  for (const auto& goal : m_impl->elbow_goals) n += goal->GetVisibility() ? 1 : 0;
+  for (const auto& goal : view.m_impl->elbow_goals) n += goal->GetVisibility() ? 1 : 0;
   return n;
 }
-double SceneView::elbowGoalOpacity(int side) const {
-  return m_impl->elbow_goals[side]->GetProperty()->GetOpacity();
+double SceneViewAccess::elbowGoalOpacity(const SceneView& view, int side) {
+  return view.m_impl->elbow_goals[side]->GetProperty()->GetOpacity();
 }
-int SceneView::cameraFrustumCount() const {
-  return m_impl->frustum_count;
+int SceneViewAccess::cameraFrustumCount(const SceneView& view) {
+  return view.m_impl->frustum_count;
 }
-int SceneView::visibleActorCount() const {
-  return m_impl->renderer->VisibleActorCount();
+int SceneViewAccess::visibleActorCount(const SceneView& view) {
+  return view.m_impl->renderer->VisibleActorCount();
 }
 
 }  // namespace reachlab::widgets

@@ -25,6 +25,7 @@
 #include <cmath>
 
 #include "reachlab/widgets/palette.h"
+#include "scene_view_access.h"
 #include "scene_view_impl.h"
 
 namespace reachlab::widgets {
@@ -227,8 +228,9 @@ int SceneView::editedObstacle() const {
   return m_impl->edited_obstacle;
 }
 
-void SceneView::simulateWidgetEdit(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& size) {
-  Impl& d = *m_impl;
+void SceneViewAccess::simulateWidgetEdit(SceneView& view, const Eigen::Isometry3d& X_WB,
+                                         const Eigen::Vector3d& size) {
+  SceneView::Impl& d = *view.m_impl;
   if (d.edited_obstacle < 0) return;
   vtkNew<vtkTransform> t;
   t->SetMatrix(matrixOf(X_WB));
@@ -356,18 +358,18 @@ void SceneView::setEnvelopeVisible(bool visible) {
   m_impl->envelope_actor->SetVisibility(visible && m_impl->envelope->GetNumberOfCells() > 0);
 }
 
-int SceneView::obstacleActorCount() const {
-  return static_cast<int>(m_impl->obstacle_actors.size());
+int SceneViewAccess::obstacleActorCount(const SceneView& view) {
+  return static_cast<int>(view.m_impl->obstacle_actors.size());
 }
-int SceneView::collidingObstacleCount() const {
+int SceneViewAccess::collidingObstacleCount(const SceneView& view) {
   return static_cast<int>(
-      std::count(m_impl->obstacle_colliding.begin(), m_impl->obstacle_colliding.end(), true));
+      std::count(view.m_impl->obstacle_colliding.begin(), view.m_impl->obstacle_colliding.end(), true));
 }
-int SceneView::reachPointCount() const {
-  return static_cast<int>(m_impl->cloud_points->GetNumberOfPoints());
+int SceneViewAccess::reachPointCount(const SceneView& view) {
+  return static_cast<int>(view.m_impl->cloud_points->GetNumberOfPoints());
 }
-int SceneView::envelopeTriangleCount() const {
-  return static_cast<int>(m_impl->envelope->GetNumberOfPolys());
+int SceneViewAccess::envelopeTriangleCount(const SceneView& view) {
+  return static_cast<int>(view.m_impl->envelope->GetNumberOfPolys());
 }
 
 }  // namespace reachlab::widgets

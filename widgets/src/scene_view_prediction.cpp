@@ -13,6 +13,7 @@
 
 #include "reachlab/ik/rula.h"
 #include "reachlab/widgets/palette.h"
+#include "scene_view_access.h"
 #include "scene_view_impl.h"
 
 namespace reachlab::widgets {
@@ -154,16 +155,16 @@ EnvelopeStyle SceneView::predictedEnvelopeStyle() const {
   return m_impl->predicted_style;
 }
 
-int SceneView::predictedCubeCount() const {
+int SceneViewAccess::predictedCubeCount(const SceneView& view) {
   // A cube glyph has 6 faces.
-  return m_impl->predicted_cubes_actor->GetVisibility()
-             ? static_cast<int>(m_impl->predicted_cubes->GetNumberOfPolys() / 6)
+  return view.m_impl->predicted_cubes_actor->GetVisibility()
+             ? static_cast<int>(view.m_impl->predicted_cubes->GetNumberOfPolys() / 6)
              : 0;
 }
 
-int SceneView::predictedSurfaceTriangleCount() const {
-  return m_impl->predicted_surface_actor->GetVisibility()
-             ? static_cast<int>(m_impl->predicted_surface->GetNumberOfPolys())
+int SceneViewAccess::predictedSurfaceTriangleCount(const SceneView& view) {
+  return view.m_impl->predicted_surface_actor->GetVisibility()
+             ? static_cast<int>(view.m_impl->predicted_surface->GetNumberOfPolys())
              : 0;
 }
 

@@ -12,7 +12,7 @@
 #include <QVBoxLayout>
 #include <opencv2/imgproc.hpp>
 
-#include "reachlab/widgets/mask_preview.h"
+#include "mask_preview.h"
 #include "reachlab/widgets/palette.h"
 
 namespace reachlab::widgets {

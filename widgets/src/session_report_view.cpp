@@ -1,4 +1,4 @@
-#include "reachlab/widgets/session_report_view.h"
+#include "session_report_view.h"
 
 #include <QDir>
 #include <QFile>

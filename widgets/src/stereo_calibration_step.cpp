@@ -1,4 +1,4 @@
-#include "reachlab/widgets/stereo_calibration_step.h"
+#include "stereo_calibration_step.h"
 
 #include <QCheckBox>
 #include <QDoubleSpinBox>

@@ -27,7 +27,7 @@
 #include <QVBoxLayout>
 #include <cmath>
 
-#include "reachlab/widgets/image_conversion.h"
+#include "image_conversion.h"
 #include "vtk_embedding.h"
 
 namespace reachlab::widgets {

@@ -1,4 +1,4 @@
-#include "reachlab/widgets/target_answers.h"
+#include "target_answers.h"
 
 #include <QTableWidgetItem>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "reachlab/widgets/vision_calibration_steps.h"
+#include "vision_calibration_steps.h"
 
 #include <QVTKOpenGLNativeWidget.h>
 
@@ -14,8 +14,8 @@
 #include <QVBoxLayout>
 #include <opencv2/imgproc.hpp>
 
+#include "mask_preview.h"
 #include "reachlab/widgets/image_overlay.h"
-#include "reachlab/widgets/mask_preview.h"
 #include "reachlab/widgets/stereo_view.h"
 
 namespace reachlab::widgets {

@@ -2,7 +2,7 @@
 // clipLine), which renders in 16.16 fixed point; matching them rule for rule is what keeps the
 // synthetic images bit-identical to the ones cv::fillConvexPoly drew before.
 // tests/pipeline/convex_fill_test.cpp compares both on random polygons.
-#include "reachlab/pipeline/performer/convex_fill.h"
+#include "performer/convex_fill.h"
 
 #include <algorithm>
 #include <cstdint>

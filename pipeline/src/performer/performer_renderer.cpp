@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "reachlab/pipeline/performer/convex_fill.h"
+#include "performer/convex_fill.h"
 #include "render_geometry.h"
 #include "room_backdrop.h"
 #include "seed_mix.h"

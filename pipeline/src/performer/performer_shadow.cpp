@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "reachlab/pipeline/performer/convex_fill.h"
+#include "performer/convex_fill.h"
 #include "reachlab/pipeline/performer/performer_renderer.h"
 #include "render_geometry.h"
 #include "room_backdrop.h"

@@ -1,5 +1,5 @@
 // Two live cameras paired by nearest capture timestamp.
-#include "reachlab/pipeline/sources/camera_pair_source.h"
+#include "sources/camera_pair_source.h"
 
 namespace reachlab::pipeline {
 namespace {

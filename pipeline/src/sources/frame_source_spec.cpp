@@ -4,9 +4,9 @@
 #include <map>
 #include <mutex>
 
-#include "reachlab/pipeline/sources/camera_pair_source.h"
-#include "reachlab/pipeline/sources/image_folder_source.h"
-#include "reachlab/pipeline/sources/video_pair_source.h"
+#include "sources/camera_pair_source.h"
+#include "sources/image_folder_source.h"
+#include "sources/video_pair_source.h"
 
 namespace reachlab::pipeline {
 namespace {

@@ -1,5 +1,5 @@
 // Stereo frames from two folders or globs of images, paired by sorted name.
-#include "reachlab/pipeline/sources/image_folder_source.h"
+#include "sources/image_folder_source.h"
 
 #include <fcntl.h>
 #include <glob.h>

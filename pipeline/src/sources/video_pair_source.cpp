@@ -1,5 +1,5 @@
 // Stereo frames from two video files, frame k with frame k.
-#include "reachlab/pipeline/sources/video_pair_source.h"
+#include "sources/video_pair_source.h"
 
 #include <cmath>
 #include <filesystem>

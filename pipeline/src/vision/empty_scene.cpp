@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "reachlab/pipeline/sources/image_folder_source.h"
+#include "sources/image_folder_source.h"
 
 namespace reachlab::pipeline {
 

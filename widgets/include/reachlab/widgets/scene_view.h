@@ -78,25 +78,6 @@ class SceneView : public QWidget {
   void resetCamera();
   void render();
 
-  // For tests.
-  bool skeletonVisible(SkeletonSlot slot) const;
-  int highlightedBoneCount(SkeletonSlot slot) const;
-  int visibleGoalCount() const;  // head, wrists, CoG
-  int visibleElbowGoalCount() const;
-  // Where `p_W` appears in the view: (0, 0) bottom-left, (1, 1) top-right of the viewport.
-  Eigen::Vector2d viewportPosition(const Eigen::Vector3d& p_W) const;
-  double elbowGoalOpacity(int side) const;  // 0 = left, 1 = right
-  int cameraFrustumCount() const;
-  int visibleActorCount() const;
-  int obstacleActorCount() const;
-  int collidingObstacleCount() const;
-  int reachPointCount() const;
-  int envelopeTriangleCount() const;
-  int predictedCubeCount() const;             // voxel style: cubes drawn (0 when hidden)
-  int predictedSurfaceTriangleCount() const;  // surface style: triangles drawn (0 when hidden)
-  // Applies a transform to the edited obstacle as a drag of the box widget would (tests).
-  void simulateWidgetEdit(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& size);
-
  signals:
   // The box widget moved, rotated or resized obstacle `index`; `obstacle` is its new value.
   void obstacleEdited(int index, const reachlab::ik::Obstacle& obstacle);
@@ -106,7 +87,7 @@ class SceneView : public QWidget {
 
  private:
   void setGoalsElbows(const ik::EffectorGoals& goals);
-  friend struct SceneViewAccess;
+  friend struct SceneViewAccess;  // what the tests inspect (widgets/src/scene_view_access.h)
   struct Impl;
   std::unique_ptr<Impl> m_impl;
 };
