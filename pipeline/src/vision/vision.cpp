@@ -1,37 +1,22 @@
 #include "reachlab/pipeline/vision/vision.h"
 
-#include <Eigen/Cholesky>
-#include <algorithm>
-#include <cmath>
-#include <limits>
-
-#include "head_outline.h"
-#include "reachlab/ik/body_geometry.h"
+#include "effector_tracker.h"
 #include "vision_internal.h"
 
 namespace reachlab::pipeline {
-namespace {
-
-using detail::finite;
-using detail::kHandBelowWrist;
-
-constexpr double kNominalDt = 1.0 / 30.0;
-constexpr double kPredictedVelocityDamping = 0.85;
-// Predicted centres of a merged blob's members at least this far apart, in units of the sum of
-// their radii, for the blob to be split between them (see splitMerged).
-constexpr double kMinSplitSeparation = 0.6;
-
-}  // namespace
 
 Vision::Vision(const StereoCalibration& calibration, const ik::Skeleton& skeleton,
                const PipelineSettings& settings)
-    : m_calib(calibration), m_skeleton(skeleton) {
+    : m_calib(calibration),
+      m_skeleton(skeleton),
+      m_tracker(std::make_unique<EffectorTracker>(m_calib, m_skeleton)) {
   for (int v = 0; v < 2; ++v) m_segmenters[v].setSceneModel(&m_scene.view(v));
   for (auto& b : m_blobs) b.reserve(16);
-  m_candidates.reserve(16 * 16);
   applySettings(settings);
   reset();
 }
+
+Vision::~Vision() = default;
 
 void Vision::applySettings(const PipelineSettings& settings) {
   validateSettings(settings);
@@ -40,8 +25,7 @@ void Vision::applySettings(const PipelineSettings& settings) {
   m_elbow_cue.configure(settings.elbows);
   for (auto& s : m_segmenters) s.configure(settings);
   m_scene.configure(settings.segmentation);
-  for (auto& t : m_tracks)
-    t.kalman.configure(settings.tracking3d.process_noise_accel, settings.tracking3d.measurement_noise_m);
+  m_tracker->configure(settings.tracking2d, settings.tracking3d);
 }
 
 void Vision::setElbows(const std::array<Eigen::Vector3d, 2>& elbow_W) {
@@ -55,13 +39,7 @@ void Vision::setShoulders(const std::array<Eigen::Vector3d, 2>& shoulder_W) {
 }
 
 void Vision::reset() {
-  for (auto& t : m_tracks) {
-    const EffectorKalman kalman = t.kalman;
-    t = Track{};
-    t.kalman = kalman;
-    t.kalman.initialise(Eigen::Vector3d::Zero());
-    t.active = false;
-  }
+  m_tracker->reset();
   m_elbow_W[0] = m_skeleton.rest(ik::Joint::ElbowLeft);
   m_elbow_W[1] = m_skeleton.rest(ik::Joint::ElbowRight);
   m_shoulder_W = {m_skeleton.rest(ik::Joint::ShoulderLeft), m_skeleton.rest(ik::Joint::ShoulderRight)};
@@ -71,7 +49,6 @@ void Vision::reset() {
   m_hand_length_scaled = {0.0, 0.0};
   for (auto& s : m_segmenters) s.reset();
   m_scene.restore();
-  m_have_time = false;
 }
 
 ModelFitResult Vision::trainSkin(const cv::Mat& bgr, const cv::Mat& selection) {
@@ -88,368 +65,11 @@ ModelFitResult Vision::learnChromaKey(const std::vector<cv::Mat>& frames) {
   return r;
 }
 
-Eigen::Vector3d Vision::restPosition(Effector e) const {
-  switch (e) {
-    case Effector::Head:
-      return m_skeleton.rest(ik::Joint::Head);
-    case Effector::HandLeft:
-      return m_skeleton.rest(ik::Joint::WristLeft) - Eigen::Vector3d(0, 0, kHandBelowWrist);
-    case Effector::HandRight:
-      return m_skeleton.rest(ik::Joint::WristRight) - Eigen::Vector3d(0, 0, kHandBelowWrist);
-  }
-  return Eigen::Vector3d::Zero();
-}
-
-cv::Point2d Vision::project(int view, const Eigen::Vector3d& p_W) const {
-  return view == 0 ? projectLeft(m_calib, p_W) : projectRight(m_calib, p_W);
-}
-
-const SkinBlob& Vision::itemBlob(int view, int item) const {
-  const Item& it = m_items[view][static_cast<std::size_t>(item)];
-  return it.part_of >= 0 ? m_parts[view][static_cast<std::size_t>(it.part_of)]
-                         : m_blobs[view][static_cast<std::size_t>(it.blob)];
-}
-
-// A measurement from a split part, or from a whole blob that holds another effector too: its
-// centroid is off the effector's own by a few pixels, which along the baseline is a disparity
-// error of decimetres in depth (2 px ~ 6 cm at 2.5 m), while across the viewing ray it is a few
-// millimetres.
-bool Vision::sharedItem(int view, int item) const {
-  const Item& it = m_items[view][static_cast<std::size_t>(item)];
-  if (it.part_of >= 0 || it.camouflaged) return true;
-  const unsigned l = m_blobs[view][static_cast<std::size_t>(it.blob)].labels;
-  return (l & (l - 1)) != 0;  // more than one label
-}
-
-// So a shared measurement counts three times the noise across the ray and decimetres along it:
-// through a merge the depth is mostly the prediction's.
-Eigen::Matrix3d Vision::sharedCovariance(const Eigen::Vector3d& p_W) const {
-  constexpr double kAcrossScale = 3.0;
-  constexpr double kAlongSigma = 0.15;  // metres
-  const Eigen::Vector3d centre = 0.5 * (m_calib.X_WCl.translation() + m_calib.X_WCr().translation());
-  const Eigen::Vector3d ray = (p_W - centre).normalized();
-  return kAcrossScale * kAcrossScale * m_tracks[0].kalman.measurementVariance() *
-             Eigen::Matrix3d::Identity() +
-         kAlongSigma * kAlongSigma * ray * ray.transpose();
-}
-
-// The 2D measurements of each view: every blob, and for each blob the labelling gave to
-// several effectors, its split into one part per effector, seeded at their predictions, so
-// that through a merge each effector keeps its own measurement (its identity comes from its
-// own motion, not from a re-pairing of the union).
-void Vision::splitMerged(const std::array<Labelling2D, 2>& labels,
-                         const std::array<std::array<Hypothesis2D, kEffectorCount>, 2>& hyp) {
-  for (int v = 0; v < 2; ++v) {
-    const int n = std::min(static_cast<int>(m_blobs[v].size()), kMaxBlobs);
-    int count = 0;
-    for (int b = 0; b < n; ++b) m_items[v][static_cast<std::size_t>(count++)] = wholeBlobItem(v, b, labels);
-    std::array<bool, kEffectorCount> done{};
-    for (std::size_t e = 0; e < kEffectorCount; ++e) {
-      if (done[e] || !labels[v].merged[e] || labels[v].blob[e] < 0 || labels[v].blob[e] >= n) continue;
-      const int b = labels[v].blob[e];
-      std::array<int, kEffectorCount> members{};
-      std::array<cv::Point2d, kEffectorCount> seeds{};
-      std::array<double, kEffectorCount> radius{};
-      int k = 0;
-      const SkinBlob& blob = m_blobs[v][static_cast<std::size_t>(b)];
-      for (std::size_t f = 0; f < kEffectorCount; ++f) {
-        if (labels[v].blob[f] != b || !hyp[v][f].valid) continue;
-        done[f] = true;
-        members[k] = static_cast<int>(f);
-        seeds[k] = hyp[v][f].predicted_px;
-        // Expected size; an effector never measured alone gets an equal share of the union.
-        const double area = hyp[v][f].area_px > 0.0 ? hyp[v][f].area_px : blob.area_px / 2.0;
-        radius[k] = std::sqrt(area / 3.14159265358979);
-        ++k;
-      }
-      if (k < 2) continue;
-      // Members predicted on top of each other (two hands passing through each other) make a
-      // union whose halves stand still while the hands move through: a split would measure them
-      // bouncing back. Then the prediction carries them; the split only once they are apart.
-      double closest = std::numeric_limits<double>::infinity();
-      for (int i = 0; i < k; ++i)
-        for (int j = i + 1; j < k; ++j)
-          closest = std::min(closest, cv::norm(seeds[i] - seeds[j]) / (radius[i] + radius[j]));
-      if (closest < kMinSplitSeparation) continue;
-      std::array<SkinBlob, kEffectorCount> parts{};
-      m_segmenters[v].splitBlob(b, k, seeds.data(), radius.data(), parts.data());
-      for (int i = 0; i < k; ++i) {
-        if (parts[i].area_px <= 0.0) continue;
-        const std::size_t f = static_cast<std::size_t>(members[i]);
-        m_parts[v][f] = parts[i];
-        m_items[v][static_cast<std::size_t>(count++)] = {parts[i].centroid, b, members[i]};
-      }
-    }
-    m_item_count[v] = count;
-  }
-}
-
-// A whole blob as a measurement. A blob of one effector in front of skin-coloured room on one
-// side is measured from the side that is seen, with the reach the other camera's blob of that
-// effector shows now when it is clear (both cameras see it from nearly the same angle, so a
-// turning head or a hand changing shape stays right). The head, which keeps its shape, falls
-// back on the reach remembered while this view's blob was clear, and without either its
-// disparity is not trusted; a hand is then measured as it is (the prediction drifts more than
-// its blob does).
-Vision::Item Vision::wholeBlobItem(int view, int blob, const std::array<Labelling2D, 2>& labels) const {
-  const SkinBlob& b = m_blobs[view][static_cast<std::size_t>(blob)];
-  Item item{b.centroid, blob, -1, false};
-  if (b.camouflaged == 0) return item;
-  for (std::size_t e = 0; e < kEffectorCount; ++e) {
-    const Track& t = m_tracks[e];
-    if (!t.active || b.labels != 1u << e) continue;
-    const Eigen::Vector3d& p_W = t.kalman.position();
-    const bool head = e == index(Effector::Head);
-    BlobReach reach = head ? t.reach[static_cast<std::size_t>(view)] : BlobReach{};
-    const Labelling2D& other_labels = labels[static_cast<std::size_t>(1 - view)];
-    const int o = other_labels.blob[e];
-    if (o >= 0 && o < static_cast<int>(m_blobs[1 - view].size()) && !other_labels.merged[e]) {
-      BlobReach now;
-      now.remember(m_blobs[1 - view][static_cast<std::size_t>(o)], depthInView(1 - view, p_W));
-      if (now.known()) reach = now;
-    }
-    item.camouflaged = !reach.correctedX(b, depthInView(view, p_W), item.px.x) && head;
-  }
-  return item;
-}
-
-bool Vision::measureHeadOutline(Track& head) {
-  // The head's radius from the subject's height, the body model's proportion (breadth 0.116 H).
-  const double radius_m = ik::BodyProportions{}.head_radius * m_skeleton.subject_height;
-  const Eigen::Vector3d predicted = head.kalman.position();
-  std::array<cv::Point2d, 2> centre;
-  for (int v = 0; v < 2; ++v) {
-    const cv::Mat& silhouette = m_segmenters[v].silhouette();
-    const Eigen::Isometry3d X_WC = v == 0 ? m_calib.X_WCl : m_calib.X_WCr();
-    const cv::Point2d at = project(v, predicted);
-    const cv::Point2d side = project(v, predicted + radius_m * X_WC.rotation().col(0));
-    if (!detail::finite(at) || !detail::finite(side)) return false;
-    if (!detail::headCentreFromOutline(silhouette, at, cv::norm(side - at), centre[v])) return false;
-  }
-  const Triangulation t = triangulate(m_calib, centre[0], centre[1]);
-  if (!t.valid || t.ray_gap > m_settings.tracking3d.max_ray_gap_m) return false;
-  // An outline is less sure than a skin blob's centroid (the hair, the neck below it): three
-  // times the blob's noise, inside the same gate.
-  constexpr double kOutlineNoiseScale = 3.0;
-  const double sigma = kOutlineNoiseScale * m_settings.tracking3d.measurement_noise_m;
-  const Eigen::Matrix3d R = sigma * sigma * Eigen::Matrix3d::Identity();
-  const double m2 = head.kalman.mahalanobis2(t.p_W, R);
-  const double gate = m_settings.tracking3d.gate_mahalanobis;
-  if (!(m2 <= gate * gate)) return false;
-  head.innovation_mahalanobis = std::sqrt(m2);
-  head.kalman.update(t.p_W, R);
-  return true;
-}
-
-double Vision::depthInView(int view, const Eigen::Vector3d& p_W) const {
-  const Eigen::Isometry3d X_WC = view == 0 ? m_calib.X_WCl : m_calib.X_WCr();
-  return (X_WC.inverse() * p_W).z();
-}
-
-// Every left/right measurement pairing whose viewing rays meet closely enough; parts of two
-// different effectors never pair.
-void Vision::buildCandidates() {
-  m_candidates.clear();
-  for (int i = 0; i < m_item_count[0]; ++i)
-    for (int j = 0; j < m_item_count[1]; ++j) {
-      const Item& l = m_items[0][static_cast<std::size_t>(i)];
-      const Item& r = m_items[1][static_cast<std::size_t>(j)];
-      if (l.part_of >= 0 && r.part_of >= 0 && l.part_of != r.part_of) continue;
-      const Triangulation t = triangulate(m_calib, l.px, r.px);
-      if (t.valid && t.ray_gap <= m_settings.tracking3d.max_ray_gap_m)
-        m_candidates.push_back({t.p_W, i, j, l.part_of >= 0 ? l.part_of : r.part_of, t.ray_gap});
-    }
-}
-
-// Both views at once: every active effector takes one stereo pairing (or none), jointly, at the
-// least total cost, where a pairing must triangulate near the effector's prediction (Kalman
-// gate and a distance cap that grows while it goes unmeasured: a pairing of one hand's blob in
-// one image with the other hand's in the other is a ghost far from both) and costs more the
-// less it agrees with each view's 2D labelling. No measurement (a blob, or a part of a split
-// one) feeds two effectors. A pairing of the two hands' blobs across the views only wins when
-// it is near a prediction, which a ghost is not.
-void Vision::associate() {
-  constexpr int kOptions = 6;          // best pairings kept per effector
-  constexpr double kMissCost = 1.5;    // an active effector left unmeasured
-  constexpr double kCapBase = 0.12;    // metres: the distance cap of a track measured last frame
-  constexpr double kCapGrowth = 0.04;  // metres per unmeasured frame
-  constexpr double kCapMax = 0.40;
-  struct Option {
-    double cost;
-    int candidate;
-  };
-  std::array<std::array<Option, kOptions>, kEffectorCount> options{};
-  std::array<int, kEffectorCount> option_count{};
-  const double gate2 = m_settings.tracking3d.gate_mahalanobis * m_settings.tracking3d.gate_mahalanobis;
-  const double max_gap = m_settings.tracking3d.max_ray_gap_m;
-  for (std::size_t e = 0; e < kEffectorCount; ++e) {
-    Track& t = m_tracks[e];
-    t.measured_left = t.measured_right = t.measured_candidate = -1;
-    if (!t.active) continue;
-    const unsigned bit = 1u << e;
-    const double cap = std::min(kCapMax, kCapBase + kCapGrowth * t.unmeasured);
-    const Eigen::Vector3d predicted = t.kalman.position();
-    for (std::size_t c = 0; c < m_candidates.size(); ++c) {
-      const Candidate& cand = m_candidates[c];
-      if (cand.only >= 0 && cand.only != static_cast<int>(e)) continue;
-      const bool is_shared = sharedCandidate(cand);
-      double d = (cand.p_W - predicted).norm();
-      double m2 = 0.0;
-      if (is_shared) {
-        // Depth counts a third (see sharedCovariance).
-        const Eigen::Vector3d centre = 0.5 * (m_calib.X_WCl.translation() + m_calib.X_WCr().translation());
-        const Eigen::Vector3d ray = (predicted - centre).normalized();
-        const Eigen::Vector3d r = cand.p_W - predicted;
-        const double along = r.dot(ray);
-        d = std::sqrt((r - along * ray).squaredNorm() + along * along / 9.0);
-        if (d > cap) continue;
-        m2 = t.kalman.mahalanobis2(cand.p_W, sharedCovariance(cand.p_W));
-      } else {
-        if (d > cap) continue;
-        m2 = t.kalman.mahalanobis2(cand.p_W);
-      }
-      if (m2 > gate2) continue;
-      double cost =
-          m2 / gate2 + (d / cap) * (d / cap) + 0.5 * (cand.ray_gap / max_gap) * (cand.ray_gap / max_gap);
-      for (int v = 0; v < 2; ++v) {
-        const Item& it = m_items[v][static_cast<std::size_t>(v == 0 ? cand.left : cand.right)];
-        if (it.part_of >= 0) continue;  // a part is its effector's by construction
-        const unsigned l = m_blobs[v][static_cast<std::size_t>(it.blob)].labels;
-        // A blob of its own costs nothing, an unlabelled one a little, a merged one holding
-        // it (its union centroid is not its position) and another effector's blob more.
-        cost += l == bit ? 0.0 : l == 0 ? 0.5 : (l & bit) ? 2.0 : 3.0;
-      }
-      // Keep the kOptions cheapest (insertion into a short sorted list).
-      int& n = option_count[e];
-      int pos = n < kOptions ? n : kOptions - 1;
-      if (n == kOptions && !(cost < options[e][pos].cost)) continue;
-      while (pos > 0 && cost < options[e][pos - 1].cost) {
-        options[e][pos] = options[e][pos - 1];
-        --pos;
-      }
-      options[e][pos] = {cost, static_cast<int>(c)};
-      if (n < kOptions) ++n;
-    }
-  }
-  // Two choices clash when they use the same measurement of a view, or a whole blob and a part
-  // of it; two parts of one blob do not.
-  const auto clash = [this](int ca, int cb) {
-    const Candidate& a = m_candidates[static_cast<std::size_t>(ca)];
-    const Candidate& b = m_candidates[static_cast<std::size_t>(cb)];
-    for (int v = 0; v < 2; ++v) {
-      const int ia = v == 0 ? a.left : a.right, ib = v == 0 ? b.left : b.right;
-      if (ia == ib) return true;
-      const Item& x = m_items[v][static_cast<std::size_t>(ia)];
-      const Item& y = m_items[v][static_cast<std::size_t>(ib)];
-      if (x.blob == y.blob && (x.part_of < 0 || y.part_of < 0)) return true;
-    }
-    return false;
-  };
-  // Exhaustive over at most (kOptions + 1)^3 joint choices; option index n = none.
-  double best_cost = std::numeric_limits<double>::infinity();
-  std::array<int, kEffectorCount> best{-1, -1, -1};
-  std::array<int, kEffectorCount> a{};
-  const auto choice = [&](std::size_t e, int k) {
-    return k < option_count[e] ? options[e][k].candidate : -1;
-  };
-  for (a[0] = 0; a[0] <= option_count[0]; ++a[0])
-    for (a[1] = 0; a[1] <= option_count[1]; ++a[1])
-      for (a[2] = 0; a[2] <= option_count[2]; ++a[2]) {
-        double cost = 0.0;
-        for (std::size_t e = 0; e < kEffectorCount; ++e)
-          cost += a[e] < option_count[e] ? options[e][a[e]].cost : (m_tracks[e].active ? kMissCost : 0.0);
-        if (!(cost < best_cost)) continue;
-        bool ok = true;
-        for (std::size_t e = 0; e < kEffectorCount && ok; ++e)
-          for (std::size_t f = e + 1; f < kEffectorCount && ok; ++f) {
-            const int ce = choice(e, a[e]), cf = choice(f, a[f]);
-            if (ce >= 0 && cf >= 0 && clash(ce, cf)) ok = false;
-          }
-        if (!ok) continue;
-        best_cost = cost;
-        for (std::size_t e = 0; e < kEffectorCount; ++e) best[e] = choice(e, a[e]);
-      }
-  for (std::size_t e = 0; e < kEffectorCount; ++e) {
-    if (best[e] < 0) continue;
-    Track& t = m_tracks[e];
-    const Candidate& cand = m_candidates[static_cast<std::size_t>(best[e])];
-    t.measured_left = cand.left;
-    t.measured_right = cand.right;
-    t.measured_candidate = best[e];
-  }
-}
-
-// Effectors not tracked are looked for among the whole-blob pairings no tracked effector uses:
-// the nearest to where the effector was last seen (or to its calibration position).
-void Vision::acquire() {
-  std::array<bool, kMaxItems> used_left{}, used_right{};
-  std::array<bool, kMaxBlobs> blob_left{}, blob_right{};
-  for (const Track& t : m_tracks)
-    if (t.active && t.measured_left >= 0) {
-      used_left[t.measured_left] = used_right[t.measured_right] = true;
-      blob_left[m_items[0][t.measured_left].blob] = blob_right[m_items[1][t.measured_right].blob] = true;
-    }
-  const double radius = m_settings.tracking3d.reacquire_radius_m;
-  for (std::size_t e = 0; e < kEffectorCount; ++e) {
-    Track& t = m_tracks[e];
-    if (t.active) continue;
-    // Where it was last seen, or where it rests (a hand lost while its track was off comes
-    // back down); the radius grows while it stays lost, up to twice.
-    const Eigen::Vector3d rest = restPosition(static_cast<Effector>(e));
-    const Eigen::Vector3d prior = t.ever_seen ? t.last_W : rest;
-    constexpr double kGrowthPerFrame = 0.01;  // metres
-    const double limit =
-        t.ever_seen ? std::min(2.0 * radius, radius + kGrowthPerFrame * t.lost_frames) : 2.0 * radius;
-    const Track& head = m_tracks[index(Effector::Head)];
-    int best = -1;
-    double best_d = limit;
-    for (std::size_t c = 0; c < m_candidates.size(); ++c) {
-      const Candidate& cand = m_candidates[c];
-      if (cand.only >= 0) continue;
-      const int bl = m_items[0][cand.left].blob, br = m_items[1][cand.right].blob;
-      if (used_left[cand.left] || used_right[cand.right] || blob_left[bl] || blob_right[br]) continue;
-      // A returning hand must come back on its own side of the head (world y: subject's left).
-      if (e != index(Effector::Head) && head.active) {
-        const double side = cand.p_W.y() - head.kalman.position().y();
-        if ((e == index(Effector::HandLeft) && side < -0.05) ||
-            (e == index(Effector::HandRight) && side > 0.05))
-          continue;
-      }
-      const double d = std::min((cand.p_W - prior).norm(), (cand.p_W - rest).norm());
-      if (d < best_d) {
-        best_d = d;
-        best = static_cast<int>(c);
-      }
-    }
-    if (best < 0) continue;
-    const Candidate& cand = m_candidates[static_cast<std::size_t>(best)];
-    t.kalman.initialise(cand.p_W);
-    t.active = true;
-    t.ever_seen = true;
-    t.unmeasured = 0;
-    t.state = TrackState::Tracked;
-    t.measured_left = cand.left;
-    t.measured_right = cand.right;
-    t.measured_candidate = best;
-    used_left[cand.left] = used_right[cand.right] = true;
-    blob_left[m_items[0][cand.left].blob] = blob_right[m_items[1][cand.right].blob] = true;
-    // A hand found again has no wrist direction worth keeping: the one it had is from before.
-    if (e != index(Effector::Head)) m_wrist_offset_valid[e == index(Effector::HandLeft) ? 0 : 1] = false;
-  }
-}
-
 void Vision::process(const StereoFrame& frame, VisionResult& out, ik::EffectorGoals& goals,
                      bool publish_images) {
   goals = ik::EffectorGoals{};
   out.valid = true;
   out.chroma_key = m_settings.segmentation.method == SegmentationMethod::ChromaKey;
-  double dt = kNominalDt;
-  if (m_have_time) {
-    const double d = frame.t_s - m_last_t;
-    if (d > 0.0 && d < 1.0) dt = d;
-  }
-  m_last_t = frame.t_s;
-  m_have_time = true;
 
   if (m_scene.capturing()) m_scene.captureFrame(frame.left, frame.right);
   out.segmentation = m_settings.segmentation.method;
@@ -464,101 +84,15 @@ void Vision::process(const StereoFrame& frame, VisionResult& out, ik::EffectorGo
     m_segmenters[v].process(*images[v], m_classifier, m_blobs[v]);
   }
 
-  // Predict, and seed the 2D hypotheses with the predictions seen from each camera.
-  std::array<std::array<Hypothesis2D, kEffectorCount>, 2> hyp{};
-  for (std::size_t e = 0; e < kEffectorCount; ++e) {
-    Track& t = m_tracks[e];
-    if (!t.active) continue;
-    t.kalman.predict(dt);
-    for (int v = 0; v < 2; ++v) {
-      const cv::Point2d px = project(v, t.kalman.position());
-      hyp[v][e] = {finite(px), px, t.area_px[v]};
-    }
-  }
-  std::array<Labelling2D, 2> labels;
-  for (int v = 0; v < 2; ++v)
-    labels[v] =
-        labelBlobs(hyp[v], m_blobs[v], m_settings.tracking2d, images[v]->cols > 0 ? images[v]->cols : 640);
-
-  splitMerged(labels, hyp);
-  buildCandidates();
-  associate();
-  const int lost_after = m_settings.tracking3d.lost_after_frames;
-  for (std::size_t e = 0; e < kEffectorCount; ++e) {
-    Track& t = m_tracks[e];
-    if (!t.active) {
-      ++t.lost_frames;
-      continue;
-    }
-    t.lost_frames = 0;
-    if (t.measured_left >= 0) {
-      const Candidate& cand = m_candidates[static_cast<std::size_t>(t.measured_candidate)];
-      const bool merged = sharedCandidate(cand);
-      // The innovation against the prediction, before the update absorbs it.
-      if (merged) {
-        const Eigen::Matrix3d R = sharedCovariance(cand.p_W);
-        t.innovation_mahalanobis = std::sqrt(t.kalman.mahalanobis2(cand.p_W, R));
-        t.kalman.update(cand.p_W, R);
-      } else {
-        t.innovation_mahalanobis = std::sqrt(t.kalman.mahalanobis2(cand.p_W));
-        t.kalman.update(cand.p_W);
-      }
-      t.unmeasured = 0;
-      t.state = merged ? TrackState::Occluded : TrackState::Tracked;
-    } else if (e == index(Effector::Head) && measureHeadOutline(t)) {
-      t.unmeasured = 0;
-      t.state = TrackState::Tracked;
-    } else {
-      ++t.unmeasured;
-      t.innovation_mahalanobis = 0.0;
-      t.kalman.dampVelocity(kPredictedVelocityDamping);
-      const bool merged = labels[0].merged[e] || labels[1].merged[e];
-      t.state = merged ? TrackState::Occluded : TrackState::Predicted;
-      // Occluded effectors are still seen (inside another blob): they may wait longer.
-      const int limit = merged ? 3 * lost_after : lost_after;
-      if (t.unmeasured > limit) {
-        t.active = false;
-        t.state = TrackState::Lost;
-      }
-    }
-    if (t.active) t.last_W = t.kalman.position();
-  }
-  acquire();
-
-  // Expected blob sizes for the next frame's labelling, from unshared blobs only.
-  for (std::size_t e = 0; e < kEffectorCount; ++e) {
-    Track& t = m_tracks[e];
-    // A head measured from its outline has no blob of its own to learn a size from.
-    if (t.state != TrackState::Tracked || !t.active || t.measured_left < 0) continue;
-    const int idx[2] = {m_items[0][static_cast<std::size_t>(t.measured_left)].blob,
-                        m_items[1][static_cast<std::size_t>(t.measured_right)].blob};
-    for (int v = 0; v < 2; ++v) {
-      const double a = m_blobs[v][static_cast<std::size_t>(idx[v])].area_px;
-      t.area_px[v] = t.area_px[v] > 0.0 ? 0.5 * (t.area_px[v] + a) : a;
-      if (e == index(Effector::Head))
-        t.reach[static_cast<std::size_t>(v)].remember(m_blobs[v][static_cast<std::size_t>(idx[v])],
-                                                      depthInView(v, t.kalman.position()));
-      // The 3D association is the final word on the labels shown.
-      SkinBlob& blob = m_blobs[v][static_cast<std::size_t>(idx[v])];
-      blob.effector = static_cast<int>(e);
-      blob.labels |= 1u << e;
-    }
-  }
-
-  for (std::size_t e = 0; e < kEffectorCount; ++e) {
-    const Track& t = m_tracks[e];
-    EffectorTrack& o = out.effectors[e];
-    o.state = t.active ? t.state : TrackState::Lost;
-    o.frames_unmeasured = t.unmeasured;
-    o.p_W = t.active ? t.kalman.position() : t.last_W;
-    o.v_W = t.active ? t.kalman.velocity() : Eigen::Vector3d::Zero();
-    const int limit = o.state == TrackState::Occluded ? 3 * lost_after : lost_after;
-    o.confidence = !t.active ? 0.0 : 1.0 - static_cast<double>(t.unmeasured) / (limit + 1);
-    o.innovation_mahalanobis = t.active ? t.innovation_mahalanobis : 0.0;
-    o.px = {project(0, o.p_W), project(1, o.p_W)};
-  }
-  if (m_tracks[index(Effector::Head)].active)
-    goals.head_W = m_tracks[index(Effector::Head)].kalman.position();
+  const std::array<int, 2> image_width = {images[0]->cols > 0 ? images[0]->cols : 640,
+                                          images[1]->cols > 0 ? images[1]->cols : 640};
+  m_tracker->track(frame.t_s, m_blobs, m_segmenters, image_width);
+  // A hand found again has no wrist direction worth keeping: the one it had is from before.
+  if (m_tracker->acquired(Effector::HandLeft)) m_wrist_offset_valid[0] = false;
+  if (m_tracker->acquired(Effector::HandRight)) m_wrist_offset_valid[1] = false;
+  m_tracker->report(out.effectors);
+  const EffectorMeasurement head = m_tracker->measurement(Effector::Head);
+  if (head.active) goals.head_W = head.filtered_W;
 
   if (m_settings.wrists.enabled) {
     locateWrists(out);
@@ -581,7 +115,7 @@ void Vision::process(const StereoFrame& frame, VisionResult& out, ik::EffectorGo
     if (t.valid) {
       out.cog_W = t.p_W;
       out.cog_found = true;
-      out.cog_px_reprojected = {project(0, t.p_W), project(1, t.p_W)};
+      out.cog_px_reprojected = {detail::project(m_calib, 0, t.p_W), detail::project(m_calib, 1, t.p_W)};
       goals.cog_W = t.p_W;
     }
   }

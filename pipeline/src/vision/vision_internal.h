@@ -1,8 +1,12 @@
-// Helpers shared by vision.cpp (the effector tracker) and vision_wrists.cpp (the wrist locator).
+// Helpers shared by Vision (vision.cpp, and its wrist locator in vision_wrists.cpp) and the
+// effector tracker (effector_tracker.cpp).
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 #include <opencv2/core.hpp>
+
+#include "reachlab/pipeline/calibration/stereo_calibration.h"
 
 namespace reachlab::pipeline::detail {
 
@@ -10,6 +14,11 @@ inline constexpr double kHandBelowWrist = 0.08;  // hand centre below the wrist 
 
 inline bool finite(const cv::Point2d& p) {
   return std::isfinite(p.x) && std::isfinite(p.y);
+}
+
+// `p_W` in view `view` (0 left, 1 right) of `calib`, pixels (see projectLeft).
+inline cv::Point2d project(const StereoCalibration& calib, int view, const Eigen::Vector3d& p_W) {
+  return view == 0 ? projectLeft(calib, p_W) : projectRight(calib, p_W);
 }
 
 }  // namespace reachlab::pipeline::detail

@@ -1,8 +1,10 @@
 // Vision's wrist locator (ARCHITECTURE's second vision stage): each tracked hand's wrist, from
 // the hand blob's major axis toward the elbow, in both views and triangulated.
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 
+#include "effector_tracker.h"
 #include "reachlab/pipeline/vision/vision.h"
 #include "vision_internal.h"
 
@@ -30,11 +32,11 @@ cv::Point2d ellipseExit(const cv::RotatedRect& ellipse, const cv::Point2d& u) {
 // the line's image normal). Zero when the projection is not finite.
 Eigen::Vector3d Vision::axisPlaneNormal(int view, const Eigen::Vector3d& p_W, const cv::Point2d& axis) const {
   constexpr double kStep = 0.01;  // metres: small against the hand's distance, large against noise
-  const cv::Point2d c = project(view, p_W);
+  const cv::Point2d c = detail::project(m_calib, view, p_W);
   const cv::Point2d m(-axis.y, axis.x);
   Eigen::Vector3d n;
   for (int i = 0; i < 3; ++i) {
-    const cv::Point2d q = project(view, p_W + kStep * Eigen::Vector3d::Unit(i));
+    const cv::Point2d q = detail::project(m_calib, view, p_W + kStep * Eigen::Vector3d::Unit(i));
     n[i] = m.dot(q - c) / kStep;
   }
   const double len = n.norm();
@@ -54,9 +56,9 @@ double Vision::imageLengthMetres(int view, const Eigen::Vector3d& p_W, const cv:
   const Eigen::Vector3d ray = (p_W - camera).normalized();
   const Eigen::Vector3d e1 = ray.unitOrthogonal();
   const Eigen::Vector3d e2 = ray.cross(e1);
-  const cv::Point2d c = project(view, p_W);
-  const cv::Point2d d1 = (project(view, p_W + kStep * e1) - c) * (1.0 / kStep);
-  const cv::Point2d d2 = (project(view, p_W + kStep * e2) - c) * (1.0 / kStep);
+  const cv::Point2d c = detail::project(m_calib, view, p_W);
+  const cv::Point2d d1 = (detail::project(m_calib, view, p_W + kStep * e1) - c) * (1.0 / kStep);
+  const cv::Point2d d2 = (detail::project(m_calib, view, p_W + kStep * e2) - c) * (1.0 / kStep);
   Eigen::Matrix2d a;
   a << d1.x, d2.x, d1.y, d2.y;
   const double det = a.determinant();
@@ -91,25 +93,22 @@ void Vision::locateWrists(VisionResult& out) {
   constexpr double kSharedPlaneScale = 0.25;
   for (int s = 0; s < 2; ++s) {
     const std::size_t e = s == 0 ? index(Effector::HandLeft) : index(Effector::HandRight);
-    const Track& t = m_tracks[e];
+    const EffectorMeasurement t = m_tracker->measurement(static_cast<Effector>(e));
     out.wrist_found[s] = false;
     for (auto& v : out.views) v.wrist_found[s] = false;
     if (!t.active) continue;
-    for (int v = 0; v < 2; ++v) out.views[v].elbow_px[s] = project(v, m_elbow_W[s]);
-    bool measured = t.state != TrackState::Predicted && t.measured_left >= 0 && t.measured_right >= 0;
+    for (int v = 0; v < 2; ++v) out.views[v].elbow_px[s] = detail::project(m_calib, v, m_elbow_W[s]);
+    bool measured = t.state != TrackState::Predicted && t.paired;
     // Hands merged with each other: a split cuts each hand across, and the part's ellipse is not
     // the hand's (its wrist was seen 0.1 m off that way); the last direction is kept instead. A
     // hand over the face keeps its outline against the round face well enough (see below).
     const unsigned other_hand = 1u << (s == 0 ? index(Effector::HandRight) : index(Effector::HandLeft));
-    for (int v = 0; v < 2 && measured; ++v) {
-      const Item& it = m_items[v][static_cast<std::size_t>(v == 0 ? t.measured_left : t.measured_right)];
-      if (m_blobs[v][static_cast<std::size_t>(it.blob)].labels & other_hand) measured = false;
-    }
+    for (int v = 0; v < 2 && measured; ++v)
+      if (t.whole_blob_labels[v] & other_hand) measured = false;
     if (measured) {
-      const Candidate& cand = m_candidates[static_cast<std::size_t>(t.measured_candidate)];
-      const bool shared_cand = sharedCandidate(cand);
+      const bool shared_cand = t.shared[0] || t.shared[1];
       // A shared measurement's depth is unsure (sharedCovariance): the filter's is better.
-      const Eigen::Vector3d hand_W = shared_cand ? t.kalman.position() : cand.p_W;
+      const Eigen::Vector3d hand_W = shared_cand ? t.filtered_W : t.paired_W;
       const Eigen::Vector3d to_elbow = m_elbow_W[s] - hand_W;
       const Eigen::Vector3d elbow_dir =
           to_elbow.norm() > 1e-6 ? Eigen::Vector3d(to_elbow.normalized()) : Eigen::Vector3d::UnitZ();
@@ -118,7 +117,7 @@ void Vision::locateWrists(VisionResult& out) {
       Eigen::Matrix3d information = (kPreviousWeight + kElbowWeight) * Eigen::Matrix3d::Identity();
       const Eigen::Vector3d moment = kPreviousWeight * previous_dir + kElbowWeight * elbow_dir;
       for (int v = 0; v < 2; ++v) {
-        const SkinBlob& blob = itemBlob(v, v == 0 ? t.measured_left : t.measured_right);
+        const SkinBlob& blob = *t.blob[v];
         const double elongation = blob.ellipse.size.width / std::max(1e-3f, blob.ellipse.size.height);
         const Eigen::Vector3d camera = v == 0 ? m_calib.X_WCl.translation() : m_calib.X_WCr().translation();
         const double fx = v == 0 ? m_calib.M1(0, 0) : m_calib.M2(0, 0);
@@ -131,7 +130,7 @@ void Vision::locateWrists(VisionResult& out) {
         // thresholds were set on: with the across-ray length in it, elbow-sweep's right wrist
         // went from 23.1 to 24.7 mm RMS (more views counted as end-on, the axis turned).
         const double major_scaled_m = blob.ellipse.size.width * (hand_W - camera).norm() / fx;
-        const bool shared_view = sharedItem(v, v == 0 ? t.measured_left : t.measured_right);
+        const bool shared_view = t.shared[v];
         // A split part is cut from a union: its length says nothing of the hand's.
         if (!shared_view) {
           if (major_m < kMaxHandLength) m_hand_length[s] = std::max(m_hand_length[s], major_m);
@@ -166,8 +165,9 @@ void Vision::locateWrists(VisionResult& out) {
       if (to_shoulder.norm() > 1e-6 && dir.dot(to_shoulder) < 0.0) dir = -dir;
       // Overlay: where the axis leaves each hand ellipse.
       for (int v = 0; v < 2; ++v) {
-        const SkinBlob& blob = itemBlob(v, v == 0 ? t.measured_left : t.measured_right);
-        const cv::Point2d u = project(v, hand_W + 0.05 * dir) - project(v, hand_W);
+        const SkinBlob& blob = *t.blob[v];
+        const cv::Point2d u =
+            detail::project(m_calib, v, hand_W + 0.05 * dir) - detail::project(m_calib, v, hand_W);
         const double len = cv::norm(u);
         if (!finite(u) || len < 1e-6) continue;
         out.views[v].wrist_px[s] = ellipseExit(blob.ellipse, u * (1.0 / len));
@@ -181,9 +181,10 @@ void Vision::locateWrists(VisionResult& out) {
       m_wrist_offset_valid[s] = true;
     }
     if (!m_wrist_offset_valid[s]) continue;
-    out.wrist_W[s] = t.kalman.position() + m_wrist_offset_W[s];
+    out.wrist_W[s] = t.filtered_W + m_wrist_offset_W[s];
     out.wrist_found[s] = true;
-    out.wrist_px_reprojected[s] = {project(0, out.wrist_W[s]), project(1, out.wrist_W[s])};
+    out.wrist_px_reprojected[s] = {detail::project(m_calib, 0, out.wrist_W[s]),
+                                   detail::project(m_calib, 1, out.wrist_W[s])};
   }
 }
 

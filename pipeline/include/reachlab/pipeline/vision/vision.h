@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "reachlab/ik/goals.h"
@@ -18,6 +19,8 @@
 
 namespace reachlab::pipeline {
 
+class EffectorTracker;
+
 class Vision {
  public:
   // The skeleton gives the calibration posture: where the effectors are first looked for and
@@ -25,9 +28,11 @@ class Vision {
   // settings out of range.
   Vision(const StereoCalibration& calibration, const ik::Skeleton& skeleton,
          const PipelineSettings& settings = {});
-  // The segmenters point at this object's scene models.
+  // The segmenters point at this object's scene models, its tracker at its calibration and
+  // skeleton.
   Vision(const Vision&) = delete;
   Vision& operator=(const Vision&) = delete;
+  ~Vision();
 
   // Throws SettingsError (and keeps the old settings) when `settings` is out of range.
   void applySettings(const PipelineSettings& settings);
@@ -73,57 +78,9 @@ class Vision {
   bool capturingBackground() const { return m_scene.capturing(); }
 
  private:
-  static constexpr int kMaxBlobs = 16;                               // per view, as labelBlobs
-  static constexpr int kMaxItems = kMaxBlobs + int(kEffectorCount);  // blobs, then split parts
-  // What one view offers as a 2D measurement: a whole blob, or the part of a merged blob that
-  // the split gave to one effector (part_of: that effector; -1 for a whole blob). A camouflaged
-  // item is a whole blob that ends short in front of skin-coloured room and could not be put
-  // back: its disparity is not trusted (as a shared one's).
-  struct Item {
-    cv::Point2d px;
-    int blob = -1;
-    int part_of = -1;
-    bool camouflaged = false;
-  };
-  struct Candidate {
-    Eigen::Vector3d p_W;
-    int left, right;  // item indices
-    int only = -1;    // a candidate made from a split part is that part's effector's alone
-    double ray_gap = 0.0;
-  };
-  struct Track {
-    EffectorKalman kalman;
-    bool active = false;
-    bool ever_seen = false;
-    Eigen::Vector3d last_W = Eigen::Vector3d::Zero();
-    int unmeasured = 0;
-    TrackState state = TrackState::Lost;
-    std::array<double, 2> area_px{};  // expected blob area per view
-    int measured_left = -1, measured_right = -1, measured_candidate = -1;
-    int lost_frames = 0;                  // frames since the track was lost
-    double innovation_mahalanobis = 0.0;  // of this frame's accepted measurement, 0 when none
-    std::array<BlobReach, 2> reach;       // the head blob's reach per view, while clear (camouflage.h)
-  };
-
-  void splitMerged(const std::array<Labelling2D, 2>& labels,
-                   const std::array<std::array<Hypothesis2D, kEffectorCount>, 2>& hyp);
-  Item wholeBlobItem(int view, int blob, const std::array<Labelling2D, 2>& labels) const;
-  double depthInView(int view, const Eigen::Vector3d& p_W) const;
-  // A head whose skin no view shows, measured from the silhouette's outline (head_outline.h):
-  // false when the outline does not give it inside the track's gate.
-  bool measureHeadOutline(Track& head);
-  void buildCandidates();
-  void associate();
-  const SkinBlob& itemBlob(int view, int item) const;
-  bool sharedItem(int view, int item) const;
-  bool sharedCandidate(const Candidate& c) const { return sharedItem(0, c.left) || sharedItem(1, c.right); }
-  Eigen::Matrix3d sharedCovariance(const Eigen::Vector3d& p_W) const;
-  void acquire();
   void locateWrists(VisionResult& out);
   Eigen::Vector3d axisPlaneNormal(int view, const Eigen::Vector3d& p_W, const cv::Point2d& axis) const;
   double imageLengthMetres(int view, const Eigen::Vector3d& p_W, const cv::Point2d& segment_px) const;
-  Eigen::Vector3d restPosition(Effector e) const;
-  cv::Point2d project(int view, const Eigen::Vector3d& p_W) const;
 
   StereoCalibration m_calib;
   ik::Skeleton m_skeleton;
@@ -132,7 +89,9 @@ class Vision {
   std::array<ImageSegmenter, 2> m_segmenters;
   StereoSceneModel m_scene;  // the segmenters' empty-scene models
   std::array<std::vector<SkinBlob>, 2> m_blobs;
-  std::array<Track, kEffectorCount> m_tracks;
+  // The effector tracker (src/vision/effector_tracker.h), behind a pointer so that this header
+  // does not need it; it references m_calib and m_skeleton.
+  std::unique_ptr<EffectorTracker> m_tracker;
   std::array<Eigen::Vector3d, 2> m_elbow_W;
   std::array<Eigen::Vector3d, 2> m_shoulder_W;
   ElbowCue m_elbow_cue;
@@ -140,12 +99,6 @@ class Vision {
   std::array<bool, 2> m_wrist_offset_valid{};
   std::array<double, 2> m_hand_length{};         // longest hand major axis seen, across the ray, metres
   std::array<double, 2> m_hand_length_scaled{};  // the same, pixels x distance / fx (end-on test)
-  std::array<std::array<Item, kMaxItems>, 2> m_items;
-  std::array<int, 2> m_item_count{};
-  std::array<std::array<SkinBlob, kEffectorCount>, 2> m_parts;  // split part per view, effector
-  std::vector<Candidate> m_candidates;
-  double m_last_t = 0.0;
-  bool m_have_time = false;
 };
 
 }  // namespace reachlab::pipeline
