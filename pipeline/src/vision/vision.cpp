@@ -1,7 +1,11 @@
+// Vision: the orchestrator of the stages of one stereo pair (ARCHITECTURE.md, ALGORITHMS.md §2):
+// segmentation into silhouettes and skin blobs, the effector tracker, the wrist locator, the
+// elbow cue and the silhouette CoG, into the goals and the overlays.
 #include "reachlab/pipeline/vision/vision.h"
 
 #include "effector_tracker.h"
 #include "vision_internal.h"
+#include "wrist_locator.h"
 
 namespace reachlab::pipeline {
 
@@ -9,7 +13,8 @@ Vision::Vision(const StereoCalibration& calibration, const ik::Skeleton& skeleto
                const PipelineSettings& settings)
     : m_calib(calibration),
       m_skeleton(skeleton),
-      m_tracker(std::make_unique<EffectorTracker>(m_calib, m_skeleton)) {
+      m_tracker(std::make_unique<EffectorTracker>(m_calib, m_skeleton)),
+      m_wrists(std::make_unique<WristLocator>(m_calib, m_skeleton)) {
   for (int v = 0; v < 2; ++v) m_segmenters[v].setSceneModel(&m_scene.view(v));
   for (auto& b : m_blobs) b.reserve(16);
   applySettings(settings);
@@ -26,27 +31,21 @@ void Vision::applySettings(const PipelineSettings& settings) {
   for (auto& s : m_segmenters) s.configure(settings);
   m_scene.configure(settings.segmentation);
   m_tracker->configure(settings.tracking2d, settings.tracking3d);
+  m_wrists->configure(settings.wrists);
 }
 
 void Vision::setElbows(const std::array<Eigen::Vector3d, 2>& elbow_W) {
-  for (int s = 0; s < 2; ++s)
-    if (elbow_W[s].allFinite()) m_elbow_W[s] = elbow_W[s];
+  m_wrists->setElbows(elbow_W);
 }
 
 void Vision::setShoulders(const std::array<Eigen::Vector3d, 2>& shoulder_W) {
-  for (int s = 0; s < 2; ++s)
-    if (shoulder_W[s].allFinite()) m_shoulder_W[s] = shoulder_W[s];
+  m_wrists->setShoulders(shoulder_W);
 }
 
 void Vision::reset() {
   m_tracker->reset();
-  m_elbow_W[0] = m_skeleton.rest(ik::Joint::ElbowLeft);
-  m_elbow_W[1] = m_skeleton.rest(ik::Joint::ElbowRight);
-  m_shoulder_W = {m_skeleton.rest(ik::Joint::ShoulderLeft), m_skeleton.rest(ik::Joint::ShoulderRight)};
+  m_wrists->reset();
   m_elbow_cue.reset();
-  m_wrist_offset_valid = {false, false};
-  m_hand_length = {0.0, 0.0};
-  m_hand_length_scaled = {0.0, 0.0};
   for (auto& s : m_segmenters) s.reset();
   m_scene.restore();
 }
@@ -88,21 +87,22 @@ void Vision::process(const StereoFrame& frame, VisionResult& out, ik::EffectorGo
                                           images[1]->cols > 0 ? images[1]->cols : 640};
   m_tracker->track(frame.t_s, m_blobs, m_segmenters, image_width);
   // A hand found again has no wrist direction worth keeping: the one it had is from before.
-  if (m_tracker->acquired(Effector::HandLeft)) m_wrist_offset_valid[0] = false;
-  if (m_tracker->acquired(Effector::HandRight)) m_wrist_offset_valid[1] = false;
+  if (m_tracker->acquired(Effector::HandLeft)) m_wrists->forgetDirection(0);
+  if (m_tracker->acquired(Effector::HandRight)) m_wrists->forgetDirection(1);
   m_tracker->report(out.effectors);
   const EffectorMeasurement head = m_tracker->measurement(Effector::Head);
   if (head.active) goals.head_W = head.filtered_W;
 
   if (m_settings.wrists.enabled) {
-    locateWrists(out);
+    m_wrists->locate(
+        {m_tracker->measurement(Effector::HandLeft), m_tracker->measurement(Effector::HandRight)}, out);
     if (out.wrist_found[0]) goals.wrist_left_W = out.wrist_W[0];
     if (out.wrist_found[1]) goals.wrist_right_W = out.wrist_W[1];
   } else {
     out.wrist_found = {false, false};
   }
   cueElbows(m_elbow_cue, {&m_segmenters[0].silhouette(), &m_segmenters[1].silhouette()}, m_calib, m_skeleton,
-            m_shoulder_W, m_elbow_W, out, goals);
+            m_wrists->shoulders(), m_wrists->elbows(), out, goals);
 
   out.cog_found = false;
   for (int v = 0; v < 2; ++v) {

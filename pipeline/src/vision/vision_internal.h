@@ -1,5 +1,5 @@
-// Helpers shared by Vision (vision.cpp, and its wrist locator in vision_wrists.cpp) and the
-// effector tracker (effector_tracker.cpp).
+// Helpers shared by Vision (vision.cpp) and its two stages, the effector tracker
+// (effector_tracker.cpp) and the wrist locator (wrist_locator.cpp).
 #pragma once
 
 #include <Eigen/Core>

@@ -20,6 +20,7 @@
 namespace reachlab::pipeline {
 
 class EffectorTracker;
+class WristLocator;
 
 class Vision {
  public:
@@ -28,8 +29,8 @@ class Vision {
   // settings out of range.
   Vision(const StereoCalibration& calibration, const ik::Skeleton& skeleton,
          const PipelineSettings& settings = {});
-  // The segmenters point at this object's scene models, its tracker at its calibration and
-  // skeleton.
+  // The segmenters point at this object's scene models, its tracker and wrist locator at its
+  // calibration and skeleton.
   Vision(const Vision&) = delete;
   Vision& operator=(const Vision&) = delete;
   ~Vision();
@@ -78,10 +79,6 @@ class Vision {
   bool capturingBackground() const { return m_scene.capturing(); }
 
  private:
-  void locateWrists(VisionResult& out);
-  Eigen::Vector3d axisPlaneNormal(int view, const Eigen::Vector3d& p_W, const cv::Point2d& axis) const;
-  double imageLengthMetres(int view, const Eigen::Vector3d& p_W, const cv::Point2d& segment_px) const;
-
   StereoCalibration m_calib;
   ik::Skeleton m_skeleton;
   PipelineSettings m_settings;
@@ -89,16 +86,11 @@ class Vision {
   std::array<ImageSegmenter, 2> m_segmenters;
   StereoSceneModel m_scene;  // the segmenters' empty-scene models
   std::array<std::vector<SkinBlob>, 2> m_blobs;
-  // The effector tracker (src/vision/effector_tracker.h), behind a pointer so that this header
-  // does not need it; it references m_calib and m_skeleton.
+  // The two stages after segmentation (src/vision/effector_tracker.h, wrist_locator.h), behind
+  // pointers so that this header needs neither; both reference m_calib and m_skeleton.
   std::unique_ptr<EffectorTracker> m_tracker;
-  std::array<Eigen::Vector3d, 2> m_elbow_W;
-  std::array<Eigen::Vector3d, 2> m_shoulder_W;
+  std::unique_ptr<WristLocator> m_wrists;
   ElbowCue m_elbow_cue;
-  std::array<Eigen::Vector3d, 2> m_wrist_offset_W;  // wrist - hand centre, last measured
-  std::array<bool, 2> m_wrist_offset_valid{};
-  std::array<double, 2> m_hand_length{};         // longest hand major axis seen, across the ray, metres
-  std::array<double, 2> m_hand_length_scaled{};  // the same, pixels x distance / fx (end-on test)
 };
 
 }  // namespace reachlab::pipeline

@@ -1,0 +1,227 @@
+#include "wrist_locator.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "vision_internal.h"
+
+namespace reachlab::pipeline {
+namespace {
+
+using detail::finite;
+using detail::kHandBelowWrist;
+
+// The hand axis's least squares (see WristLocator::locate).
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kPreviousWeight = 1.0;  // prior on the last direction
+constexpr double kElbowWeight = 1.0;     // prior on the direction to the IK elbow
+constexpr double kPlaneWeight = 400.0;   // per plane, times (elongation - 1)^2: sharper ellipses count more
+constexpr double kRayWeight = 50.0;      // per end-on view
+// Major axis over the hand's length: at or above kEndOn + kBand the axis is the hand's
+// length (a plane), at or below kEndOn - kBand the palm's width (a ray), blended between.
+constexpr double kEndOn = 0.8, kBand = 0.1;
+constexpr double kMaxHandLength = 0.20;  // metres: a longer blob is not one hand
+// A view whose hand is a part of a split union (or a shared blob): its ellipse is the part's,
+// cut by the split, so it counts less against the priors.
+constexpr double kSharedPlaneScale = 0.25;
+
+// Where the ray from the ellipse centre along `u` (unit, image plane) leaves the ellipse.
+cv::Point2d ellipseExit(const cv::RotatedRect& ellipse, const cv::Point2d& u) {
+  const double a = std::max(0.5, 0.5 * ellipse.size.width), b = std::max(0.5, 0.5 * ellipse.size.height);
+  const double th = ellipse.angle * 3.14159265358979323846 / 180.0;
+  const double c = std::cos(th), s = std::sin(th);
+  const double ux = c * u.x + s * u.y, uy = -s * u.x + c * u.y;  // in the ellipse's axes
+  const double t = 1.0 / std::sqrt((ux / a) * (ux / a) + (uy / b) * (uy / b));
+  return cv::Point2d(ellipse.center.x + t * u.x, ellipse.center.y + t * u.y);
+}
+
+}  // namespace
+
+WristLocator::WristLocator(const StereoCalibration& calibration, const ik::Skeleton& skeleton)
+    : m_calib(calibration), m_skeleton(skeleton) {
+  reset();
+}
+
+void WristLocator::reset() {
+  m_elbow_W[0] = m_skeleton.rest(ik::Joint::ElbowLeft);
+  m_elbow_W[1] = m_skeleton.rest(ik::Joint::ElbowRight);
+  m_shoulder_W = {m_skeleton.rest(ik::Joint::ShoulderLeft), m_skeleton.rest(ik::Joint::ShoulderRight)};
+  m_wrist_offset_valid = {false, false};
+  m_hand_length = {0.0, 0.0};
+  m_hand_length_scaled = {0.0, 0.0};
+}
+
+void WristLocator::setElbows(const std::array<Eigen::Vector3d, 2>& elbow_W) {
+  for (int s = 0; s < 2; ++s)
+    if (elbow_W[s].allFinite()) m_elbow_W[s] = elbow_W[s];
+}
+
+void WristLocator::setShoulders(const std::array<Eigen::Vector3d, 2>& shoulder_W) {
+  for (int s = 0; s < 2; ++s)
+    if (shoulder_W[s].allFinite()) m_shoulder_W[s] = shoulder_W[s];
+}
+
+// Normal of the plane through view `view`'s camera centre that holds the image line through
+// the projection of `p_W` along the unit image direction `axis`: the 3D directions at p_W whose
+// image is along `axis` are those orthogonal to J^T m (J the projection's Jacobian at p_W, m
+// the line's image normal). Zero when the projection is not finite.
+Eigen::Vector3d WristLocator::axisPlaneNormal(int view, const Eigen::Vector3d& p_W,
+                                              const cv::Point2d& axis) const {
+  constexpr double kStep = 0.01;  // metres: small against the hand's distance, large against noise
+  const cv::Point2d c = detail::project(m_calib, view, p_W);
+  const cv::Point2d m(-axis.y, axis.x);
+  Eigen::Vector3d n;
+  for (int i = 0; i < 3; ++i) {
+    const cv::Point2d q = detail::project(m_calib, view, p_W + kStep * Eigen::Vector3d::Unit(i));
+    n[i] = m.dot(q - c) / kStep;
+  }
+  const double len = n.norm();
+  return std::isfinite(len) && len > 1e-9 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
+}
+
+// Length in metres of the segment across the viewing ray at p_W whose image in view `view` is
+// `segment_px` (pixels): the projection's Jacobian restricted to the plane orthogonal to the
+// ray, inverted. Pixels times distance over fx is right only on the optical axis: off it the
+// image is stretched radially (by 1 / cos^2 of the field angle). A right hand near the image
+// edge (far-lateral-reach) measured up to 156 mm where the left one, nearer the centre, measured
+// 141, so the right wrist sat 6 mm toward the shoulder. Zero when the projection is degenerate.
+double WristLocator::imageLengthMetres(int view, const Eigen::Vector3d& p_W,
+                                       const cv::Point2d& segment_px) const {
+  constexpr double kStep = 0.01;  // metres, as axisPlaneNormal
+  const Eigen::Vector3d camera = view == 0 ? Eigen::Vector3d(m_calib.X_WCl.translation())
+                                           : Eigen::Vector3d(m_calib.X_WCr().translation());
+  const Eigen::Vector3d ray = (p_W - camera).normalized();
+  const Eigen::Vector3d e1 = ray.unitOrthogonal();
+  const Eigen::Vector3d e2 = ray.cross(e1);
+  const cv::Point2d c = detail::project(m_calib, view, p_W);
+  const cv::Point2d d1 = (detail::project(m_calib, view, p_W + kStep * e1) - c) * (1.0 / kStep);
+  const cv::Point2d d2 = (detail::project(m_calib, view, p_W + kStep * e2) - c) * (1.0 / kStep);
+  Eigen::Matrix2d a;
+  a << d1.x, d2.x, d1.y, d2.y;
+  const double det = a.determinant();
+  if (!std::isfinite(det) || std::abs(det) < 1e-9) return 0.0;
+  const double len = (a.inverse() * Eigen::Vector2d(segment_px.x, segment_px.y)).norm();
+  return std::isfinite(len) ? len : 0.0;
+}
+
+// The wrist from the hand (paper §4, made 3D): the hand is rigid with the forearm and longest
+// along it, so the wrist lies on the hand's long axis, half the hand's length plus the joint
+// inset from the hand centre. The axis direction d minimises, by linear least squares,
+//   sum_views w_plane (n_v . d)^2 + w_ray |(I - r_v r_v^T) d|^2 + w_prev |d - d_prev|^2 + w_elbow |d - e|^2
+// where n_v is the normal of the plane a view's ellipse major axis spans with its camera,
+// r_v the viewing ray of a view that sees the hand end-on (its major axis no longer than the
+// palm is wide), d_prev the last direction and e the direction to the IK elbow. The planes
+// fix what they see, end-on views pin the axis to the ray, and the priors fill in the rest
+// (the depth of an axis near the epipolar plane, round blobs) and give the sign. The IK elbow
+// alone is not enough: its swivel is free and was seen 0.3 m off (elbow-sweep), while the
+// priors alone freeze a stale direction.
+void WristLocator::locate(const std::array<EffectorMeasurement, 2>& hands, VisionResult& out) {
+  for (int s = 0; s < 2; ++s) {
+    const EffectorMeasurement& hand = hands[s];
+    out.wrist_found[s] = false;
+    for (auto& v : out.views) v.wrist_found[s] = false;
+    if (!hand.active) continue;
+    for (int v = 0; v < 2; ++v) out.views[v].elbow_px[s] = detail::project(m_calib, v, m_elbow_W[s]);
+    bool measured = hand.state != TrackState::Predicted && hand.paired;
+    // Hands merged with each other: a split cuts each hand across, and the part's ellipse is not
+    // the hand's (its wrist was seen 0.1 m off that way); the last direction is kept instead. A
+    // hand over the face keeps its outline against the round face well enough (see below).
+    const unsigned other_hand = 1u << (s == 0 ? index(Effector::HandRight) : index(Effector::HandLeft));
+    for (int v = 0; v < 2 && measured; ++v)
+      if (hand.whole_blob_labels[v] & other_hand) measured = false;
+    if (measured) measureWristOffset(s, hand, out);
+    if (!m_wrist_offset_valid[s]) continue;
+    out.wrist_W[s] = hand.filtered_W + m_wrist_offset_W[s];
+    out.wrist_found[s] = true;
+    out.wrist_px_reprojected[s] = {detail::project(m_calib, 0, out.wrist_W[s]),
+                                   detail::project(m_calib, 1, out.wrist_W[s])};
+  }
+}
+
+// The hand's axis from this frame's views and the priors (see locate), the wrist's offset along
+// it, and the overlay's wrist points on the hand ellipses.
+void WristLocator::measureWristOffset(int s, const EffectorMeasurement& hand, VisionResult& out) {
+  const bool shared = hand.shared[0] || hand.shared[1];
+  // A shared measurement's depth is unsure (sharedCovariance): the filter's is better.
+  const Eigen::Vector3d hand_W = shared ? hand.filtered_W : hand.paired_W;
+  const Eigen::Vector3d to_elbow = m_elbow_W[s] - hand_W;
+  const Eigen::Vector3d elbow_dir =
+      to_elbow.norm() > 1e-6 ? Eigen::Vector3d(to_elbow.normalized()) : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d previous_dir =
+      m_wrist_offset_valid[s] ? Eigen::Vector3d(m_wrist_offset_W[s].normalized()) : elbow_dir;
+  Eigen::Matrix3d information = (kPreviousWeight + kElbowWeight) * Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d moment = kPreviousWeight * previous_dir + kElbowWeight * elbow_dir;
+  for (int v = 0; v < 2; ++v) addViewInformation(s, v, hand, hand_W, information);
+  Eigen::Vector3d dir = information.ldlt().solve(moment);
+  dir = dir.norm() > 1e-9 ? Eigen::Vector3d(dir.normalized()) : previous_dir;
+  // The end: the hand continues the forearm, so the wrist is the end toward the shoulder
+  // (on every built-in clip the true hand-to-wrist direction is at least 0.35 from
+  // perpendicular to the hand-to-shoulder one, toward it). The priors alone kept a flipped
+  // axis for good once they agreed with each other: after crossed forearms the IK elbow
+  // follows the wrong wrist, and the last direction is the wrong one.
+  const Eigen::Vector3d to_shoulder = m_shoulder_W[s] - hand_W;
+  if (to_shoulder.norm() > 1e-6 && dir.dot(to_shoulder) < 0.0) dir = -dir;
+  // Overlay: where the axis leaves each hand ellipse.
+  for (int v = 0; v < 2; ++v) {
+    const SkinBlob& blob = *hand.blob[v];
+    const cv::Point2d u =
+        detail::project(m_calib, v, hand_W + 0.05 * dir) - detail::project(m_calib, v, hand_W);
+    const double len = cv::norm(u);
+    if (!finite(u) || len < 1e-6) continue;
+    out.views[v].wrist_px[s] = ellipseExit(blob.ellipse, u * (1.0 / len));
+    out.views[v].wrist_found[s] = true;
+  }
+  const double half_length =
+      m_hand_length[s] > 0.0 ? 0.5 * m_hand_length[s] : kHandBelowWrist - m_settings.joint_inset_m;
+  // The wrist moves rigidly with the hand: keep the offset and apply it to the filtered
+  // hand, so the wrist shares the filter's smoothing.
+  m_wrist_offset_W[s] = dir * (half_length + m_settings.joint_inset_m);
+  m_wrist_offset_valid[s] = true;
+}
+
+// View `v`'s evidence on hand `s`'s axis, added to `information` (see locate): the plane its
+// ellipse's major axis spans with the camera, or the viewing ray when it sees the hand end-on,
+// or blended between. Learns the hand's length from it on the way.
+void WristLocator::addViewInformation(int s, int v, const EffectorMeasurement& hand,
+                                      const Eigen::Vector3d& hand_W, Eigen::Matrix3d& information) {
+  const SkinBlob& blob = *hand.blob[v];
+  const double elongation = blob.ellipse.size.width / std::max(1e-3f, blob.ellipse.size.height);
+  const Eigen::Vector3d camera =
+      v == 0 ? Eigen::Vector3d(m_calib.X_WCl.translation()) : Eigen::Vector3d(m_calib.X_WCr().translation());
+  const double fx = v == 0 ? m_calib.M1(0, 0) : m_calib.M2(0, 0);
+  const double th_major = blob.ellipse.angle * kPi / 180.0;
+  // The hand's length: the longest major axis seen (a broadside view; a round hand's
+  // diameter), measured across the viewing ray (imageLengthMetres) for the wrist offset.
+  const double major_m = imageLengthMetres(
+      v, hand_W, blob.ellipse.size.width * cv::Point2d(std::cos(th_major), std::sin(th_major)));
+  // The end-on test below keeps the on-axis scale (pixels times distance over fx) that its
+  // thresholds were set on: with the across-ray length in it, elbow-sweep's right wrist
+  // went from 23.1 to 24.7 mm RMS (more views counted as end-on, the axis turned).
+  const double major_scaled_m = blob.ellipse.size.width * (hand_W - camera).norm() / fx;
+  const bool shared_view = hand.shared[v];
+  // A split part is cut from a union: its length says nothing of the hand's.
+  if (!shared_view) {
+    if (major_m < kMaxHandLength) m_hand_length[s] = std::max(m_hand_length[s], major_m);
+    if (major_scaled_m < kMaxHandLength)
+      m_hand_length_scaled[s] = std::max(m_hand_length_scaled[s], major_scaled_m);
+  }
+  const double view_weight = shared_view ? kSharedPlaneScale : 1.0;
+  if (!m_settings.use_major_axis || elongation < m_settings.min_elongation) return;
+  const double q = major_scaled_m / std::max(1e-3, m_hand_length_scaled[s]);
+  const double plane_share = std::clamp((q - kEndOn) / kBand, 0.0, 1.0);
+  const double ray_share = std::clamp((kEndOn - q) / kBand, 0.0, 1.0);
+  if (ray_share > 0.0) {
+    const Eigen::Vector3d ray = (hand_W - camera).normalized();
+    information +=
+        view_weight * kRayWeight * ray_share * (Eigen::Matrix3d::Identity() - ray * ray.transpose());
+  }
+  if (plane_share > 0.0) {
+    const double th = blob.ellipse.angle * kPi / 180.0;
+    const Eigen::Vector3d n = axisPlaneNormal(v, hand_W, cv::Point2d(std::cos(th), std::sin(th)));
+    information += view_weight * plane_share * kPlaneWeight * (elongation - 1.0) * (elongation - 1.0) * n *
+                   n.transpose();
+  }
+}
+
+}  // namespace reachlab::pipeline
