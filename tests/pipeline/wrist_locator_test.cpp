@@ -1,0 +1,105 @@
+// Vision's wrist locator on its own (pipeline/src/vision/wrist_locator.h), on a hand hanging at
+// the default skeleton's side: its blob in each view of the test rig an ellipse drawn along the
+// hand's image, the wrist must come out on the hand's axis, toward the shoulder, half the hand's
+// length plus the joint inset from the hand's centre.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+
+#include "reachlab/ik/skeleton.h"
+#include "support/test_rig.h"
+#include "vision/wrist_locator.h"
+
+namespace reachlab::pipeline {
+namespace {
+
+using Eigen::Vector3d;
+
+constexpr double kHandLength = 0.18;  // metres
+constexpr double kHandWidth = 0.09;
+
+// The hand from `centre_W` along `axis_W` (unit), as the ellipse its image in `view` is.
+SkinBlob handBlob(const StereoCalibration& rig, int view, const Vector3d& centre_W, const Vector3d& axis_W) {
+  const auto project = [&](const Vector3d& p) {
+    return view == 0 ? projectLeft(rig, p) : projectRight(rig, p);
+  };
+  SkinBlob b;
+  b.centroid = project(centre_W);
+  const cv::Point2d major =
+      project(centre_W + 0.5 * kHandLength * axis_W) - project(centre_W - 0.5 * kHandLength * axis_W);
+  const double length_px = cv::norm(major);
+  const double width_px = length_px * kHandWidth / kHandLength;
+  const float angle_deg = static_cast<float>(std::atan2(major.y, major.x) * 180.0 / 3.14159265358979);
+  b.ellipse =
+      cv::RotatedRect(cv::Point2f(b.centroid), cv::Size2f(float(length_px), float(width_px)), angle_deg);
+  b.area_px = 3.14159265358979 * length_px * width_px / 4.0;
+  b.bbox = b.ellipse.boundingRect();
+  b.labels = 1u << index(Effector::HandLeft);
+  b.effector = static_cast<int>(index(Effector::HandLeft));
+  return b;
+}
+
+struct HandScene {
+  StereoCalibration rig = test::testRig();
+  ik::Skeleton skeleton = ik::defaultSkeleton(1.75);
+  // The left hand hanging from its rest wrist, straight down.
+  Vector3d wrist_W = skeleton.rest(ik::Joint::WristLeft);
+  Vector3d centre_W = wrist_W - Vector3d(0, 0, 0.5 * kHandLength);
+  std::array<SkinBlob, 2> blobs{handBlob(rig, 0, centre_W, -Vector3d::UnitZ()),
+                                handBlob(rig, 1, centre_W, -Vector3d::UnitZ())};
+
+  // The left hand as the tracker gives it: measured alone in both views, or only predicted.
+  std::array<EffectorMeasurement, 2> hands(bool paired) const {
+    EffectorMeasurement left;
+    left.active = true;
+    left.state = paired ? TrackState::Tracked : TrackState::Predicted;
+    left.filtered_W = centre_W;
+    left.paired = paired;
+    left.paired_W = centre_W;
+    for (int v = 0; v < 2; ++v) {
+      left.blob[v] = &blobs[v];
+      left.whole_blob_labels[v] = blobs[v].labels;
+    }
+    return {left, EffectorMeasurement{}};  // the right hand lost
+  }
+};
+
+TEST(WristLocator, PutsTheWristOnTheHandsAxisTowardTheShoulder) {
+  HandScene scene;
+  WristLocator locator(scene.rig, scene.skeleton);
+  locator.configure(WristSettings{});
+  VisionResult out;
+  locator.locate(scene.hands(true), out);
+
+  ASSERT_TRUE(out.wrist_found[0]);
+  EXPECT_FALSE(out.wrist_found[1]);
+  // Half the hand's length (learned from its across-ray image length) plus the joint inset
+  // above the hand centre: the joint inset past the hand's end.
+  const Vector3d expected = scene.wrist_W + Vector3d(0, 0, WristSettings{}.joint_inset_m);
+  EXPECT_LT((out.wrist_W[0] - expected).norm(), 0.01) << out.wrist_W[0].transpose();
+  for (int v = 0; v < 2; ++v) {
+    SCOPED_TRACE(v);
+    EXPECT_TRUE(out.views[v].wrist_found[0]);
+    // The overlay's wrist point is the ellipse's end above its centre (image y down).
+    EXPECT_NEAR(out.views[v].wrist_px[0].x, scene.blobs[v].centroid.x, 1.0);
+    EXPECT_NEAR(out.views[v].wrist_px[0].y,
+                scene.blobs[v].centroid.y - 0.5 * scene.blobs[v].ellipse.size.width, 1.0);
+  }
+
+  // Predicted, the hand keeps the offset it had, on its filtered position.
+  EffectorMeasurement moved = scene.hands(false)[0];
+  moved.filtered_W += Vector3d(0.05, 0, 0);
+  locator.locate({moved, EffectorMeasurement{}}, out);
+  ASSERT_TRUE(out.wrist_found[0]);
+  EXPECT_LT((out.wrist_W[0] - (expected + Vector3d(0.05, 0, 0))).norm(), 0.01);
+  EXPECT_FALSE(out.views[0].wrist_found[0]);  // no ellipse measured it this frame
+
+  // A hand found again has no wrist until it is measured.
+  locator.forgetDirection(0);
+  locator.locate({moved, EffectorMeasurement{}}, out);
+  EXPECT_FALSE(out.wrist_found[0]);
+}
+
+}  // namespace
+}  // namespace reachlab::pipeline
