@@ -50,12 +50,14 @@ class EffectorTracker {
   // predictions, splits merged blobs between their effectors, pairs the views' measurements,
   // updates, loses and acquires tracks. The blobs' labels end as the 3D association's (what is
   // shown). `segmenters` are the ones that made `blobs` this frame (for the splits and the head
-  // outline); `image_width` per view, pixels. No allocation.
+  // outline); `image_width` per view, pixels. `blobs` must stay until the next track():
+  // measurement() reads them. No allocation after the first frames.
   void track(double t_s, std::array<std::vector<SkinBlob>, 2>& blobs,
              const std::array<ImageSegmenter, 2>& segmenters, const std::array<int, 2>& image_width);
 
   // Each effector's track state, position, confidence and image points into `effectors`.
   void report(std::array<EffectorTrack, kEffectorCount>& effectors) const;
+  // The effector after the last track() (see EffectorMeasurement).
   EffectorMeasurement measurement(Effector e) const;
   // The effector's track was (re)acquired by the last track(): nothing measured of it before
   // belongs to this track.
