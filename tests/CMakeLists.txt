@@ -58,9 +58,6 @@ reachlab_target_defaults(reachlab_test_support)
 
 reachlab_add_test_suite(ik LIBS reachlab::ik)
 reachlab_add_test_suite(pipeline LIBS reachlab::pipeline)
-# Units no other library sees have their private headers in pipeline/src/<stage>/ (Vision's
-# effector tracker and wrist locator): the pipeline's tests include them as "<stage>/name.h".
-target_include_directories(reachlab_pipeline_tests PRIVATE ${PROJECT_SOURCE_DIR}/pipeline/src)
 reachlab_add_test_suite(sessions LIBS reachlab::sessions)
 reachlab_add_test_suite(widgets LIBS reachlab::widgets Qt5::Test ${VTK_LIBRARIES} MAIN ${CMAKE_CURRENT_SOURCE_DIR}/widgets/gui_main.cpp
                         LABELS "widgets;gui")
