@@ -7,6 +7,7 @@
 #include <QDir>
 #include <QFileInfo>
 #include <QTest>
+#include <algorithm>
 #include <mutex>
 
 #include "reachlab/ik/analytic_solver.h"
@@ -31,7 +32,7 @@ void saveScreenshot(QWidget& widget, const char* name) {
 
 // A Runner over the synthetic performer with the real FramePipeline and both solvers.
 std::unique_ptr<pipeline::Runner> syntheticRunner(int frames, pipeline::StereoCalibration& rig,
-                                                  ik::Skeleton& skeleton) {
+                                                  ik::Skeleton& skeleton, bool loop = false) {
   pipeline::SyntheticSourceOptions options;
   options.motion = "imaginary-box";
   auto source = std::make_unique<pipeline::SyntheticSource>(options);
@@ -43,6 +44,7 @@ std::unique_ptr<pipeline::Runner> syntheticRunner(int frames, pipeline::StereoCa
   pipeline::RunnerOptions run;
   run.real_time = false;
   run.max_frames = frames;
+  run.loop = loop;
   return std::make_unique<pipeline::Runner>(std::move(source), std::move(processor), run);
 }
 
@@ -163,6 +165,60 @@ TEST(RecordingPlayback, RecordStopOpenPlaysBackTheSamePostures) {
   }
   EXPECT_FALSE(other.open(junk));
   EXPECT_TRUE(other.statusText().contains("reachlab_not_a_session.h5")) << other.statusText().toStdString();
+}
+
+// The GUI's default "Loop": a recording over two passes of the clip reopens and plays (it was
+// refused: "/frames/index is not increasing at row 33 (180 then 0)"), its index and time going on
+// across the seam, and the panel never shows a negative duration.
+TEST(RecordingPlayback, ARecordingOfTwoLoopsReopensAndPlays) {
+  const QString path = QDir::temp().filePath("reachlab_record_two_loops_test.h5");
+  QFile::remove(path);
+  pipeline::StereoCalibration rig;
+  ik::Skeleton skeleton;
+  const int clip_frames =
+      static_cast<int>(pipeline::SyntheticSource(pipeline::SyntheticSourceOptions{}).frameCount());
+  const int frames = 2 * clip_frames + 10;  // two passes and the start of a third
+  auto runner = syntheticRunner(frames, rig, skeleton, true);
+  RecordingPanel panel;
+  panel.setPath(path);
+  panel.setImageStorage(sessions::ImageStorage::None);
+  panel.setMetadataProvider([&] {
+    sessions::SessionMetadata m;
+    m.source = "synthetic: imaginary-box (looping)";
+    m.frame_rate = 30.0;
+    m.calibration = rig;
+    m.skeleton = skeleton;
+    return m;
+  });
+  auto record = panel.sink();
+  double min_duration = 0.0;
+  runner->setFrameSink([&](const pipeline::Runner::ResultPtr& r) { record(r); });
+  ASSERT_TRUE(panel.start()) << panel.statusText().toStdString();
+  runner->start();
+  while (runner->stats().state == pipeline::RunnerState::Running) {
+    QTest::qWait(20);
+    min_duration = std::min(min_duration, panel.status().duration_s);
+  }
+  runner->stop();
+  const sessions::SessionWriterStats stats = panel.stop();
+  ASSERT_FALSE(stats.failed) << stats.error;
+  EXPECT_GE(min_duration, 0.0) << "the panel showed a negative duration";
+  EXPECT_EQ(stats.frames_written + stats.frames_dropped, frames);
+
+  SessionPlayer player;
+  ASSERT_TRUE(player.open(path)) << player.statusText().toStdString();
+  ASSERT_EQ(player.frameCount(), static_cast<int>(stats.frames_written));
+  ASSERT_GT(player.frameCount(), clip_frames + 1) << "the recording holds frames of the second pass";
+  const auto& f = player.reader()->frames();
+  for (std::size_t i = 1; i < f.index.size(); ++i) {
+    ASSERT_GT(f.index[i], f.index[i - 1]) << "row " << i;
+    ASSERT_GT(f.t_s[i], f.t_s[i - 1]) << "row " << i;
+  }
+  player.seek(player.frameCount() - 3);  // in the second pass
+  EXPECT_TRUE(player.shownPosture(ik::SolverKind::Analytic).valid);
+  player.play();
+  RL_WAIT_FOR(!player.playing(), 3000);
+  EXPECT_EQ(player.currentFrame(), player.frameCount() - 1);
 }
 
 }  // namespace
