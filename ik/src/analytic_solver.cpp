@@ -476,6 +476,37 @@ void AnalyticSolver::placeArm(Side side) {
   m_posture.stats.swivel_angle[s] = arm.swivel;
 }
 
+// Arms (§5.2), in the trunk's calibration axes relative to the shoulder; true when a wrist
+// ends farther than the reach tolerance from its goal.
+bool AnalyticSolver::solveArms(const EffectorGoals& goals) {
+  m_posture.stats.clamped_joints = 0;
+  bool unreachable = false;
+  for (int s = 0; s < 2; ++s) {
+    const Side side = static_cast<Side>(s);
+    const std::optional<Eigen::Vector3d>& goal = s == 0 ? goals.wrist_left_W : goals.wrist_right_W;
+    if (goal) {
+      Eigen::Vector3d& shoulder_W = m_posture.p_W[index(shoulderOf(side))];
+      if (m_settings.trunk_model == AnalyticTrunkModel::Balanced) {
+        const Eigen::Vector3d to_goal = *goal - shoulder_W;
+        const double distance = to_goal.norm(), excess = distance - m_reach_max[s];
+        if (excess > 0.0) shoulder_W += (std::min(excess, kGirdleReach) / distance) * to_goal;
+      }
+      const Eigen::Vector3d goal_T = m_R_WT.transpose() * (*goal - shoulder_W);
+      // The observed elbow, when given, in the same shoulder-relative trunk axes.
+      const std::optional<ElbowGoal>& elbow = s == 0 ? goals.elbow_left : goals.elbow_right;
+      std::optional<ElbowGoal> elbow_T;
+      if (elbow) elbow_T = ElbowGoal{m_R_WT.transpose() * (elbow->p_W - shoulder_W), elbow->confidence};
+      const ArmSolution solution = solveArm(side, goal_T, elbow_T ? &*elbow_T : nullptr);
+      m_arm[s] = solution.state;
+      m_posture.stats.clamped_joints += solution.clamped;
+    }
+    placeArm(side);
+    if (goal && (m_posture.p_W[index(wristOf(side))] - *goal).norm() > m_settings.reach_tolerance)
+      unreachable = true;
+  }
+  return unreachable;
+}
+
 const Posture& AnalyticSolver::solve(const EffectorGoals& goals) {
   const auto start = std::chrono::steady_clock::now();
   const auto finish = [&](SolveStatus status) -> const Posture& {
@@ -509,32 +540,7 @@ const Posture& AnalyticSolver::solve(const EffectorGoals& goals) {
                                                                            : solveTrunkBalanced(goals);
   placeTrunk();
 
-  // Arms (§5.2), in the trunk's calibration axes relative to the shoulder.
-  m_posture.stats.clamped_joints = 0;
-  bool unreachable = false;
-  for (int s = 0; s < 2; ++s) {
-    const Side side = static_cast<Side>(s);
-    const std::optional<Eigen::Vector3d>& goal = s == 0 ? goals.wrist_left_W : goals.wrist_right_W;
-    if (goal) {
-      Eigen::Vector3d& shoulder_W = m_posture.p_W[index(shoulderOf(side))];
-      if (m_settings.trunk_model == AnalyticTrunkModel::Balanced) {
-        const Eigen::Vector3d to_goal = *goal - shoulder_W;
-        const double distance = to_goal.norm(), excess = distance - m_reach_max[s];
-        if (excess > 0.0) shoulder_W += (std::min(excess, kGirdleReach) / distance) * to_goal;
-      }
-      const Eigen::Vector3d goal_T = m_R_WT.transpose() * (*goal - shoulder_W);
-      // The observed elbow, when given, in the same shoulder-relative trunk axes.
-      const std::optional<ElbowGoal>& elbow = s == 0 ? goals.elbow_left : goals.elbow_right;
-      std::optional<ElbowGoal> elbow_T;
-      if (elbow) elbow_T = ElbowGoal{m_R_WT.transpose() * (elbow->p_W - shoulder_W), elbow->confidence};
-      const ArmSolution solution = solveArm(side, goal_T, elbow_T ? &*elbow_T : nullptr);
-      m_arm[s] = solution.state;
-      m_posture.stats.clamped_joints += solution.clamped;
-    }
-    placeArm(side);
-    if (goal && (m_posture.p_W[index(wristOf(side))] - *goal).norm() > m_settings.reach_tolerance)
-      unreachable = true;
-  }
+  const bool unreachable = solveArms(goals);
   if (unreachable && status == SolveStatus::Converged) status = SolveStatus::Unreachable;
   // The balanced trunk's CoM is the whole body's (the one it put on the CoG); the paper's trunk
   // reports the numeric body's trunk-only CoM.

@@ -227,12 +227,10 @@ SolveStatus AnalyticSolver::solveTrunkPaper(const EffectorGoals& goals) {
   return status;
 }
 
-SolveStatus AnalyticSolver::solveTrunkBalanced(const EffectorGoals& goals) {
-  if (!goals.head_W) return SolveStatus::Converged;  // the trunk stays where it was
-  const bool with_cog = m_settings.use_cog && goals.cog_W.has_value();
-  // The arms' share of the CoG: the wrists at their goals, the elbows held relative to the
-  // shoulder from the previous arm solution (a frame's lag on 2 % of the body mass). An arm
-  // without a goal keeps its posture relative to the trunk.
+// The arms' share of the CoG: the wrists at their goals, the elbows held relative to the
+// shoulder from the previous arm solution (a frame's lag on 2 % of the body mass). An arm
+// without a goal keeps its posture relative to the trunk.
+AnalyticSolver::ArmMassInput AnalyticSolver::armMassInput(const EffectorGoals& goals) const {
   ArmMassInput arms;
   for (int s = 0; s < 2; ++s) {
     const Side side = static_cast<Side>(s);
@@ -242,6 +240,36 @@ SolveStatus AnalyticSolver::solveTrunkBalanced(const EffectorGoals& goals) {
     arms.wrist_in_world[s] = wrist.has_value();
     arms.wrist[s] = wrist ? *wrist : Eigen::Vector3d(m_posture.p_W[index(wristOf(side))] - shoulder);
   }
+  return arms;
+}
+
+// Twist of the thorax about its own axis, filtered as the paper's weighted mean: each frame
+// the twist moves by the fraction w toward a target, the hands' direction while they mirror
+// each other, no twist (the feet stay planted) as they stop doing so. Without both hands
+// there is no evidence either way and the twist is kept. Kept as an angle from the untwisted
+// tilt, so a tilt changing direction does not turn the thorax.
+void AnalyticSolver::updateTwist(const EffectorGoals& goals, const Eigen::Matrix3d& R_thorax,
+                                 const Eigen::Vector3d& up) {
+  if (!goals.wrist_left_W || !goals.wrist_right_W) return;
+  Eigen::Vector3d hands = *goals.wrist_right_W - *goals.wrist_left_W;
+  hands -= hands.dot(up) * up;
+  double target = 0.0;
+  if (hands.norm() > 1e-6) {
+    const double a = handAsymmetry(*goals.wrist_left_W, *goals.wrist_right_W, *goals.head_W, up) /
+                     m_settings.hand_symmetry_scale;
+    const Eigen::Vector3d untwisted = R_thorax * m_rest_right;
+    // Hands crossed over (more than a quarter turn) are not a trunk twist.
+    const double to_hands =
+        std::clamp(std::atan2(untwisted.cross(hands).dot(up), untwisted.dot(hands)), -0.5 * kPi, 0.5 * kPi);
+    target = std::exp(-a * a) * to_hands;
+  }
+  m_twist += m_settings.trunk_hand_weight * (target - m_twist);
+}
+
+SolveStatus AnalyticSolver::solveTrunkBalanced(const EffectorGoals& goals) {
+  if (!goals.head_W) return SolveStatus::Converged;  // the trunk stays where it was
+  const bool with_cog = m_settings.use_cog && goals.cog_W.has_value();
+  const ArmMassInput arms = armMassInput(goals);
   Eigen::Vector3d cog = with_cog ? *goals.cog_W : Eigen::Vector3d::Zero();
   // In the horizontal plane, forward and sideways each by its own weight (the centroid's depth
   // is poorly measured), see support_weight.
@@ -297,29 +325,10 @@ SolveStatus AnalyticSolver::solveTrunkBalanced(const EffectorGoals& goals) {
   if (!x.allFinite()) return SolveStatus::Singular;  // previous trunk kept
   m_balance_x = x;
 
-  // Twist of the thorax about its own axis, filtered as the paper's weighted mean: each frame
-  // the twist moves by the fraction w toward a target, the hands' direction while they mirror
-  // each other, no twist (the feet stay planted) as they stop doing so. Without both hands
-  // there is no evidence either way and the twist is kept. Kept as an angle from the untwisted
-  // tilt, so a tilt changing direction does not turn the thorax.
   const TrunkTilts tilts = trunkTilts(x.tail<2>(), m_flexion_axis, m_settings);
   const Eigen::Matrix3d& R_thorax = tilts.thorax;
   const Eigen::Vector3d up = R_thorax * m_rest_up;
-  if (goals.wrist_left_W && goals.wrist_right_W) {
-    Eigen::Vector3d hands = *goals.wrist_right_W - *goals.wrist_left_W;
-    hands -= hands.dot(up) * up;
-    double target = 0.0;
-    if (hands.norm() > 1e-6) {
-      const double a = handAsymmetry(*goals.wrist_left_W, *goals.wrist_right_W, *goals.head_W, up) /
-                       m_settings.hand_symmetry_scale;
-      const Eigen::Vector3d untwisted = R_thorax * m_rest_right;
-      // Hands crossed over (more than a quarter turn) are not a trunk twist.
-      const double to_hands =
-          std::clamp(std::atan2(untwisted.cross(hands).dot(up), untwisted.dot(hands)), -0.5 * kPi, 0.5 * kPi);
-      target = std::exp(-a * a) * to_hands;
-    }
-    m_twist += m_settings.trunk_hand_weight * (target - m_twist);
-  }
+  updateTwist(goals, R_thorax, up);
   m_R_lower = tilt(x.head<2>());
   m_R_pelvis = tilts.pelvis;
   m_R_back = tilts.back;

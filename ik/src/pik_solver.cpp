@@ -221,18 +221,28 @@ bool PikSolver::setJointAngles(const BodyVector& q) {
   return true;
 }
 
+// An error that counts for convergence: in the stall test's sum, the counted sum and the worst.
+void PikSolver::countConverging(double norm, double& sum) {
+  sum += norm;
+  m_counted_sum += norm;
+  m_worst_counted = std::max(m_worst_counted, norm);
+}
+
 double PikSolver::computeErrors(const EffectorGoals& goals) {
   double sum = 0.0;
   m_worst_counted = 0.0;
   m_counted_sum = 0.0;
-  auto counted = [&](double norm) {
-    sum += norm;
-    m_counted_sum += norm;
-    m_worst_counted = std::max(m_worst_counted, norm);
-  };
   auto& com = m_ik.error(m_com_task);
   com = balanceError();
-  counted(com.norm());
+  countConverging(com.norm(), sum);
+  armErrors(goals, sum);
+  headError(goals, sum);
+  legAndFacingErrors(goals, sum);
+  extraTaskErrors(goals, sum);
+  return sum;
+}
+
+void PikSolver::armErrors(const EffectorGoals& goals, double& sum) {
   const std::array<const std::optional<Eigen::Vector3d>*, 2> wrist_goal = {&goals.wrist_left_W,
                                                                            &goals.wrist_right_W};
   for (int s = 0; s < 2; ++s) {
@@ -241,7 +251,7 @@ double PikSolver::computeErrors(const EffectorGoals& goals) {
     if (*wrist_goal[s]) {
       auto& e = m_ik.error(m_wrist_task[s]);
       e = **wrist_goal[s] - m_kin.position(wristOf(side));
-      counted(e.norm());
+      countConverging(e.norm(), sum);
     }
     auto& e = m_ik.error(m_shoulder_task[s]);
     // The shoulder's place on the thorax (without the clavicle's lift): the attraction holds
@@ -251,19 +261,23 @@ double PikSolver::computeErrors(const EffectorGoals& goals) {
     e = shoulderTarget(side) - (m_kin.position(shoulderOf(side)) - m_kin.clavicle_lift[s]);
     sum += e.norm();  // in the stall test, not in convergence: shoulders yield to the wrists
   }
-  if (m_head_task >= 0) {
-    m_ik.setActive(m_head_task, goals.head_W.has_value());
-    if (goals.head_W) {
-      auto& e = m_ik.error(m_head_task);
-      Eigen::Vector3d miss = *goals.head_W - m_kin.position(Joint::Head);
-      if (pelvisBody()) miss.z() = headHeightGoal(goals.head_W->z()) - m_kin.position(Joint::Head).z();
-      e = miss.head(e.size());
-      sum += e.norm();  // in the stall test only: the rigid model head cannot always reach it
-      // On legs the head's height is the knee bend's only evidence: the early stop waits for it
-      // (the budget still bounds a head out of the legs' reach).
-      if (pelvisBody()) counted(std::abs(miss.z()));
-    }
-  }
+}
+
+void PikSolver::headError(const EffectorGoals& goals, double& sum) {
+  if (m_head_task < 0) return;
+  m_ik.setActive(m_head_task, goals.head_W.has_value());
+  if (!goals.head_W) return;
+  auto& e = m_ik.error(m_head_task);
+  Eigen::Vector3d miss = *goals.head_W - m_kin.position(Joint::Head);
+  if (pelvisBody()) miss.z() = headHeightGoal(goals.head_W->z()) - m_kin.position(Joint::Head).z();
+  e = miss.head(e.size());
+  sum += e.norm();  // in the stall test only: the rigid model head cannot always reach it
+  // On legs the head's height is the knee bend's only evidence: the early stop waits for it
+  // (the budget still bounds a head out of the legs' reach).
+  if (pelvisBody()) countConverging(std::abs(miss.z()), sum);
+}
+
+void PikSolver::legAndFacingErrors(const EffectorGoals& goals, double& sum) {
   for (int s = 0; s < 2; ++s) {
     if (m_leg_task[s] < 0) continue;
     // Outside the leg's extension range the hip is pulled back to its edge (the error is the
@@ -271,18 +285,20 @@ double PikSolver::computeErrors(const EffectorGoals& goals) {
     const double overshoot = legOvershoot(s);
     m_ik.setActive(m_leg_task[s], overshoot != 0.0);
     m_ik.error(m_leg_task[s])[0] = -overshoot;
-    counted(std::abs(overshoot));
+    countConverging(std::abs(overshoot), sum);
   }
-  if (m_facing_task >= 0) {
-    const double weight = facingWeight(goals);
-    m_ik.setActive(m_facing_task, weight > 0.0);
-    if (weight > 0.0) {
-      const Eigen::Vector3d forward = m_kin.R_W[index(Joint::Thorax)].col(0);
-      const double e = std::remainder(m_facing_yaw - std::atan2(forward.y(), forward.x()), 2.0 * M_PI);
-      m_ik.error(m_facing_task)[0] = weight * e;
-      sum += std::abs(weight * e);  // a preference: in the stall test, not in convergence
-    }
+  if (m_facing_task < 0) return;
+  const double weight = facingWeight(goals);
+  m_ik.setActive(m_facing_task, weight > 0.0);
+  if (weight > 0.0) {
+    const Eigen::Vector3d forward = m_kin.R_W[index(Joint::Thorax)].col(0);
+    const double e = std::remainder(m_facing_yaw - std::atan2(forward.y(), forward.x()), 2.0 * M_PI);
+    m_ik.error(m_facing_task)[0] = weight * e;
+    sum += std::abs(weight * e);  // a preference: in the stall test, not in convergence
   }
+}
+
+void PikSolver::extraTaskErrors(const EffectorGoals& goals, double& sum) {
   m_elbow_pending = false;
   for (const ExtraTaskState& extra : m_extra) {
     if (extra.elbow_side >= 0) {
@@ -305,11 +321,10 @@ double PikSolver::computeErrors(const EffectorGoals& goals) {
     auto& e = m_ik.error(extra.id);
     e = goal - m_kin.position(extra.config.joint);
     if (extra.config.counts_for_convergence)
-      counted(e.norm());
+      countConverging(e.norm(), sum);
     else
       sum += e.norm();
   }
-  return sum;
 }
 
 double PikSolver::facingWeight(const EffectorGoals& goals) {

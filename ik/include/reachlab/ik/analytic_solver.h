@@ -195,6 +195,7 @@ class AnalyticSolver final : public PostureSolver {
   // elbow_T: the observed elbow relative to the shoulder in the trunk's calibration axes.
   ArmSolution solveArm(Side side, const Eigen::Vector3d& goal_T, const ElbowGoal* elbow_T = nullptr) const;
   void placeArm(Side side);
+  bool solveArms(const EffectorGoals& goals);  // both arms onto their goals; true: a wrist short of it
   void placeTrunk();
   // Balanced: sets m_clavicle and m_R_clavicle from the current upper-arm directions of the
   // arms that have a wrist goal (the others keep theirs).
@@ -215,6 +216,9 @@ class AnalyticSolver final : public PostureSolver {
     std::array<Eigen::Vector3d, 2> wrist{};  // world, or relative to the shoulder
     std::array<bool, 2> wrist_in_world{};
   };
+  ArmMassInput armMassInput(const EffectorGoals& goals) const;
+  // Balanced: the thorax twist (m_twist) one filter step toward the hands' direction.
+  void updateTwist(const EffectorGoals& goals, const Eigen::Matrix3d& R_thorax, const Eigen::Vector3d& up);
   // Balanced: the trunk joints (foot to shoulders, before the head shift) for the lower-body tilt
   // x.head(2) and the thorax tilt x.tail(2) (rotation vectors about horizontal axes, radians).
   void balancedTrunk(const Eigen::Vector4d& x, std::array<Eigen::Vector3d, kJointCount>& p) const;

@@ -211,6 +211,12 @@ class PikSolver final : public PostureSolver {
   // Fills every active task's error from m_kin; returns the summed counted error and sets
   // m_worst_counted (the largest counted error norm).
   double computeErrors(const EffectorGoals& goals);
+  // Its parts, in this order (the stall test's sum adds up in it): each adds its errors to `sum`.
+  void countConverging(double norm, double& sum);
+  void armErrors(const EffectorGoals& goals, double& sum);  // wrists (counted), shoulders
+  void headError(const EffectorGoals& goals, double& sum);
+  void legAndFacingErrors(const EffectorGoals& goals, double& sum);
+  void extraTaskErrors(const EffectorGoals& goals, double& sum);  // elbows, attractions
   // 0 when the ReachLab facing task is off for these goals, else its weight in (0, 1];
   // sets m_facing_yaw.
   double facingWeight(const EffectorGoals& goals);
