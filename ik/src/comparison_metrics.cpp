@@ -81,15 +81,17 @@ void PointErrorStatistics::reset() {
   for (ErrorStatistics& s : m_stats) s.reset();
 }
 
-std::optional<double> swivelDifference(const ReferenceJoints& a, const ReferenceJoints& b, Side side) {
-  const auto arm = [side](const ReferenceJoints& r, Eigen::Vector3d& axis, Eigen::Vector3d& offset) {
+std::optional<double> swivelDifference(const ReferenceJoints& a, const ReferenceJoints& b, Side side,
+                                       double min_elbow_offset_m) {
+  const auto arm = [side, min_elbow_offset_m](const ReferenceJoints& r, Eigen::Vector3d& axis,
+                                              Eigen::Vector3d& offset) {
     const Eigen::Vector3d& shoulder = r.p_W[index(shoulderOf(side))];
     axis = r.p_W[index(wristOf(side))] - shoulder;
     if (!(axis.norm() > kTiny)) return false;
     axis.normalize();
     offset = r.p_W[index(elbowOf(side))] - shoulder;
     offset -= offset.dot(axis) * axis;
-    return offset.norm() > kTiny;
+    return offset.norm() > std::max(kTiny, min_elbow_offset_m);
   };
   Eigen::Vector3d axis_a, offset_a, axis_b, offset_b;
   if (!arm(a, axis_a, offset_a) || !arm(b, axis_b, offset_b)) return std::nullopt;
@@ -98,9 +100,10 @@ std::optional<double> swivelDifference(const ReferenceJoints& a, const Reference
   return std::atan2(offset_a.cross(carried).dot(axis_a), offset_a.dot(carried));
 }
 
-std::optional<double> swivelDifference(const Posture& a, const Posture& b, Side side) {
+std::optional<double> swivelDifference(const Posture& a, const Posture& b, Side side,
+                                       double min_elbow_offset_m) {
   if (!a.valid || !b.valid) return std::nullopt;
-  return swivelDifference(referenceOf(a), referenceOf(b), side);
+  return swivelDifference(referenceOf(a), referenceOf(b), side, min_elbow_offset_m);
 }
 
 std::optional<TrunkAngleDifference> trunkAngleDifference(const ReferenceJoints& a, const ReferenceJoints& b) {

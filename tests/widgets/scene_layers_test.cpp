@@ -5,6 +5,7 @@
 #include <QTest>
 #include <cmath>
 
+#include "reachlab/ik/comparison_metrics.h"
 #include "reachlab/ik/reach.h"
 #include "reachlab/ik/skeleton.h"
 #include "reachlab/widgets/posture_comparison.h"
@@ -128,6 +129,10 @@ TEST(PostureComparison, MeasuresElbowSwivelAndTrunkDisagreement) {
   EXPECT_NEAR(d.elbow_distance[0], 0.05, 1e-12);
   EXPECT_GT(d.elbow_distance[1], 0.0);
   EXPECT_NEAR(d.swivel_difference[1], 0.2, 1e-9);
+  // One metric: the panel's is ik's, signed (it was unsigned, and the panel and `evaluate`
+  // printed different swivel numbers).
+  EXPECT_DOUBLE_EQ(d.swivel_difference[1], *ik::swivelDifference(a, n, ik::Side::Right));
+  EXPECT_NEAR(comparePostures(n, a).swivel_difference[1], -0.2, 1e-9);
   // Nearly straight: elbows 1 cm off the line on opposite sides are not "180 deg apart".
   a.p_W[ik::index(Joint::ElbowRight)] = bent - 0.05 * out;
   n.p_W[ik::index(Joint::ElbowRight)] = bent - 0.07 * out;

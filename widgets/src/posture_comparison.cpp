@@ -4,34 +4,14 @@
 #include <cmath>
 #include <limits>
 
+#include "reachlab/ik/comparison_metrics.h"
+
 namespace reachlab::widgets {
 namespace {
 
-double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const double na = a.norm(), nb = b.norm();
-  if (na < 1e-12 || nb < 1e-12) return 0.0;
-  return std::atan2(a.cross(b).norm(), a.dot(b));
-}
-
-// The swivel difference from the geometry: the angle between the two elbows about the
-// shoulder–wrist axis. Not from SolverStats::swivel_angle: only the analytic solver reports
-// one (in its own parameterisation), the PIK leaves 0, and |analytic − 0| read as a large
-// disagreement. NaN when either arm is (nearly) straight: no swivel to compare.
-double swivelDifference(const ik::Posture& a, const ik::Posture& n, ik::Side side) {
-  const ik::Joint shoulder = ik::shoulderOf(side), elbow = ik::elbowOf(side), wrist = ik::wristOf(side);
-  const Eigen::Vector3d axis = (a.position(wrist) - a.position(shoulder)).normalized() +
-                               (n.position(wrist) - n.position(shoulder)).normalized();
-  if (axis.norm() < 1e-9) return std::numeric_limits<double>::quiet_NaN();
-  const Eigen::Vector3d u = axis.normalized();
-  const auto offAxis = [&u](const Eigen::Vector3d& v) { return Eigen::Vector3d(v - u * u.dot(v)); };
-  const Eigen::Vector3d ea = offAxis(a.position(elbow) - a.position(shoulder));
-  const Eigen::Vector3d en = offAxis(n.position(elbow) - n.position(shoulder));
-  // Metres from the axis: nearer, the arm is almost straight and a few mm of elbow position
-  // swing the angle by tens of degrees (two elbows 12 mm apart read 180 deg at 6 mm).
-  constexpr double kStraight = 0.03;
-  if (ea.norm() < kStraight || en.norm() < kStraight) return std::numeric_limits<double>::quiet_NaN();
-  return angleBetween(ea, en);
-}
+// Metres from the shoulder–wrist axis: nearer, the arm is almost straight and a few mm of elbow
+// position swing the angle by tens of degrees (two elbows 12 mm apart read 180 deg at 6 mm).
+constexpr double kStraightArm = 0.03;
 
 }  // namespace
 
@@ -43,13 +23,15 @@ PostureDisagreement comparePostures(const ik::Posture& a, const ik::Posture& n) 
     const auto s = static_cast<std::size_t>(side);
     d.elbow_distance[s] = (a.position(ik::elbowOf(side)) - n.position(ik::elbowOf(side))).norm();
     d.wrist_distance[s] = (a.position(ik::wristOf(side)) - n.position(ik::wristOf(side))).norm();
-    d.swivel_difference[s] = swivelDifference(a, n, side);
+    // ik's metric, the one `evaluate` prints (from the geometry: only the analytic solver
+    // reports a swivel of its own, in its own parameterisation; the PIK leaves 0).
+    d.swivel_difference[s] =
+        ik::swivelDifference(a, n, side, kStraightArm).value_or(std::numeric_limits<double>::quiet_NaN());
   }
-  using ik::Joint;
-  d.trunk_axis_angle = angleBetween(a.position(Joint::Neck) - a.position(Joint::Back),
-                                    n.position(Joint::Neck) - n.position(Joint::Back));
-  d.shoulder_line_angle = angleBetween(a.position(Joint::ShoulderRight) - a.position(Joint::ShoulderLeft),
-                                       n.position(Joint::ShoulderRight) - n.position(Joint::ShoulderLeft));
+  // ik's trunk metric, as `evaluate` compares postures (0 when an axis is degenerate).
+  const ik::TrunkAngleDifference trunk = ik::trunkAngleDifference(a, n).value_or(ik::TrunkAngleDifference{});
+  d.trunk_axis_angle = trunk.longitudinal;
+  d.shoulder_line_angle = trunk.lateral;
   return d;
 }
 

@@ -105,9 +105,12 @@ class PointErrorStatistics {
 // Swivel angle of b minus that of a for one arm: the signed angle, about a's shoulder→wrist
 // axis, from a's elbow to b's elbow once b's arm plane is carried onto a's axis by the smallest
 // rotation. In (−π, π]. nullopt when either arm is straight (elbow on its axis, within 1e-9 m)
-// or a wrist sits on its shoulder, or a posture is invalid.
-std::optional<double> swivelDifference(const Posture& a, const Posture& b, Side side);
-std::optional<double> swivelDifference(const ReferenceJoints& a, const ReferenceJoints& b, Side side);
+// or a wrist sits on its shoulder, or a posture is invalid. A display may ask for a larger
+// `min_elbow_offset_m`: an elbow a few mm off its axis swings the angle by tens of degrees.
+std::optional<double> swivelDifference(const Posture& a, const Posture& b, Side side,
+                                       double min_elbow_offset_m = 1e-9);
+std::optional<double> swivelDifference(const ReferenceJoints& a, const ReferenceJoints& b, Side side,
+                                       double min_elbow_offset_m = 1e-9);
 
 // Trunk orientation differences between two postures, from positions only (so any solver and
 // ground truth compare alike), radians in [0, π]:

@@ -16,9 +16,9 @@ struct PostureDisagreement {
   bool valid = false;                      // both postures valid
   std::array<double, 2> elbow_distance{};  // per ik::Side, metres
   std::array<double, 2> wrist_distance{};  // per ik::Side, metres
-  // Per ik::Side: angle between the two elbows about the shoulder–wrist axis, radians in
-  // [0, pi]; NaN when an elbow lies within 3 cm of that axis (a nearly straight arm: no
-  // swivel to compare).
+  // Per ik::Side: the numeric elbow's swivel minus the analytic one's about the shoulder–wrist
+  // axis, radians in (-pi, pi] (ik::swivelDifference, as `evaluate` prints it); NaN when an
+  // elbow lies within 3 cm of that axis (a nearly straight arm: no swivel to compare).
   std::array<double, 2> swivel_difference{};
   double trunk_axis_angle = 0.0;     // between the back→neck axes, radians
   double shoulder_line_angle = 0.0;  // between the left→right shoulder lines, radians
