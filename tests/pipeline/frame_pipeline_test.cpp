@@ -22,6 +22,7 @@ class RecordingSolver : public ik::PostureSolver {
     m_posture.p_W[ik::index(ik::Joint::ElbowLeft)] = elbow_left;
     m_posture.p_W[ik::index(ik::Joint::ElbowRight)] = elbow_right;
     m_posture.stats.status = ik::SolveStatus::Converged;
+    m_posture.stats.solve_time_us = 1.5;  // the interface's contract: the solver times itself
     return m_posture;
   }
   const ik::Posture& posture() const override { return m_posture; }
@@ -79,7 +80,7 @@ TEST(FramePipeline, RunsVisionThenTheSolversOfTheModeWithTimings) {
   EXPECT_TRUE(result.analytic.valid);
   EXPECT_FALSE(result.numeric.valid);
   EXPECT_GT(result.timings.vision_us, 0.0);
-  EXPECT_GT(result.timings.analytic_us, 0.0);
+  EXPECT_EQ(result.timings.analytic_us, 1.5) << "the solver's own time, not a second clock";
   EXPECT_EQ(result.timings.numeric_us, 0.0);
   // The solver's elbows come back as the wrist-line hints of the next frame.
   EXPECT_LT(cv::norm(result.vision.views[0].elbow_px[0] - projectLeft(test::drawnRig(), a->elbow_left)),

@@ -60,15 +60,15 @@ void FramePipeline::process(const StereoFrame& frame, FrameResult& result) {
   const SolverMode mode = m_settings.solvers.mode;
   const bool run_analytic = m_analytic && (mode == SolverMode::Analytic || mode == SolverMode::Both);
   const bool run_numeric = m_numeric && (mode == SolverMode::Numeric || mode == SolverMode::Both);
+  // A solver's stage time is its own measurement of the solve (SolverStats::solve_time_us): one
+  // clock, not a second one around the call.
   if (run_analytic) {
-    const Clock::time_point a = Clock::now();
     result.analytic = m_analytic->solve(result.goals);
-    result.timings.analytic_us = microseconds(a, Clock::now());
+    result.timings.analytic_us = result.analytic.stats.solve_time_us;
   }
   if (run_numeric) {
-    const Clock::time_point a = Clock::now();
     result.numeric = m_numeric->solve(result.goals);
-    result.timings.numeric_us = microseconds(a, Clock::now());
+    result.timings.numeric_us = result.numeric.stats.solve_time_us;
   }
   // The next frame's wrist lines go through this frame's elbows (analytic first: it is the
   // paper's primary solver; either is a valid estimate of the same elbow).

@@ -16,6 +16,7 @@ class PostureSolver {
   // One frame: goals (world frame, metres; any may be absent) → posture, starting from the
   // previous frame's posture. Never throws: expected failures are in posture.stats.status and
   // the last valid posture is kept. No heap allocation after construction and the first call.
+  // Sets posture.stats.solve_time_us: the pipeline's stage time is this measurement.
   virtual const Posture& solve(const EffectorGoals& goals) = 0;
   // The posture of the last solve (or the calibration posture after reset()).
   virtual const Posture& posture() const = 0;
