@@ -173,127 +173,162 @@ std::shared_ptr<FrameResult> Runner::acquireResult() {
   return m_pool.back();
 }
 
+// Waits while paused (and no step is asked for), running commands as they arrive; publishes
+// the Paused and Resumed events. Returns false when a stop was requested.
+bool Runner::waitWhilePaused(bool& was_paused, Pacing& pacing) {
+  std::unique_lock lock(m_mutex);
+  while (true) {
+    if (!applyCommands(lock)) break;
+    if (!m_paused || m_steps_requested > 0) break;
+    if (!was_paused) {
+      was_paused = true;
+      m_stats.state = RunnerState::Paused;
+      m_wake.notify_all();
+      lock.unlock();
+      publishEvent(RunnerEvent::Kind::Paused, {});
+      lock.lock();
+      continue;
+    }
+    m_wake.wait(lock);
+  }
+  if (m_stop_requested) return false;
+  if (was_paused && !m_paused) {
+    was_paused = false;
+    pacing.t0 = -1.0;  // restart pacing from now
+    lock.unlock();
+    publishEvent(RunnerEvent::Kind::Resumed, {});
+    lock.lock();
+  }
+  if (!m_paused) m_stats.state = RunnerState::Running;
+  return true;
+}
+
+// The source's next frame, restarting a looping source at its end. At the end of the stream or
+// on a source failure, sets the state, publishes the event and returns false.
+bool Runner::readFrame(StereoFrame& frame, Pacing& pacing) {
+  SourceStatus status = m_source->next(frame);
+  if (status.state == SourceState::EndOfStream && m_options.loop) {
+    status = m_source->restart();
+    m_processor->reset();
+    pacing.t0 = -1.0;
+    m_continuity.restarted = true;
+    if (status.state == SourceState::Ok) status = m_source->next(frame);
+  }
+  if (status.state != SourceState::Ok) {
+    const bool end = status.state == SourceState::EndOfStream;
+    std::string message = status.message.empty() ? (end ? "end of stream" : "source failed") : status.message;
+    setState(end ? RunnerState::Finished : RunnerState::Failed, message);
+    publishEvent(end ? RunnerEvent::Kind::EndOfStream : RunnerEvent::Kind::SourceError, message);
+    return false;
+  }
+  return true;
+}
+
+// The result's index, time and pass: a looping source's passes continue the previous pass's.
+void Runner::stampContinuity(const StereoFrame& frame, FrameResult& result) {
+  Continuity& c = m_continuity;
+  if (c.restarted) {  // the new pass starts one frame period after the last one ended
+    c.restarted = false;
+    ++c.loop;
+    c.index_offset = c.last_index + 1 - frame.index;
+    c.time_offset = c.last_t + c.period - frame.t_s;
+  }
+  result.index = frame.index + c.index_offset;
+  result.t_s = frame.t_s + c.time_offset;
+  result.loop = c.loop;
+  if (c.last_index >= 0 && result.t_s > c.last_t) c.period = result.t_s - c.last_t;
+  if (c.period <= 0.0 && m_source->frameRate() > 0.0) c.period = 1.0 / m_source->frameRate();
+  c.last_index = result.index;
+  c.last_t = result.t_s;
+}
+
+// Runs the processor on the frame. When it throws, sets the state, publishes the event and
+// returns false.
+bool Runner::processFrame(const StereoFrame& frame, FrameResult& result) {
+  try {
+    m_processor->process(frame, result);
+  } catch (const std::exception& e) {
+    const std::string message =
+        std::string("processing frame ") + std::to_string(frame.index) + " failed: " + e.what();
+    setState(RunnerState::Failed, message);
+    publishEvent(RunnerEvent::Kind::ProcessingError, message);
+    return false;
+  }
+  return true;
+}
+
+// Puts the result in the mailbox, updates the stats and hands it to the frame sink. Returns the
+// number of frames processed so far.
+std::int64_t Runner::publishResult(const ResultPtr& published, double elapsed_s) {
+  std::int64_t processed = 0;
+  {
+    std::lock_guard lock(m_mutex);
+    m_latest = published;
+    if (m_paused && m_steps_requested > 0) --m_steps_requested;  // after the frame, so waiters see it done
+    m_wake.notify_all();
+    processed = ++m_stats.frames_processed;
+    m_stats.last_frame_us = published->timings.total_us;
+    // Smoothed rate: exponential average of the instantaneous rate after a short warm-up.
+    static constexpr double kSmoothing = 0.1;
+    const double instant = 1e6 / std::max(1.0, published->timings.total_us);
+    m_stats.rate_fps = processed < 5 ? processed / std::max(elapsed_s, 1e-9)
+                                     : (1.0 - kSmoothing) * m_stats.rate_fps + kSmoothing * instant;
+  }
+  if (m_frame_sink) m_frame_sink(published);
+  return processed;
+}
+
+// At the frame limit, sets the state, publishes the event and returns true.
+bool Runner::frameLimitReached(std::int64_t processed) {
+  if (m_options.max_frames > 0 && processed >= m_options.max_frames) {
+    setState(RunnerState::Finished, "processed " + std::to_string(processed) + " frames");
+    publishEvent(RunnerEvent::Kind::EndOfStream, "frame limit reached");
+    return true;
+  }
+  return false;
+}
+
+// Real-time pacing: hold each frame until its timestamp, measured from the first frame.
+void Runner::holdUntilDue(const StereoFrame& frame, Clock::time_point frame_start, Pacing& pacing) {
+  if (pacing.t0 < 0.0) {
+    pacing.t0 = frame.t_s;
+    pacing.origin = frame_start;
+  }
+  const auto due = pacing.origin + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>(frame.t_s - pacing.t0));
+  std::unique_lock lock(m_mutex);
+  m_wake.wait_until(lock, due, [this] { return m_stop_requested || !m_commands.empty(); });
+}
+
 void Runner::run() {
   publishEvent(RunnerEvent::Kind::Started, m_source->describe());
   const Clock::time_point started = Clock::now();
-  Clock::time_point pace_origin = started;
-  double pace_t0 = -1.0;
+  Pacing pacing{started, -1.0};
   StereoFrame frame;
   bool was_paused = false;
   while (true) {
-    {
-      std::unique_lock lock(m_mutex);
-      // Wait while paused (and no step is asked for), running commands as they arrive.
-      while (true) {
-        if (!applyCommands(lock)) break;
-        if (!m_paused || m_steps_requested > 0) break;
-        if (!was_paused) {
-          was_paused = true;
-          m_stats.state = RunnerState::Paused;
-          m_wake.notify_all();
-          lock.unlock();
-          publishEvent(RunnerEvent::Kind::Paused, {});
-          lock.lock();
-          continue;
-        }
-        m_wake.wait(lock);
-      }
-      if (m_stop_requested) break;
-      if (was_paused && !m_paused) {
-        was_paused = false;
-        pace_t0 = -1.0;  // restart pacing from now
-        lock.unlock();
-        publishEvent(RunnerEvent::Kind::Resumed, {});
-        lock.lock();
-      }
-      if (!m_paused) m_stats.state = RunnerState::Running;
-    }
+    if (!waitWhilePaused(was_paused, pacing)) break;
 
     const Clock::time_point frame_start = Clock::now();
-    SourceStatus status = m_source->next(frame);
-    if (status.state == SourceState::EndOfStream && m_options.loop) {
-      status = m_source->restart();
-      m_processor->reset();
-      pace_t0 = -1.0;
-      m_continuity.restarted = true;
-      if (status.state == SourceState::Ok) status = m_source->next(frame);
-    }
-    if (status.state != SourceState::Ok) {
-      const bool end = status.state == SourceState::EndOfStream;
-      std::string message =
-          status.message.empty() ? (end ? "end of stream" : "source failed") : status.message;
-      setState(end ? RunnerState::Finished : RunnerState::Failed, message);
-      publishEvent(end ? RunnerEvent::Kind::EndOfStream : RunnerEvent::Kind::SourceError, message);
-      break;
-    }
+    if (!readFrame(frame, pacing)) break;
     const Clock::time_point after_source = Clock::now();
 
     std::shared_ptr<FrameResult> result = acquireResult();
-    Continuity& c = m_continuity;
-    if (c.restarted) {  // the new pass starts one frame period after the last one ended
-      c.restarted = false;
-      ++c.loop;
-      c.index_offset = c.last_index + 1 - frame.index;
-      c.time_offset = c.last_t + c.period - frame.t_s;
-    }
-    result->index = frame.index + c.index_offset;
-    result->t_s = frame.t_s + c.time_offset;
-    result->loop = c.loop;
-    if (c.last_index >= 0 && result->t_s > c.last_t) c.period = result->t_s - c.last_t;
-    if (c.period <= 0.0 && m_source->frameRate() > 0.0) c.period = 1.0 / m_source->frameRate();
-    c.last_index = result->index;
-    c.last_t = result->t_s;
+    stampContinuity(frame, *result);
     copyImage(frame.left, result->left);
     copyImage(frame.right, result->right);
     result->truth = frame.truth;
-    try {
-      m_processor->process(frame, *result);
-    } catch (const std::exception& e) {
-      const std::string message =
-          std::string("processing frame ") + std::to_string(frame.index) + " failed: " + e.what();
-      setState(RunnerState::Failed, message);
-      publishEvent(RunnerEvent::Kind::ProcessingError, message);
-      break;
-    }
+    if (!processFrame(frame, *result)) break;
     const Clock::time_point frame_end = Clock::now();
     result->timings.source_us = std::chrono::duration<double, std::micro>(after_source - frame_start).count();
     result->timings.total_us = std::chrono::duration<double, std::micro>(frame_end - frame_start).count();
 
     ResultPtr published = std::move(result);
-    std::int64_t processed = 0;
-    {
-      std::lock_guard lock(m_mutex);
-      m_latest = published;
-      if (m_paused && m_steps_requested > 0) --m_steps_requested;  // after the frame, so waiters see it done
-      m_wake.notify_all();
-      processed = ++m_stats.frames_processed;
-      m_stats.last_frame_us = published->timings.total_us;
-      const double elapsed_s = std::chrono::duration<double>(frame_end - started).count();
-      // Smoothed rate: exponential average of the instantaneous rate after a short warm-up.
-      static constexpr double kSmoothing = 0.1;
-      const double instant = 1e6 / std::max(1.0, published->timings.total_us);
-      m_stats.rate_fps = processed < 5 ? processed / std::max(elapsed_s, 1e-9)
-                                       : (1.0 - kSmoothing) * m_stats.rate_fps + kSmoothing * instant;
-    }
-    if (m_frame_sink) m_frame_sink(published);
+    const std::int64_t processed =
+        publishResult(published, std::chrono::duration<double>(frame_end - started).count());
+    if (frameLimitReached(processed)) break;
 
-    if (m_options.max_frames > 0 && processed >= m_options.max_frames) {
-      setState(RunnerState::Finished, "processed " + std::to_string(processed) + " frames");
-      publishEvent(RunnerEvent::Kind::EndOfStream, "frame limit reached");
-      break;
-    }
-
-    // Real-time pacing: hold each frame until its timestamp, measured from the first frame.
-    if (m_options.real_time) {
-      if (pace_t0 < 0.0) {
-        pace_t0 = frame.t_s;
-        pace_origin = frame_start;
-      }
-      const auto due = pace_origin + std::chrono::duration_cast<Clock::duration>(
-                                         std::chrono::duration<double>(frame.t_s - pace_t0));
-      std::unique_lock lock(m_mutex);
-      m_wake.wait_until(lock, due, [this] { return m_stop_requested || !m_commands.empty(); });
-    }
+    if (m_options.real_time) holdUntilDue(frame, frame_start, pacing);
   }
   {
     std::lock_guard lock(m_mutex);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -95,7 +96,23 @@ class Runner {
   RunnerState waitUntilNotRunning(double timeout_s) const;
 
  private:
+  // Real-time pacing: frame timestamps are measured from the first paced frame (t0 < 0: the
+  // next frame starts the pacing again, after a pause or a loop restart).
+  struct Pacing {
+    std::chrono::steady_clock::time_point origin;
+    double t0 = -1.0;
+  };
+
   void run();
+  // The steps of one pass of run()'s loop, in order (see their definitions for what ends it).
+  bool waitWhilePaused(bool& was_paused, Pacing& pacing);
+  bool readFrame(StereoFrame& frame, Pacing& pacing);
+  void stampContinuity(const StereoFrame& frame, FrameResult& result);
+  bool processFrame(const StereoFrame& frame, FrameResult& result);
+  std::int64_t publishResult(const ResultPtr& published, double elapsed_s);
+  bool frameLimitReached(std::int64_t processed);
+  void holdUntilDue(const StereoFrame& frame, std::chrono::steady_clock::time_point frame_start,
+                    Pacing& pacing);
   bool applyCommands(std::unique_lock<std::mutex>& lock);
   void publishEvent(RunnerEvent::Kind kind, std::string message);
   void setState(RunnerState state, const std::string& message);
