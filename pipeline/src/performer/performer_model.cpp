@@ -45,24 +45,10 @@ BodyShape capsule(Bone bone, Material material, const Eigen::Vector3d& a, double
   return shape(bone, material, a, Eigen::Vector3d::Constant(ra), b, Eigen::Vector3d::Constant(rb));
 }
 
-}  // namespace
+using V = Eigen::Vector3d;
 
-std::string_view boneName(Bone bone) {
-  constexpr std::array<std::string_view, kBoneCount> names = {
-      "pelvis",         "abdomen",        "chest",           "neck",         "head",          "clavicle_left",
-      "clavicle_right", "upper_arm_left", "upper_arm_right", "forearm_left", "forearm_right", "hand_left",
-      "hand_right",     "thigh_left",     "thigh_right",     "shank_left",   "shank_right",   "foot_left",
-      "foot_right"};
-  return names[index(bone)];
-}
-
-PerformerModel makePerformerModel(double h) {
-  if (!(std::isfinite(h) && h >= 1.0 && h <= 2.5))
-    throw std::invalid_argument("performer height must be between 1.0 m and 2.5 m, got " + std::to_string(h));
-  PerformerModel m;
-  m.height = h;
-  const double k = h / 1.75;  // girths scale with the height too
-  using V = Eigen::Vector3d;
+// The joints' rest positions in the world: standing upright at the origin, arms hanging.
+void placeRestJoints(PerformerModel& m, double h) {
   auto& o = m.rest_origin_W;
   const double sw = shoulderHalfWidth(h);
   o[index(Bone::Pelvis)] = V(0, 0, kBackHeight * h);
@@ -82,6 +68,11 @@ PerformerModel makePerformerModel(double h) {
     o[index(Bone::ShankLeft) + s] = V(0, sign * kHipHalfWidth * h, kKneeHeight * h);
     o[index(Bone::FootLeft) + s] = V(0, sign * kHipHalfWidth * h, kAnkleHeight * h);
   }
+}
+
+// Each bone's parent and its joint's offset in the parent's frame.
+void linkParents(PerformerModel& m) {
+  const auto& o = m.rest_origin_W;
   const std::array<Bone, kBoneCount> parents = {
       Bone::Pelvis,        Bone::Pelvis,      Bone::Abdomen,      Bone::Chest,         Bone::Neck,
       Bone::Chest,         Bone::Chest,       Bone::ClavicleLeft, Bone::ClavicleRight, Bone::UpperArmLeft,
@@ -91,7 +82,11 @@ PerformerModel makePerformerModel(double h) {
     m.parent[b] = b == 0 ? -1 : static_cast<int>(index(parents[b]));
     m.offset_P[b] = b == 0 ? o[b] : V(o[b] - o[m.parent[b]]);
   }
-  // Bone tips: the child joint, or the distal end for hands, head and feet.
+}
+
+// Bone tips: the child joint, or the distal end for hands, head and feet.
+void placeBoneTips(PerformerModel& m, double h) {
+  const auto& o = m.rest_origin_W;
   auto tip = [&](Bone bone, Bone child) { m.tip_B[index(bone)] = o[index(child)] - o[index(bone)]; };
   m.tip_B[index(Bone::Pelvis)] = V(0, 0, (kHipHeight - kBackHeight) * h);
   tip(Bone::Abdomen, Bone::Chest);
@@ -111,8 +106,10 @@ PerformerModel makePerformerModel(double h) {
   }
   m.head_centre_B = V(0, 0, (kHeadCentreHeight - kHeadJointHeight) * h);
   m.hand_centre_B = 0.475 * m.tip_B[index(Bone::HandLeft)];
+}
 
-  // Winter's segment mass fractions; head and neck together on the head.
+// Winter's segment mass fractions; head and neck together on the head.
+void assignMasses(PerformerModel& m, double h) {
   auto mass = [&](Bone bone, double fraction, const V& com) {
     m.mass_fraction[index(bone)] = fraction;
     m.com_B[index(bone)] = com;
@@ -132,9 +129,13 @@ PerformerModel makePerformerModel(double h) {
     mass(bone(Bone::ShankLeft), 0.0465, 0.433 * m.tip_B[index(bone(Bone::ShankLeft))]);
     mass(bone(Bone::FootLeft), 0.0145, V(0.04 * h, 0, -0.018 * h));
   }
+}
 
-  // Appearance: skin-coloured face and hands only; a turtleneck shirt with long sleeves covers
-  // the neck and arms down to the wrists, so the face blob is not joined to the hands or body.
+// Appearance: skin-coloured face and hands only; a turtleneck shirt with long sleeves covers
+// the neck and arms down to the wrists, so the face blob is not joined to the hands or body.
+// Returns the number of shapes added.
+std::size_t addAppearance(PerformerModel& m, double h) {
+  const double k = h / 1.75;  // girths scale with the height too
   std::size_t n = 0;
   auto add = [&](const BodyShape& s) { m.shapes[n++] = s; };
   add(shape(Bone::Pelvis, Material::Trousers, V(0, 0, -0.01 * h), V(0.095 * k, 0.15 * k, 0.05 * k),
@@ -168,6 +169,30 @@ PerformerModel makePerformerModel(double h) {
     add(capsule(bone(Bone::FootLeft), Material::Shoes, V(-0.015 * h, 0, -0.018 * h), 0.021 * h,
                 V(0.095 * h, 0, -0.018 * h), 0.021 * h));
   }
+  return n;
+}
+
+}  // namespace
+
+std::string_view boneName(Bone bone) {
+  constexpr std::array<std::string_view, kBoneCount> names = {
+      "pelvis",         "abdomen",        "chest",           "neck",         "head",          "clavicle_left",
+      "clavicle_right", "upper_arm_left", "upper_arm_right", "forearm_left", "forearm_right", "hand_left",
+      "hand_right",     "thigh_left",     "thigh_right",     "shank_left",   "shank_right",   "foot_left",
+      "foot_right"};
+  return names[index(bone)];
+}
+
+PerformerModel makePerformerModel(double h) {
+  if (!(std::isfinite(h) && h >= 1.0 && h <= 2.5))
+    throw std::invalid_argument("performer height must be between 1.0 m and 2.5 m, got " + std::to_string(h));
+  PerformerModel m;
+  m.height = h;
+  placeRestJoints(m, h);
+  linkParents(m);
+  placeBoneTips(m, h);
+  assignMasses(m, h);
+  const std::size_t n = addAppearance(m, h);
   if (n != kShapeCount) throw std::logic_error("performer shape table size mismatch");
   return m;
 }
