@@ -58,6 +58,32 @@ Rgb lighter(Rgb c) {
           static_cast<std::uint8_t>((c.b + 255) / 2)};
 }
 
+// The reach summary as rich text: sample counts, the reachable volume and each target.
+QString reachSummaryHtml(const sessions::SessionReport& report) {
+  QString reach_text;
+  if (report.reach) {
+    const ik::ReachSummary& s = *report.reach;
+    reach_text =
+        QString(
+            "Samples: %1 reachable, %2 unreachable, %3 in collision<br>%4 voxels of %5 cm, reachable "
+            "volume %6 L")
+            .arg(s.sample_counts[ik::ReachTag::Reachable])
+            .arg(s.sample_counts[ik::ReachTag::Unreachable])
+            .arg(s.sample_counts[ik::ReachTag::Collision])
+            .arg(s.voxel_count)
+            .arg(s.voxel_size * 100.0, 0, 'f', 1)
+            .arg(s.reachable_volume_m3 * 1000.0, 0, 'f', 2);
+    for (const auto& t : s.targets)
+      reach_text += QString("<br>target <b>%1</b>: %2")
+                        .arg(QString::fromStdString(t.name).toHtmlEscaped())
+                        .arg(t.reached ? "<span style='color:#60d080'>reached</span>"
+                                       : "<span style='color:#f0a030'>not reached</span>");
+  } else {
+    reach_text = "No reach data in this session.";
+  }
+  return reach_text;
+}
+
 }  // namespace
 
 SessionReportView::SessionReportView(QWidget* parent) : QWidget(parent) {
@@ -137,6 +163,15 @@ void SessionReportView::setReport(const sessions::SessionReport& report) {
                        .arg(report.frames)
                        .arg(report.duration_s, 0, 'f', 2)
                        .arg(QString::fromStdString(report.recording.state).toHtmlEscaped()));
+  fillTrackTables(report);
+  fillStageTable(report);
+  m_reach->setText(reachSummaryHtml(report));
+  rebuildWristErrorChart(report);
+  showMessage("", false);
+}
+
+// Table 2 (one row per track) and the ground-truth table (one row per track with truth).
+void SessionReportView::fillTrackTables(const sessions::SessionReport& report) {
   m_table2->setRowCount(static_cast<int>(report.tracks.size()));
   m_truth->setRowCount(0);
   for (int r = 0; r < static_cast<int>(report.tracks.size()); ++r) {
@@ -159,6 +194,10 @@ void SessionReportView::setReport(const sessions::SessionReport& report) {
                          cell(mm((*t.truth)[p].mean) + " / " + mm((*t.truth)[p].max)));
     }
   }
+}
+
+// Table 3: one row per pipeline stage.
+void SessionReportView::fillStageTable(const sessions::SessionReport& report) {
   m_table3->setRowCount(static_cast<int>(report.stages.size()));
   for (int r = 0; r < static_cast<int>(report.stages.size()); ++r) {
     const sessions::StageTiming& s = report.stages[r];
@@ -166,30 +205,10 @@ void SessionReportView::setReport(const sessions::SessionReport& report) {
                           QString::number(s.median_us, 'f', 0), QString::number(s.p95_us, 'f', 0)};
     for (int c = 0; c < row.size(); ++c) m_table3->setItem(r, c, cell(row[c]));
   }
-  QString reach_text;
-  if (report.reach) {
-    const ik::ReachSummary& s = *report.reach;
-    reach_text =
-        QString(
-            "Samples: %1 reachable, %2 unreachable, %3 in collision<br>%4 voxels of %5 cm, reachable "
-            "volume %6 L")
-            .arg(s.sample_counts[ik::ReachTag::Reachable])
-            .arg(s.sample_counts[ik::ReachTag::Unreachable])
-            .arg(s.sample_counts[ik::ReachTag::Collision])
-            .arg(s.voxel_count)
-            .arg(s.voxel_size * 100.0, 0, 'f', 1)
-            .arg(s.reachable_volume_m3 * 1000.0, 0, 'f', 2);
-    for (const auto& t : s.targets)
-      reach_text += QString("<br>target <b>%1</b>: %2")
-                        .arg(QString::fromStdString(t.name).toHtmlEscaped())
-                        .arg(t.reached ? "<span style='color:#60d080'>reached</span>"
-                                       : "<span style='color:#f0a030'>not reached</span>");
-  } else {
-    reach_text = "No reach data in this session.";
-  }
-  m_reach->setText(reach_text);
+}
 
-  // The wrist error over time of every track, both wrists.
+// The wrist error over time of every track, both wrists.
+void SessionReportView::rebuildWristErrorChart(const sessions::SessionReport& report) {
   std::vector<ChartSeries> series;
   for (std::size_t t = 0; t < report.tracks.size(); ++t) {
     const Rgb c = kTrackColours[t % (sizeof kTrackColours / sizeof kTrackColours[0])];
@@ -210,7 +229,6 @@ void SessionReportView::setReport(const sessions::SessionReport& report) {
     m_chart->append(report.t_s[i], values);
   }
   m_chart->render();
-  showMessage("", false);
 }
 
 bool SessionReportView::exportJson(const QString& path) {

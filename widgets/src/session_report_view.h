@@ -38,6 +38,10 @@ class SessionReportView : public QWidget {
 
  private:
   void showMessage(const QString& text, bool error);
+  // The parts of setReport.
+  void fillTrackTables(const sessions::SessionReport& report);
+  void fillStageTable(const sessions::SessionReport& report);
+  void rebuildWristErrorChart(const sessions::SessionReport& report);
 
   std::optional<sessions::SessionReport> m_report;
   QLabel* m_title;
