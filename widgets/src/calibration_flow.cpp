@@ -33,6 +33,15 @@ CalibrationFlow::CalibrationFlow(QWidget* parent) : QWidget(parent) {
   m_pages = new QStackedWidget;
   root->addWidget(m_pages, 1);
 
+  addStepPages();
+  m_pages->addWidget(buildApplyPage());
+  connectSteps();
+  m_steps->setCurrentRow(0);
+  refreshSummary();
+}
+
+// The pages of steps 1 to 5, in the list's order.
+void CalibrationFlow::addStepPages() {
   m_stereo = new StereoCalibrationStep;
   m_chroma = new ChromaKeyStep;
   m_background_step = new BackgroundStep;
@@ -43,7 +52,10 @@ CalibrationFlow::CalibrationFlow(QWidget* parent) : QWidget(parent) {
   m_pages->addWidget(m_background_step);
   m_pages->addWidget(m_skin);
   m_pages->addWidget(m_skeleton_step);
+}
 
+// Step 6: the summary, saving and loading the vision settings, and the Apply button.
+QWidget* CalibrationFlow::buildApplyPage() {
   auto* apply_page = new QWidget;
   auto* apply_layout = new QVBoxLayout(apply_page);
   m_summary = new QLabel;
@@ -60,8 +72,21 @@ CalibrationFlow::CalibrationFlow(QWidget* parent) : QWidget(parent) {
   m_apply = new QPushButton("Apply: initialise both solvers with this calibration and skeleton");
   apply_layout->addWidget(m_apply);
   apply_layout->addStretch(1);
-  m_pages->addWidget(apply_page);
+  connect(m_apply, &QPushButton::clicked, this, [this] { apply(); });
+  connect(save, &QPushButton::clicked, this, [this] {
+    const QString path =
+        QFileDialog::getSaveFileName(this, "Save vision settings", "vision_settings.json", "JSON (*.json)");
+    if (!path.isEmpty()) saveSettings(path);
+  });
+  connect(load, &QPushButton::clicked, this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, "Load vision settings", {}, "JSON (*.json)");
+    if (!path.isEmpty()) loadSettings(path);
+  });
+  return apply_page;
+}
 
+// The step list turns the pages; each step's result updates the flow's state and summary.
+void CalibrationFlow::connectSteps() {
   connect(m_steps, &QListWidget::currentRowChanged, this, [this](int row) {
     if (row < 0) return;
     m_pages->setCurrentIndex(row);
@@ -99,18 +124,6 @@ CalibrationFlow::CalibrationFlow(QWidget* parent) : QWidget(parent) {
             refreshSummary();
             showStep(CalibrationStepId::Apply);
           });
-  connect(m_apply, &QPushButton::clicked, this, [this] { apply(); });
-  connect(save, &QPushButton::clicked, this, [this] {
-    const QString path =
-        QFileDialog::getSaveFileName(this, "Save vision settings", "vision_settings.json", "JSON (*.json)");
-    if (!path.isEmpty()) saveSettings(path);
-  });
-  connect(load, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, "Load vision settings", {}, "JSON (*.json)");
-    if (!path.isEmpty()) loadSettings(path);
-  });
-  m_steps->setCurrentRow(0);
-  refreshSummary();
 }
 
 void CalibrationFlow::setFrameGrabber(FrameGrabber grabber) {

@@ -81,6 +81,10 @@ class CalibrationFlow : public QWidget {
   void skeletonFrameTaken(const QString& caption);
 
  private:
+  // The parts of the constructor.
+  void addStepPages();
+  QWidget* buildApplyPage();
+  void connectSteps();
   void refreshSummary();
   void settingsEdited(const pipeline::PipelineSettings& settings);
 
