@@ -78,6 +78,29 @@ double cornerCoverage(const std::vector<std::vector<cv::Point2f>>& corners, cv::
 
 StereoCalibrationStep::StereoCalibrationStep(QWidget* parent) : QWidget(parent) {
   auto* root = new QHBoxLayout(this);
+  root->addLayout(buildCameraViews(), 1);
+
+  auto* side_panel = new QWidget;
+  side_panel->setFixedWidth(400);
+  auto* side = new QVBoxLayout(side_panel);
+  side->setContentsMargins(0, 0, 0, 0);
+  root->addWidget(side_panel);
+
+  side->addWidget(buildFileBox());
+  side->addWidget(buildBoardBox());
+  side->addWidget(buildResultBox());
+  side->addStretch(1);
+
+  createLiveTimer();
+  connectBoardSettings();
+  setBoard(m_board);
+  setWorkingDistance(m_distance_m);
+  refreshStatus();
+  showResult();
+}
+
+// The introduction above the two camera views.
+QLayout* StereoCalibrationStep::buildCameraViews() {
   auto* views = new QVBoxLayout;
   auto* intro = new QLabel(
       "Load the rig's calibration file, or show a printed chessboard to both cameras at a dozen "
@@ -90,24 +113,41 @@ StereoCalibrationStep::StereoCalibrationStep(QWidget* parent) : QWidget(parent) 
   pair->addWidget(m_left);
   pair->addWidget(m_right);
   views->addLayout(pair, 1);
-  root->addLayout(views, 1);
+  return views;
+}
 
-  auto* side_panel = new QWidget;
-  side_panel->setFixedWidth(400);
-  auto* side = new QVBoxLayout(side_panel);
-  side->setContentsMargins(0, 0, 0, 0);
-  root->addWidget(side_panel);
-
+// Loading and saving the calibration file.
+QGroupBox* StereoCalibrationStep::buildFileBox() {
   auto* file_box = new QGroupBox("Calibration file");
   auto* file_layout = new QHBoxLayout(file_box);
   auto* load = new QPushButton("Load…");
   auto* save = new QPushButton("Save…");
   file_layout->addWidget(load);
   file_layout->addWidget(save);
-  side->addWidget(file_box);
+  connect(load, &QPushButton::clicked, this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, "Load stereo calibration", {},
+                                                      "Calibration (*.yml *.yaml *.xml *.json)");
+    if (!path.isEmpty()) loadFile(path);
+  });
+  connect(save, &QPushButton::clicked, this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, "Save stereo calibration",
+                                                      "stereo_calibration.yml", "YAML (*.yml)");
+    if (!path.isEmpty()) saveFile(path);
+  });
+  return file_box;
+}
 
+// Chessboard capture: the board and its detection, then capturing pairs and calibrating.
+QGroupBox* StereoCalibrationStep::buildBoardBox() {
   auto* board_box = new QGroupBox("Chessboard capture");
   auto* form = new QFormLayout(board_box);
+  addBoardSettingRows(form);
+  addCaptureRows(form);
+  return board_box;
+}
+
+// The board's inner corners and square side, the working distance and the live detection switch.
+void StereoCalibrationStep::addBoardSettingRows(QFormLayout* form) {
   m_cols = new QSpinBox;
   m_cols->setRange(2, 30);
   m_rows = new QSpinBox;
@@ -131,6 +171,10 @@ StereoCalibrationStep::StereoCalibrationStep(QWidget* parent) : QWidget(parent) 
   m_live_box = new QCheckBox("Live detection");
   m_live_box->setChecked(true);
   form->addRow(m_live_box);
+}
+
+// The capture and calibrate buttons with the pair count and the calibration's progress.
+void StereoCalibrationStep::addCaptureRows(QFormLayout* form) {
   auto* buttons = new QHBoxLayout;
   m_capture = new QPushButton("Capture pair");
   auto* clear = new QPushButton("Clear pairs");
@@ -145,20 +189,26 @@ StereoCalibrationStep::StereoCalibrationStep(QWidget* parent) : QWidget(parent) 
   m_progress = new QProgressBar;
   m_progress->setVisible(false);
   form->addRow(m_progress);
-  side->addWidget(board_box);
+  connect(m_capture, &QPushButton::clicked, this, [this] { capturePair(); });
+  connect(clear, &QPushButton::clicked, this, [this] { clearPairs(); });
+  connect(m_calibrate, &QPushButton::clicked, this, [this] { startCalibration(); });
+}
 
+// The calibration in use: its origin, RMS and epipolar error (showResult).
+QGroupBox* StereoCalibrationStep::buildResultBox() {
   auto* result_box = new QGroupBox("Calibration in use");
   auto* result_layout = new QVBoxLayout(result_box);
   m_result = new QLabel;
   m_result->setWordWrap(true);
   m_result->setTextInteractionFlags(Qt::TextSelectableByMouse);
   result_layout->addWidget(m_result);
-  side->addWidget(result_box);
-  side->addStretch(1);
+  return result_box;
+}
 
-  // One shot, started again after each detection: the detection runs on the GUI thread, so the
-  // next one waits at least three times as long as the last took (the window stays responsive
-  // on a slow machine).
+// The live detection's timer. One shot, started again after each detection: the detection runs
+// on the GUI thread, so the next one waits at least three times as long as the last took (the
+// window stays responsive on a slow machine).
+void StereoCalibrationStep::createLiveTimer() {
   m_timer = new QTimer(this);
   m_timer->setSingleShot(true);
   m_timer->setInterval(kLiveIntervalMs);
@@ -168,19 +218,10 @@ StereoCalibrationStep::StereoCalibrationStep(QWidget* parent) : QWidget(parent) 
     if (m_live_box->isChecked()) refreshLive();
     m_timer->start(std::max<int>(kLiveIntervalMs, static_cast<int>(3 * cost.elapsed())));
   });
-  connect(load, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, "Load stereo calibration", {},
-                                                      "Calibration (*.yml *.yaml *.xml *.json)");
-    if (!path.isEmpty()) loadFile(path);
-  });
-  connect(save, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, "Save stereo calibration",
-                                                      "stereo_calibration.yml", "YAML (*.yml)");
-    if (!path.isEmpty()) saveFile(path);
-  });
-  connect(m_capture, &QPushButton::clicked, this, [this] { capturePair(); });
-  connect(clear, &QPushButton::clicked, this, [this] { clearPairs(); });
-  connect(m_calibrate, &QPushButton::clicked, this, [this] { startCalibration(); });
+}
+
+// The board's size and the working distance as they are edited.
+void StereoCalibrationStep::connectBoardSettings() {
   auto board_changed = [this] {
     m_board.inner_corners = {m_cols->value(), m_rows->value()};
     m_board.square_m = m_square->value() / 1000.0;
@@ -192,10 +233,6 @@ StereoCalibrationStep::StereoCalibrationStep(QWidget* parent) : QWidget(parent) 
     m_distance_m = d;
     showResult();
   });
-  setBoard(m_board);
-  setWorkingDistance(m_distance_m);
-  refreshStatus();
-  showResult();
 }
 
 StereoCalibrationStep::~StereoCalibrationStep() {

@@ -15,7 +15,10 @@
 
 class QCheckBox;
 class QDoubleSpinBox;
+class QFormLayout;
+class QGroupBox;
 class QLabel;
+class QLayout;
 class QProgressBar;
 class QPushButton;
 class QSpinBox;
@@ -85,6 +88,16 @@ class StereoCalibrationStep : public QWidget {
   void hideEvent(QHideEvent* event) override;
 
  private:
+  // The parts of the constructor.
+  QLayout* buildCameraViews();
+  QGroupBox* buildFileBox();
+  QGroupBox* buildBoardBox();
+  void addBoardSettingRows(QFormLayout* form);
+  void addCaptureRows(QFormLayout* form);
+  QGroupBox* buildResultBox();
+  void createLiveTimer();
+  void connectBoardSettings();
+
   void showResult();
   void refreshStatus();
   void drawDetections(const std::vector<cv::Point2f>& left, const std::vector<cv::Point2f>& right);
