@@ -11,18 +11,13 @@
 #include "mask_preview.h"
 #include "reachlab/widgets/palette.h"
 #include "reachlab/widgets/stereo_view.h"
+#include "step_page.h"
 #include "vision_calibration_steps.h"
 
 namespace reachlab::widgets {
 namespace {
 
 constexpr int kMaxMisses = 150;  // ~5 s at the timer's rate without a new frame: give up
-
-QLabel* wrapped(const QString& text) {
-  auto* label = new QLabel(text);
-  label->setWordWrap(true);
-  return label;
-}
 
 QString error(const QString& text) {
   return "<span style='color:#ff7070'>" + text.toHtmlEscaped() + "</span>";
@@ -31,25 +26,15 @@ QString error(const QString& text) {
 }  // namespace
 
 BackgroundStep::BackgroundStep(QWidget* parent) : QWidget(parent), m_timer(new QTimer(this)) {
-  auto* root = new QHBoxLayout(this);
-  auto* column = new QVBoxLayout;
-  column->addWidget(wrapped(
+  const StepPage page = buildStepPage(
+      *this,
       "Without a green screen the person is found as what differs from the empty room. Ask the subject to "
       "step out of view, then capture one second of the empty scene. The views show the learned scene; "
       "once the subject is back, Preview shows what the silhouette keeps (in colour). Shadows and light "
-      "changes stay background."));
-  auto* views = new QHBoxLayout;
-  m_views[0] = new StereoView("Left camera");
-  m_views[1] = new StereoView("Right camera");
-  views->addWidget(m_views[0]);
-  views->addWidget(m_views[1]);
-  column->addLayout(views, 1);
-  root->addLayout(column, 1);
-
-  auto* side_panel = new QWidget;
-  side_panel->setFixedWidth(400);
-  auto* side = new QVBoxLayout(side_panel);
-  side->setContentsMargins(0, 0, 0, 0);
+      "changes stay background.",
+      "Left camera", "Right camera");
+  m_views = page.views;
+  QVBoxLayout* side = page.side;
   auto* box = new QGroupBox("Empty scene");
   auto* form = new QVBoxLayout(box);
   m_capture = new QPushButton("Capture the empty scene (1 s)");
@@ -58,12 +43,11 @@ BackgroundStep::BackgroundStep(QWidget* parent) : QWidget(parent), m_timer(new Q
   form->addWidget(m_capture);
   form->addWidget(preview);
   form->addWidget(m_clear);
-  m_status = wrapped("");
+  m_status = wrappedLabel("");
   m_status->setTextFormat(Qt::RichText);
   form->addWidget(m_status);
   side->addWidget(box);
   side->addStretch(1);
-  root->addWidget(side_panel);
 
   m_timer->setInterval(33);
   connect(m_timer, &QTimer::timeout, this, [this] { captureFrame(); });

@@ -6,6 +6,7 @@
 
 #include <QString>
 #include <QWidget>
+#include <array>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <utility>
@@ -64,7 +65,7 @@ class BackgroundStep : public QWidget {
   double m_fraction[2] = {0.0, 0.0};
 
   QTimer* m_timer;
-  StereoView* m_views[2];
+  std::array<StereoView*, 2> m_views{};
   QLabel* m_status;
   QPushButton* m_capture;
   QPushButton* m_clear;

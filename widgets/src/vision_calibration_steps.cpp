@@ -17,17 +17,12 @@
 #include "mask_preview.h"
 #include "reachlab/widgets/image_overlay.h"
 #include "reachlab/widgets/stereo_view.h"
+#include "step_page.h"
 
 namespace reachlab::widgets {
 namespace {
 
 constexpr Rgb kSkinTint{255, 60, 220};
-
-QLabel* wrapped(const QString& text) {
-  auto* label = new QLabel(text);
-  label->setWordWrap(true);
-  return label;
-}
 
 // The blobs' ellipses as overlay polylines.
 void addBlobs(const std::vector<pipeline::SkinBlob>& blobs, ImageOverlay& overlay) {
@@ -85,24 +80,14 @@ SegmentationPreview previewSegmentation(const cv::Mat& bgr, const pipeline::Pipe
 // ---------------------------------------------------------------- chroma key
 
 ChromaKeyStep::ChromaKeyStep(QWidget* parent) : QWidget(parent) {
-  auto* root = new QHBoxLayout(this);
-  auto* column = new QVBoxLayout;
-  column->addWidget(wrapped(
+  const StepPage page = buildStepPage(
+      *this,
       "Ask the subject to step out of view and capture a few frames of the empty background; then learn "
-      "the key colour. The views show what the silhouette keeps (in colour) on the current frame."));
-  auto* views = new QHBoxLayout;
-  m_left = new StereoView("Left camera · silhouette");
-  m_right = new StereoView("Right camera · silhouette");
-  views->addWidget(m_left);
-  views->addWidget(m_right);
-  column->addLayout(views, 1);
-  root->addLayout(column, 1);
-
-  auto* side_panel = new QWidget;
-  side_panel->setFixedWidth(400);
-  auto* side = new QVBoxLayout(side_panel);
-  side->setContentsMargins(0, 0, 0, 0);
-  root->addWidget(side_panel);
+      "the key colour. The views show what the silhouette keeps (in colour) on the current frame.",
+      "Left camera · silhouette", "Right camera · silhouette");
+  m_left = page.views[0];
+  m_right = page.views[1];
+  QVBoxLayout* side = page.side;
   auto* box = new QGroupBox("Chroma key");
   auto* form = new QFormLayout(box);
   auto* capture = new QPushButton("Capture background frame");
@@ -127,7 +112,7 @@ ChromaKeyStep::ChromaKeyStep(QWidget* parent) : QWidget(parent) {
   form->addRow("Min. saturation", m_saturation);
   auto* preview = new QPushButton("Preview on the current frame");
   form->addRow(preview);
-  m_status = wrapped("");
+  m_status = wrappedLabel("");
   form->addRow(m_status);
   side->addWidget(box);
   side->addStretch(1);
@@ -245,27 +230,17 @@ void ChromaKeyStep::showPreview(const cv::Mat& left, const cv::Mat& right, const
 // ---------------------------------------------------------------- skin sampling
 
 SkinSamplingStep::SkinSamplingStep(QWidget* parent) : QWidget(parent) {
-  auto* root = new QHBoxLayout(this);
-  auto* column = new QVBoxLayout;
-  column->addWidget(
-      wrapped("Freeze a frame with the hands in view, then click on the back of a hand (either view, a few "
-              "clicks on both hands). The views show the skin pixels the model keeps (magenta) and the blobs "
-              "found."));
-  auto* views = new QHBoxLayout;
-  m_left = new StereoView("Left camera · skin");
-  m_right = new StereoView("Right camera · skin");
-  views->addWidget(m_left);
-  views->addWidget(m_right);
-  column->addLayout(views, 1);
-  root->addLayout(column, 1);
+  const StepPage page = buildStepPage(
+      *this,
+      "Freeze a frame with the hands in view, then click on the back of a hand (either view, a few "
+      "clicks on both hands). The views show the skin pixels the model keeps (magenta) and the blobs "
+      "found.",
+      "Left camera · skin", "Right camera · skin");
+  m_left = page.views[0];
+  m_right = page.views[1];
   for (StereoView* v : {m_left, m_right})
     if (auto* surface = v->findChild<QVTKOpenGLNativeWidget*>()) surface->installEventFilter(this);
-
-  auto* side_panel = new QWidget;
-  side_panel->setFixedWidth(400);
-  auto* side = new QVBoxLayout(side_panel);
-  side->setContentsMargins(0, 0, 0, 0);
-  root->addWidget(side_panel);
+  QVBoxLayout* side = page.side;
   auto* box = new QGroupBox("Skin samples");
   auto* form = new QFormLayout(box);
   auto* grab = new QPushButton("Freeze the current frame");
@@ -277,7 +252,7 @@ SkinSamplingStep::SkinSamplingStep(QWidget* parent) : QWidget(parent) {
   form->addRow("Sample radius", m_radius);
   auto* clear = new QPushButton("Clear samples");
   form->addRow(clear);
-  m_status = wrapped("");
+  m_status = wrappedLabel("");
   form->addRow(m_status);
   side->addWidget(box);
   side->addStretch(1);
