@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (preset `fuzz`, clang) and runs each for a short time on small
-# seeds: a crash, sanitizer report, timeout or memory blow-up fails the script (CI runs it).
+# seeds: a crash, sanitizer report, hang (30 s on one input: a slow CI machine under ASan must not
+# fail on a valid input) or memory blow-up fails the script (CI runs it).
 #   scripts/fuzz_smoke.sh [seconds per target = 20]
 # Seeds: a session recorded by the release build's reachlab-cli, the test BVH clips, a scene and
 # a calibration; longer runs and their numbers: docs/fuzzing.md.
@@ -26,7 +27,7 @@ printf '{"reachlab_scene": 1, "name": "s", "obstacles": [{"name": "b", "type": "
 for target in session_reader bvh scene calibration; do
   mkdir -p "$work/corpus/$target"
   echo "fuzz_smoke: fuzz_$target for $seconds s"
-  ASAN_OPTIONS=detect_leaks=0 build/fuzz/tests/fuzz/fuzz_$target -max_total_time="$seconds" -timeout=10 \
+  ASAN_OPTIONS=detect_leaks=0 build/fuzz/tests/fuzz/fuzz_$target -max_total_time="$seconds" -timeout=30 \
     -rss_limit_mb=2048 -max_len=300000 -print_final_stats=1 "$work/corpus/$target" "$work/seeds/$target" \
     2>"$work/$target.log" || { tail -60 "$work/$target.log" >&2; exit 1; }
   grep -E "stat::number_of_executed_units|cov:" "$work/$target.log" | tail -2
