@@ -77,3 +77,7 @@ set_tests_properties(architecture.layering PROPERTIES LABELS architecture)
 if(REACHLAB_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+# include/ is the API: a public header no other library uses belongs in its library's src/.
+add_test(NAME architecture.public_headers_are_used
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/private_headers.py)
+set_tests_properties(architecture.public_headers_are_used PROPERTIES LABELS architecture)
