@@ -56,7 +56,7 @@ struct EffectorTracker::PairingOptions {
 
 EffectorTracker::EffectorTracker(const StereoCalibration& calibration, const ik::Skeleton& skeleton)
     : m_calib(calibration), m_skeleton(skeleton) {
-  m_candidates.reserve(16 * 16);
+  m_candidates.reserve(kMaxItems * kMaxItems);  // every left item with every right one: no per-frame growth
 }
 
 void EffectorTracker::configure(const Tracking2DSettings& tracking2d, const Tracking3DSettings& tracking3d) {
