@@ -71,18 +71,11 @@ def session_trials(gui, cli, work, table, truncation_count, flip_count):
         # A damaged copy is clean when the window does what the CLI's reader does with it.
         cli_accepts = ft.run([cli, "--json", "info", path]).code == 0
         r = gui_run(gui, ["--open-session", path, "--seek", "10"], shot)
-        if r.timed_out:
-            outcome = "hang"
-        elif r.signal is not None or r.code in (134, 139):
-            outcome = "crash"
-        elif r.code == 0:
+        outcome = ft.classify_bad(r)
+        if outcome == "silent-wrong" and (cli_accepts or "reachlab: warning:" in r.err):
             # Opened: right when the CLI's reader reads it too, or when the window says what is
             # damaged (as `report` warns and skips an analysis it cannot read).
-            outcome = "clean" if cli_accepts or "reachlab: warning:" in r.err else "silent-wrong"
-        elif r.code == 3 and r.err.strip():
             outcome = "clean"
-        else:
-            outcome = "wrong exit"
         table.add(kind, outcome, f"{what} -> {ft.describe(r)} (cli info {'accepts' if cli_accepts else 'refuses'})")
 
     for what, path in ft.truncations(base, work, truncation_count):

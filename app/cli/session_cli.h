@@ -33,13 +33,9 @@ inline std::unique_ptr<sessions::SessionReader> openSession(const std::string& p
 // not use instead of passing over the damage in silence.
 inline void checkAnalyses(const sessions::SessionReader& reader, bool warn_only) {
   try {
-    for (const auto& name : reader.analysisNames()) {
-      try {
-        reader.readAnalysis(name);
-      } catch (const sessions::FormatError& e) {
-        if (!warn_only) throw;
-        std::cerr << "reachlab-cli: warning: " << e.what() << " (analysis '" << name << "' skipped)\n";
-      }
+    for (const auto& d : sessions::damagedAnalyses(reader)) {
+      if (!warn_only) throw InputError(d.message);
+      std::cerr << "reachlab-cli: warning: " << d.message << " (analysis '" << d.name << "' skipped)\n";
     }
   } catch (const sessions::FormatError& e) {
     throw InputError(e.what());

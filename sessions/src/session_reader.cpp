@@ -507,4 +507,16 @@ Analysis SessionReader::readAnalysis(const std::string& name) const {
   }
 }
 
+std::vector<DamagedAnalysis> damagedAnalyses(const SessionReader& reader) {
+  std::vector<DamagedAnalysis> damaged;
+  for (const auto& name : reader.analysisNames()) {
+    try {
+      reader.readAnalysis(name);
+    } catch (const FormatError& e) {
+      damaged.push_back({name, e.what()});
+    }
+  }
+  return damaged;
+}
+
 }  // namespace reachlab::sessions

@@ -120,13 +120,12 @@ bool SessionPlayer::open(const QString& path) {
 // A damaged analysis is said on opening (as `report` warns), not only when it is picked.
 void SessionPlayer::noteDamagedAnalyses() {
   m_analysis_notes.clear();
-  for (const auto& name : m_reader->analysisNames()) {
-    try {
-      m_reader->readAnalysis(name);
-    } catch (const std::exception& e) {
+  try {
+    for (const auto& d : sessions::damagedAnalyses(*m_reader))
       m_analysis_notes << QString("Analysis '%1' is damaged and cannot be shown: %2")
-                              .arg(QString::fromStdString(name), QString::fromStdString(e.what()));
-    }
+                              .arg(QString::fromStdString(d.name), QString::fromStdString(d.message));
+  } catch (const std::exception& e) {  // /analyses itself
+    m_analysis_notes << QString("The stored analyses cannot be read: %1").arg(e.what());
   }
 }
 

@@ -51,4 +51,15 @@ class SessionReader {
   std::unique_ptr<Impl> m_impl;
 };
 
+// A stored analysis that does not read, and the reader's message why.
+struct DamagedAnalysis {
+  std::string name;
+  std::string message;
+};
+// Reads every stored analysis (all their data: damage shows only when read, through the
+// datasets' checksums) and lists those that fail, in name order. What `info` refuses a file
+// for, `report` and `export` warn about, and the session player says on opening. Throws
+// FormatError when /analyses itself is damaged.
+std::vector<DamagedAnalysis> damagedAnalyses(const SessionReader& reader);
+
 }  // namespace reachlab::sessions
