@@ -19,6 +19,7 @@ namespace {
 // head exactly (people level the eyes as they lean), and at the wrists' level that residual
 // pulled the wrists 1.5–3 mm off their goals on truth goals; one shared level costs the same
 // as two separate ones would in accuracy (measured) and keeps a level free for extra tasks.
+// On the Pelvis body the head task sits on the wrists' level instead (see the constructor).
 // Extra tasks keep the Paper numbering (PikExtraTask::level: 2 = the shoulders' level),
 // mapped by solverLevel().
 constexpr int kComLevel = 0, kWristLevel = 1, kTrunkLevel = 2;
@@ -143,8 +144,14 @@ PikSolver::PikSolver(const Skeleton& skeleton, const PikSettings& settings)
     // how far the real neck bent, which the rigid model head cannot copy; with all 3 rows the
     // trunk was driven into S-curves against its limits (back one way, thorax the other) to
     // lower the head, worse shoulders and elbows and 4–8x more clamped joints per step.
-    // On legs (the Pelvis body) its height too: a lower head is a knee bend.
-    m_head_task = m_ik.addTask(detail::taskConfig(kTrunkLevel, pelvisBody() ? 3 : 2, settings.head));
+    // On legs (the Pelvis body) its height too: a lower head is a knee bend, and the head
+    // shares the wrists' level. Below them, a wrist goal the clicked arm cannot quite reach
+    // (a few millimetres of click error in its length) folded the legged body to bring the
+    // shoulder down: the model head 0.3-0.7 m low in bend-low-shelf's bow (seed 2). Beside
+    // them the two observations share the miss. Chosen on the tuning subset: mean of the nine
+    // columns, seeds 1 / 2 / 3, 26.7 / 21.1 / 26.2 mm below the wrists, 25.2 / 21.0 / 25.6 beside.
+    const int head_level = pelvisBody() ? kWristLevel : kTrunkLevel;
+    m_head_task = m_ik.addTask(detail::taskConfig(head_level, pelvisBody() ? 3 : 2, settings.head));
     m_facing_task = m_ik.addTask(detail::taskConfig(kTrunkLevel, 1, {f.damping, f.max_error}));
     m_ik.jacobian(m_facing_task).setZero();
   }
@@ -200,6 +207,7 @@ void PikSolver::reset() {
   m_feet = FeetState::standing(m_model.skeleton());
   m_rest_ankles_xy = 0.5 * (m_feet.ankle_W[0] + m_feet.ankle_W[1]).head<2>();
   m_balance_target = m_model.restComXY();
+  m_target_follows_cog = false;
   m_kin.ankle_goal_W = m_feet.ankle_W;
   m_kin.pelvis_yaw = 0.0;
   forwardKinematics(m_model, m_model.restAngles(), m_kin);
@@ -361,7 +369,12 @@ double PikSolver::facingWeight(const EffectorGoals& goals) {
 }
 
 Eigen::Vector2d PikSolver::balanceError() const {
-  return ik::balanceError(m_model, m_kin, m_balance_target, m_settings.balance_lateral_tolerance);
+  // The lateral tolerance stands in for the stance's width while the target is a fixed point
+  // (the calibration CoM). A target that follows the measured CoG sideways is the person's own
+  // CoM: the tolerance would only make the model's CoM stop short of it (weight-shift-knee-bend,
+  // true goals: the CoM 40 mm short over the stance leg in every frame of the shift).
+  const double lateral_tolerance = m_target_follows_cog ? 0.0 : m_settings.balance_lateral_tolerance;
+  return ik::balanceError(m_model, m_kin, m_balance_target, lateral_tolerance);
 }
 
 void PikSolver::balanceJacobian() {

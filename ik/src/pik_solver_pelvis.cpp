@@ -43,6 +43,7 @@ void PikSolver::standOnFeet(const EffectorGoals& goals) {
   m_feet.update(m_model.skeleton(), goals);
   const Skeleton& skeleton = m_model.skeleton();
   const SupportPolygon support = supportPolygon(m_feet, skeleton.subject_height);
+  m_target_follows_cog = goals.cog_W.has_value() && m_settings.balance_target.cog_weight.y() > 0.0;
   m_balance_target = ik::balanceTarget(m_feet, support, m_model.restComXY() - m_rest_ankles_xy, goals.cog_W,
                                        m_settings.balance_target);
   m_kin.ankle_goal_W = m_feet.ankle_W;

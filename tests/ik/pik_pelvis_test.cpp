@@ -83,6 +83,31 @@ TEST(PikPelvis, AStepMovesTheAnkleAndThePelvisGoesOverTheNewSupport) {
   EXPECT_GT(pelvisCentre(kin).y() - 0.5 * (sk.rest(Joint::HipLeft) + sk.rest(Joint::HipRight)).y(), 0.015);
 }
 
+// A weight shift over one leg, seen as the silhouette CoG moving sideways: balance puts the model's
+// CoM on it. The stance tolerance (balance_lateral_tolerance, 4 cm) is for a fixed target; with it
+// the CoM stopped 4 cm short of a measured one (weight-shift-knee-bend, true goals: 40 mm in every
+// frame of the shift).
+TEST(PikPelvis, AWeightShiftSeenThroughTheCogPutsTheCentreOfMassOnIt) {
+  const Skeleton sk = defaultSkeleton(1.75);
+  PikSolver solver(sk, pelvisSettings());
+  EffectorGoals goals;
+  goals.head_W = sk.rest(Joint::Head);
+  goals.wrist_left_W = solver.kinematics().position(Joint::WristLeft);
+  goals.wrist_right_W = solver.kinematics().position(Joint::WristRight);
+  const Eigen::Vector3d rest_com = solver.kinematics().com_W;
+  const Eigen::Vector3d shift(0.0, 0.06, 0.0);
+  goals.cog_W = rest_com + shift;
+  *goals.head_W += 0.5 * shift;  // the upright trunk goes along, less than the hips
+  for (int frame = 0; frame < 30; ++frame) solver.solve(goals);
+  const BodyKinematics& kin = solver.kinematics();
+  std::printf("[pik pelvis] CoG 60 mm to the left: model CoM %.1f mm, pelvis %.1f mm to the left\n",
+              1e3 * (kin.com_W.y() - rest_com.y()),
+              1e3 * (pelvisCentre(kin).y() - 0.5 * (sk.rest(Joint::HipLeft) + sk.rest(Joint::HipRight)).y()));
+  EXPECT_NEAR(solver.balanceTarget().y(), goals.cog_W->y(), 1e-9);  // inside the support: unclamped
+  EXPECT_NEAR(kin.com_W.y(), goals.cog_W->y(), 3e-3);
+  EXPECT_LT(std::abs(kin.com_W.x() - solver.balanceTarget().x()), 3e-3);
+}
+
 // A hanging arm is nearly straight: its elbow moves ~sqrt(2 δ · upper · fore / arm) off the
 // shoulder-wrist line for a shoulder-wrist distance δ short of the arm (2 mm -> ~25 mm). A vision
 // head a millimetre or two high used to lift the pelvis (the knees had room to straighten) and the

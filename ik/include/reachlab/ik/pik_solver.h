@@ -251,6 +251,7 @@ class PikSolver final : public PostureSolver {
   std::array<int, 2> m_leg_task{-1, -1};  // ReachLab: leg extension range, per side
   FeetState m_feet;
   Eigen::Vector2d m_balance_target = Eigen::Vector2d::Zero();
+  bool m_target_follows_cog = false;  // this frame's target follows a measured CoG sideways
   Eigen::Vector2d m_rest_ankles_xy = Eigen::Vector2d::Zero();  // mid-point of the calibration ankles
   double m_rest_ankles_z = 0.0;                                // their mean height
   double m_standing_head_z = 0.0;  // the model head's height in the calibration posture
