@@ -157,6 +157,11 @@ PikSolver::PikSolver(const Skeleton& skeleton, const PikSettings& settings)
   }
   for (int s = 0; s < 2; ++s)
     m_shoulder_task[s] = m_ik.addTask(detail::taskConfig(kShoulderLevel, 3, settings.shoulder));
+  // The reach beyond the arm (wrist_within_reach): the shoulder is drawn toward a wrist goal out
+  // of the arm's reach on the trunk level, in the null space of balance, the wrists and the head.
+  if (reachlab && pelvisBody() && settings.wrist_within_reach)
+    for (int s = 0; s < 2; ++s)
+      m_reach_task[s] = m_ik.addTask(detail::taskConfig(kTrunkLevel, 3, settings.wrist));
   for (const PikExtraTask& extra : settings.extra_tasks) {
     if (extra.joint == Joint::WristLeft || extra.joint == Joint::WristRight || extra.joint == Joint::Foot ||
         isLegJoint(extra.joint))
@@ -258,8 +263,19 @@ void PikSolver::armErrors(const EffectorGoals& goals, double& sum) {
     m_ik.setActive(m_wrist_task[s], wrist_goal[s]->has_value());
     if (*wrist_goal[s]) {
       auto& e = m_ik.error(m_wrist_task[s]);
-      e = **wrist_goal[s] - m_kin.position(wristOf(side));
+      const Eigen::Vector3d target = wristTarget(side, **wrist_goal[s]);
+      e = target - m_kin.position(wristOf(side));
       countConverging(e.norm(), sum);
+      if (m_reach_task[s] >= 0) {
+        // What the arm cannot reach, asked of the shoulder (counted: a goal the body can reach
+        // by moving the trunk is not "converged" until it is reached).
+        const Eigen::Vector3d beyond = **wrist_goal[s] - target;
+        m_ik.setActive(m_reach_task[s], beyond.squaredNorm() > 0.0);
+        m_ik.error(m_reach_task[s]) = beyond;
+        countConverging(beyond.norm(), sum);
+      }
+    } else if (m_reach_task[s] >= 0) {
+      m_ik.setActive(m_reach_task[s], false);
     }
     auto& e = m_ik.error(m_shoulder_task[s]);
     // The shoulder's place on the thorax (without the clavicle's lift): the attraction holds
@@ -401,6 +417,10 @@ void PikSolver::computeJacobians() {
     if (pelvisBody())
       for (int d : {0, 1, 5}) m_jacobian.col(d).setZero();
     m_ik.jacobian(m_shoulder_task[s]) = m_jacobian;
+    if (m_reach_task[s] >= 0 && m_ik.active(m_reach_task[s])) {
+      pointJacobian(m_model, m_kin, shoulderOf(side), m_jacobian, ClavicleColumns::WithoutClavicle);
+      m_ik.jacobian(m_reach_task[s]) = m_jacobian;
+    }
   }
   if (m_head_task >= 0 && m_ik.active(m_head_task)) {
     pointJacobian(m_model, m_kin, Joint::Head, m_jacobian);
@@ -585,7 +605,8 @@ const Posture& PikSolver::solve(const EffectorGoals& goals, int max_steps) {
       break;  // the error sum reached a constant value
     }
   }
-  if (status == SolveStatus::MaxSteps) {
+  // Converged too: on legs a wrist goal out of reach is met where the arm reaches toward it.
+  if (status == SolveStatus::MaxSteps || status == SolveStatus::Converged) {
     const std::array<const std::optional<Eigen::Vector3d>*, 2> wrist_goal = {&goals.wrist_left_W,
                                                                              &goals.wrist_right_W};
     for (int s = 0; s < 2; ++s) {

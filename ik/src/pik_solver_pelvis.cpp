@@ -20,6 +20,15 @@ Eigen::Vector3d PikSolver::shoulderTarget(Side side) const {
          Eigen::Vector3d(c * offset.x() - sn * offset.y(), sn * offset.x() + c * offset.y(), offset.z());
 }
 
+Eigen::Vector3d PikSolver::wristTarget(Side side, const Eigen::Vector3d& goal) const {
+  if (!pelvisBody() || !m_settings.wrist_within_reach) return goal;
+  const Eigen::Vector3d& shoulder = m_kin.position(shoulderOf(side));
+  const Eigen::Vector3d to_goal = goal - shoulder;
+  const double reach = m_model.armLength(side);
+  const double distance = to_goal.norm();
+  return distance > reach ? Eigen::Vector3d(shoulder + (reach / distance) * to_goal) : goal;
+}
+
 double PikSolver::legOvershoot(int side) const {
   const Side s = static_cast<Side>(side);
   const double leg = m_model.skeleton().thigh_length[side] + m_model.skeleton().shank_length[side];

@@ -197,6 +197,41 @@ TEST(SolverSettingsJson, PikHierarchyRoundTripsAndDefaultsToReachLab) {
             std::string::npos);
 }
 
+// The legged body (layout pelvis) and its settings are stored, so a session recorded on it is
+// reanalysed on it; a "body" written before the layout was stored ran the virtual foot.
+TEST(SolverSettingsJson, ThePikBodyLayoutAndItsLegSettingsRoundTrip) {
+  ik::PikSettings s;
+  s.body.layout = ik::BodyLayout::Pelvis;
+  s.body.pelvis_rhythm = 0.8;
+  s.body.lumbar_lateral_share = 0.4;
+  s.body.max_leg_extension = 0.99;
+  s.body.min_leg_extension = 0.5;
+  s.body.pelvis_limits.upper[ik::dofIndex(ik::BodyDof::PelvisHeight)] = 0.05;
+  s.wrist_within_reach = false;
+  s.leg.damping = 0.004;
+  s.balance_target.cog_weight = Eigen::Vector2d(0.25, 0.75);
+  s.balance_target.margin = 0.03;
+  s.pelvis_joint_weights[2] = 0.2;
+  const std::string json = pikSettingsToJson(s);
+  const ik::PikSettings t = pikSettingsFromJson(json);
+  EXPECT_EQ(t.body.layout, ik::BodyLayout::Pelvis);
+  EXPECT_EQ(t.body.pelvis_rhythm, 0.8);
+  EXPECT_EQ(t.body.lumbar_lateral_share, 0.4);
+  EXPECT_EQ(t.body.max_leg_extension, 0.99);
+  EXPECT_EQ(t.body.min_leg_extension, 0.5);
+  EXPECT_EQ(t.body.pelvis_limits.upper, s.body.pelvis_limits.upper);
+  EXPECT_EQ(t.body.pelvis_limits.lower, s.body.pelvis_limits.lower);
+  EXPECT_FALSE(t.wrist_within_reach);
+  EXPECT_EQ(t.leg.damping, 0.004);
+  EXPECT_EQ(t.balance_target.cog_weight, s.balance_target.cog_weight);
+  EXPECT_EQ(t.balance_target.margin, 0.03);
+  EXPECT_EQ(t.pelvis_joint_weights, s.pelvis_joint_weights);
+  EXPECT_NE(json.find("\"layout\": \"pelvis\""), std::string::npos);
+  EXPECT_EQ(pikSettingsFromJson(R"({"body": {"neck_lean": 0.45}})").body.layout, ik::BodyLayout::VirtualFoot);
+  EXPECT_NE(pikErrorOf(R"({"body": {"layout": "stilts"}})").find("body.layout"), std::string::npos);
+  EXPECT_NE(pikErrorOf(R"({"balance_target": {"margin": 0.5}})").find("margin"), std::string::npos);
+}
+
 TEST(SolverSettingsJson, BadPikInputNamesTheField) {
   EXPECT_NE(pikErrorOf(R"({"stepz": 5})").find("stepz"), std::string::npos);
   EXPECT_NE(pikErrorOf(R"({"steps": 0})").find("steps"), std::string::npos);

@@ -261,19 +261,32 @@ std::string pikSettingsToJson(const ik::PikSettings& s) {
                       {"counts_for_convergence", e.counts_for_convergence}});
   j["extra_tasks"] = extras;
   const ik::MassDistribution& m = s.body.mass;
-  j["body"] = {{"limits", {{"lower", perDof(s.body.limits.lower)}, {"upper", perDof(s.body.limits.upper)}}},
-               {"mass_model", kMassModelNames[static_cast<std::size_t>(s.body.mass_model)]},
-               {"full_body", balanceMassesJson(s.body.full_body)},
-               {"mass",
-                {{"lower_body", m.lower_body},
-                 {"back", m.back},
-                 {"thorax", m.thorax},
-                 {"lower_body_fraction", m.lower_body_fraction},
-                 {"back_fraction", m.back_fraction},
-                 {"thorax_fraction", m.thorax_fraction}}},
-               {"neck_lean", s.body.neck_lean},
-               {"clavicle_elevation_ratio", s.body.clavicle_elevation_ratio},
-               {"clavicle_onset", s.body.clavicle_onset}};
+  j["wrist_within_reach"] = s.wrist_within_reach;
+  j["leg"] = taskJson(s.leg);
+  j["balance_target"] = {{"cog_weight", {s.balance_target.cog_weight.x(), s.balance_target.cog_weight.y()}},
+                         {"margin", s.balance_target.margin}};
+  j["pelvis_joint_weights"] = perDof(s.pelvis_joint_weights);
+  j["body"] = {
+      {"layout", std::string(ik::layoutName(s.body.layout))},
+      {"limits", {{"lower", perDof(s.body.limits.lower)}, {"upper", perDof(s.body.limits.upper)}}},
+      {"pelvis_limits",
+       {{"lower", perDof(s.body.pelvis_limits.lower)}, {"upper", perDof(s.body.pelvis_limits.upper)}}},
+      {"pelvis_rhythm", s.body.pelvis_rhythm},
+      {"lumbar_lateral_share", s.body.lumbar_lateral_share},
+      {"max_leg_extension", s.body.max_leg_extension},
+      {"min_leg_extension", s.body.min_leg_extension},
+      {"mass_model", kMassModelNames[static_cast<std::size_t>(s.body.mass_model)]},
+      {"full_body", balanceMassesJson(s.body.full_body)},
+      {"mass",
+       {{"lower_body", m.lower_body},
+        {"back", m.back},
+        {"thorax", m.thorax},
+        {"lower_body_fraction", m.lower_body_fraction},
+        {"back_fraction", m.back_fraction},
+        {"thorax_fraction", m.thorax_fraction}}},
+      {"neck_lean", s.body.neck_lean},
+      {"clavicle_elevation_ratio", s.body.clavicle_elevation_ratio},
+      {"clavicle_onset", s.body.clavicle_onset}};
   return j.dump(2);
 }
 
@@ -282,12 +295,22 @@ namespace {
 // "body": the PIK body model's limits, masses and shoulder girdle.
 void readBodyModel(const json& body_json, ik::BodyModelOptions& body) {
   ObjectReader b(body_json, "body");
-  if (const json* l = b.object("limits")) {
-    ObjectReader lr(*l, "body.limits");
-    readPerDof(lr, "lower", body.limits.lower);
-    readPerDof(lr, "upper", body.limits.upper);
-    lr.finish();
-  }
+  // Every writer has written "body"; those before its "layout" (2026-12-24) ran the virtual foot,
+  // so a "body" without it is read as that (a reanalysis repeats what was recorded).
+  body.layout = ik::BodyLayout::VirtualFoot;
+  b.choice("layout", body.layout, ik::kBodyLayoutNames);
+  for (auto [key, limits] :
+       {std::pair{"limits", &body.limits}, std::pair{"pelvis_limits", &body.pelvis_limits}})
+    if (const json* l = b.object(key)) {
+      ObjectReader lr(*l, std::string("body.") + key);
+      readPerDof(lr, "lower", limits->lower);
+      readPerDof(lr, "upper", limits->upper);
+      lr.finish();
+    }
+  b.number("pelvis_rhythm", body.pelvis_rhythm, -kInf, kInf);
+  b.number("lumbar_lateral_share", body.lumbar_lateral_share, -kInf, kInf);
+  b.number("max_leg_extension", body.max_leg_extension, -kInf, kInf);
+  b.number("min_leg_extension", body.min_leg_extension, -kInf, kInf);
   b.choice("mass_model", body.mass_model, kMassModelNames);
   readBalanceMasses(b, "full_body", body.full_body);
   readMassDistribution(b, "mass", body.mass);
@@ -332,6 +355,17 @@ ik::PikSettings pikSettingsFromJson(const std::string& text) {
   r.number("balance_lateral_tolerance", s.balance_lateral_tolerance, -kInf, kInf);
   readTask(r, "com", s.com);
   readTask(r, "wrist", s.wrist);
+  r.boolean("wrist_within_reach", s.wrist_within_reach);
+  readTask(r, "leg", s.leg);
+  if (const json* o = r.object("balance_target")) {
+    ObjectReader t(*o, "balance_target");
+    std::array<double, 2> cog_weight{s.balance_target.cog_weight.x(), s.balance_target.cog_weight.y()};
+    t.numbers("cog_weight", cog_weight);
+    s.balance_target.cog_weight = Eigen::Vector2d(cog_weight[0], cog_weight[1]);
+    t.number("margin", s.balance_target.margin, -kInf, kInf);
+    t.finish();
+  }
+  readPerDof(r, "pelvis_joint_weights", s.pelvis_joint_weights);
   readTask(r, "shoulder", s.shoulder);
   r.number("rest_gain", s.rest_gain, -kInf, kInf);
   r.number("max_optimisation_norm", s.max_optimisation_norm, -kInf, kInf);

@@ -126,6 +126,19 @@ struct PikSettings {
   // (BodyModelOptions::min/max_leg_extension), one row per leg on the CoM level while outside.
   PikTaskSettings leg{0.002, 0.05};
   PikTaskSettings wrist{0.01, 0.15};
+  // Pelvis body: a wrist goal farther from the model's shoulder than its arm is met by the wrist
+  // at arm's length toward it (on the wrists' level), and what the arm cannot reach is asked of
+  // the shoulder on the trunk level (in the null space of balance, the wrists and the head); the
+  // status still says Unreachable. Tracking, not predicting: a vision wrist the clicked arm
+  // cannot reach is mostly an arm a few millimetres short, or a goal that jumped, and chasing it
+  // at the wrists' level with the floating pelvis and the back folded the legged body (a goal
+  // 1.7 m away: back flexion 1 rad, pelvis 0.27 m back, the posture cycling 0.2 m from frame to
+  // frame). Chosen on the tuning subset (evaluate --suite --pik-body pelvis, PIK5 mean of the
+  // nine columns, seeds 1 / 2 / 3): chased 25.2 / 21.0 / 25.6 mm; the wrist at arm's length and
+  // nothing asked of the shoulder 20.5 / 21.4 / 24.7 (but goals the trunk must lean for were
+  // then never reached); this 21.1 / 21.2 / 23.3. The virtual-foot body (and with it the Paper
+  // hierarchy) always chases the goal.
+  bool wrist_within_reach = true;
   // Shoulders and the rest attraction move the body in the wrists' null space: free to first
   // order, but each step's second-order wrist error grows with their square, so they are
   // kept slow (mm and hundredths of a radian per step) and settle over frames.
@@ -235,6 +248,8 @@ class PikSolver final : public PostureSolver {
   // How far a leg's hip-to-ankle distance lies outside the body's extension range (metres,
   // positive when too long, negative when too short, 0 inside).
   double legOvershoot(int side) const;
+  // The wrist task's target for a goal (wrist_within_reach on the Pelvis body: at arm's length).
+  Eigen::Vector3d wristTarget(Side side, const Eigen::Vector3d& goal) const;
   // Pelvis body: the head task's height goal for a vision head at goal_z (PikSettings::head_height_noise).
   double headHeightGoal(double goal_z) const;
   bool pelvisBody() const { return m_model.layout() == BodyLayout::Pelvis; }
@@ -248,7 +263,8 @@ class PikSolver final : public PostureSolver {
   int m_com_task = -1;
   std::array<int, 2> m_wrist_task{};
   std::array<int, 2> m_shoulder_task{};
-  std::array<int, 2> m_leg_task{-1, -1};  // ReachLab: leg extension range, per side
+  std::array<int, 2> m_leg_task{-1, -1};    // ReachLab: leg extension range, per side
+  std::array<int, 2> m_reach_task{-1, -1};  // Pelvis body, wrist_within_reach: the shoulder toward the goal
   FeetState m_feet;
   Eigen::Vector2d m_balance_target = Eigen::Vector2d::Zero();
   bool m_target_follows_cog = false;  // this frame's target follows a measured CoG sideways
