@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -41,9 +42,10 @@ struct DrawnBody {
 inline const cv::Scalar kGreen(40, 175, 35), kShirt(150, 70, 40), kSkin(125, 155, 215), kHair(30, 45, 70);
 
 // Draws one view of the body. Radii: head 0.10 m, hands 0.045 m; arms and torso as thick
-// shirt-coloured lines and a polygon. Brightness scales every colour (a light change).
+// shirt-coloured lines and a polygon. Brightness scales every colour (a light change). In front
+// of `backdrop` (BGR of the image's size: a room) instead of the green screen when given.
 inline cv::Mat drawView(const StereoCalibration& calib, int view, const DrawnBody& body, double brightness,
-                        std::mt19937& rng, double noise_sigma = 3.0) {
+                        std::mt19937& rng, double noise_sigma = 3.0, const cv::Mat* backdrop = nullptr) {
   auto proj = [&](const Eigen::Vector3d& p) {
     const cv::Point2d q = view == 0 ? projectLeft(calib, p) : projectRight(calib, p);
     return cv::Point(cvRound(q.x), cvRound(q.y));
@@ -61,6 +63,7 @@ inline cv::Mat drawView(const StereoCalibration& calib, int view, const DrawnBod
                colour, cv::FILLED, cv::LINE_8, 4);
   };
   cv::Mat img(calib.image_size, CV_8UC3, scaled(kGreen));
+  if (backdrop) backdrop->convertTo(img, CV_8UC3, brightness);
   const Eigen::Vector3d hip_l(0.0, 0.15, 0.9), hip_r(0.0, -0.15, 0.9);
   std::vector<cv::Point> torso = {proj(body.shoulder_left_W), proj(body.shoulder_right_W), proj(hip_r),
                                   proj(hip_l)};
@@ -97,12 +100,13 @@ inline cv::Mat drawView(const StereoCalibration& calib, int view, const DrawnBod
 }
 
 inline StereoFrame drawFrame(const StereoCalibration& calib, const DrawnBody& body, std::int64_t index,
-                             double brightness, std::mt19937& rng) {
+                             double brightness, std::mt19937& rng,
+                             const std::array<cv::Mat, 2>* room = nullptr) {
   StereoFrame f;
   f.index = index;
   f.t_s = index / 30.0;
-  f.left = drawView(calib, 0, body, brightness, rng);
-  f.right = drawView(calib, 1, body, brightness, rng);
+  f.left = drawView(calib, 0, body, brightness, rng, 3.0, room ? &(*room)[0] : nullptr);
+  f.right = drawView(calib, 1, body, brightness, rng, 3.0, room ? &(*room)[1] : nullptr);
   return f;
 }
 

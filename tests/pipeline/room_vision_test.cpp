@@ -94,8 +94,7 @@ struct RoomStandingWork : ::testing::TestWithParam<std::string> {};
 // of the office's skin-coloured poster while the performer shifts, steps, rises or turns, where
 // it used to shrink to the part still seen (46-105 mm). In the room the head meets the target
 // and nothing swaps; each target the studio meets, the room meets too (overhead-tiptoe's wrists
-// miss in the studio as well: a vision problem, not the room's; bend-low-shelf's lost head, see
-// below).
+// miss in the studio as well: a vision problem, not the room's).
 TEST_P(RoomStandingWork, HeadWithinTargetAndNoWorseThanTheStudio) {
   EvaluationResult runs[2];
   for (int room = 0; room < 2; ++room) {
@@ -118,13 +117,11 @@ TEST_P(RoomStandingWork, HeadWithinTargetAndNoWorseThanTheStudio) {
       EXPECT_LE(room.vision_wrist[side].rmse(), 0.030) << side;
     }
   }
+  // bend-low-shelf's bowed head shows hair only, which in front of the office's brown panel
+  // reads as the panel in shadow: it was lost in 39 of 211 frames until the outline took the
+  // shaded pixels for the hair (RoomDrawn.ABowedHeadsHairBeforeAPanelOfItsColourIsKept).
   if (studio.frames_with_a_lost_goal <= 0.02 * static_cast<double>(studio.frames)) {
-    // A known miss of issue 21, pinned so that it cannot grow unseen: bend-low-shelf's bowed head
-    // shows hair only; the studio measures it from the silhouette's outline (0 frames lost since
-    // 2026-12-24), but in the room the hair's outline merges with a spike of the room above it,
-    // the two views' crowns are 4-5 cm apart and the head is lost in 39 of 211 frames.
-    const double allowed = GetParam() == "bend-low-shelf" ? 39.0 : 0.02 * static_cast<double>(room.frames);
-    EXPECT_LE(static_cast<double>(room.frames_with_a_lost_goal), allowed);
+    EXPECT_LE(static_cast<double>(room.frames_with_a_lost_goal), 0.02 * static_cast<double>(room.frames));
   }
 }
 

@@ -179,13 +179,44 @@ TEST(SceneBackgroundModel, ClassifyAgreesWithThePixelTestEverywhere) {
       learned.mean.convertTo(frame, CV_8UC3, 0.5 + 0.05 * trial);
     }
     model.estimateGain(frame, {});
-    cv::Mat mask(size, CV_8UC1);
-    model.classify(frame, mask);
+    cv::Mat mask(size, CV_8UC1), cues(size, CV_8UC1);
+    model.classify(frame, mask, &cues);
     for (int y = 0; y < size.height; ++y)
-      for (int x = 0; x < size.width; ++x)
-        ASSERT_EQ(mask.at<uchar>(y, x) != 0, model.isSubject(frame.ptr<uchar>(y) + 3 * x, x, y))
+      for (int x = 0; x < size.width; ++x) {
+        const uchar* p = frame.ptr<uchar>(y) + 3 * x;
+        ASSERT_EQ(mask.at<uchar>(y, x) != 0, model.isSubject(p, x, y))
             << "trial " << trial << " at " << x << "," << y;
+        ASSERT_EQ(cues.at<uchar>(y, x), model.cuesOf(p, x, y))
+            << "trial " << trial << " at " << x << "," << y;
+      }
   }
+}
+
+// Something of the scene's colour but darker in front of it is the scene in shadow to the test:
+// not subject, but shaded in the cues (where vision looks for a bowed head's hair), as a real
+// shadow is; the lit scene is neither, the subject is the subject.
+TEST(SceneBackgroundModel, DarkerInTheScenesColourIsShadedNotSubject) {
+  SceneBackgroundModel model = modelOf(learned(2.0));
+  std::mt19937 rng(9);
+  cv::Mat frame = noisy(scene(), 2.0, rng);
+  const cv::Rect hair(4, 4, 8, 8), shadow(20, 4, 8, 8), shirt(36, 4, 8, 8);
+  scaled(frame(hair), 0.6).copyTo(frame(hair));
+  scaled(frame(shadow), 0.75).copyTo(frame(shadow));
+  frame(shirt).setTo(cv::Scalar(150, 70, 45));
+  model.estimateGain(frame, {});
+  cv::Mat mask(kSize, CV_8UC1), cues(kSize, CV_8UC1);
+  model.classify(frame, mask, &cues);
+  const auto count = [&](const cv::Rect& r, uchar cue) {
+    int n = 0;
+    for (int y = r.y; y < r.y + r.height; ++y)
+      for (int x = r.x; x < r.x + r.width; ++x) n += cues.at<uchar>(y, x) == cue;
+    return n;
+  };
+  EXPECT_EQ(subjectPixels(mask, hair), 0);
+  EXPECT_EQ(count(hair, SceneBackgroundModel::kShaded), hair.area());
+  EXPECT_EQ(count(shadow, SceneBackgroundModel::kShaded), shadow.area());
+  EXPECT_EQ(count(shirt, SceneBackgroundModel::kSubjectCue), shirt.area());
+  EXPECT_LE(cv::countNonZero(cues) - hair.area() - shadow.area() - shirt.area(), kSize.area() / 500);
 }
 
 TEST(SceneBackgroundModel, TooFewSceneSamplesKeepTheLastGain) {

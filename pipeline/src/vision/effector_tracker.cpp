@@ -211,7 +211,9 @@ bool EffectorTracker::measureHeadOutline(Track& head, const std::array<ImageSegm
     const cv::Point2d at = detail::project(m_calib, v, predicted);
     const cv::Point2d side = detail::project(m_calib, v, predicted + radius_m * X_WC.rotation().col(0));
     if (!detail::finite(at) || !detail::finite(side)) return false;
-    if (!detail::headCentreFromOutline(silhouette, at, cv::norm(side - at), centre[v])) return false;
+    if (!detail::headCentreFromOutline(silhouette, segmenters[v].sceneCues(), at, cv::norm(side - at),
+                                       centre[v]))
+      return false;
   }
   const Triangulation t = triangulate(m_calib, centre[0], centre[1]);
   if (!t.valid || t.ray_gap > m_tracking3d.max_ray_gap_m) return false;

@@ -5,9 +5,11 @@
 
 namespace reachlab::pipeline::detail {
 
-bool headCentreFromOutline(const cv::Mat& silhouette, cv::Point2d predicted_px, double radius_px,
-                           cv::Point2d& centre_px) {
+bool headCentreFromOutline(const cv::Mat& silhouette, const cv::Mat& scene_cues, cv::Point2d predicted_px,
+                           double radius_px, cv::Point2d& centre_px) {
   if (silhouette.empty() || silhouette.type() != CV_8UC1) return false;
+  const bool cued = !scene_cues.empty();
+  if (cued && (scene_cues.size() != silhouette.size() || scene_cues.type() != CV_8UC1)) return false;
   if (!std::isfinite(predicted_px.x) || !std::isfinite(predicted_px.y) || !(radius_px >= 2.0)) return false;
   // Columns: the head's width and a half on either side of the prediction; rows: from three
   // radii above it (the prediction lags a head that rises) to two below.
@@ -17,10 +19,21 @@ bool headCentreFromOutline(const cv::Mat& silhouette, cv::Point2d predicted_px, 
   const int y1 = std::min(silhouette.rows, static_cast<int>(std::ceil(predicted_px.y + 2.0 * radius_px)) + 1);
   if (x1 - x0 < 3 || y1 - y0 < 3) return false;
   const int min_run = std::max(2, static_cast<int>(radius_px / 3.0));
+  // The subject, and with the empty-scene cues every pixel that test found changed, before the
+  // silhouette dropped small parts (a crown cut off from the body by its hair), or found shaded:
+  // the hair of a bowed head in front of a surface of its colour but lighter (a brown panel)
+  // reads as that surface in shadow. Near the predicted head that is the head: its own shadow
+  // falls elsewhere, and any other shadow triangulates onto the wall or floor it lies on,
+  // outside the track's gate.
+  const auto subject = [&](const uchar* row, const uchar* cues, int x) {
+    return row[x] != 0 || (cues && cues[x] != 0);
+  };
+  const auto cuesRow = [&](int y) { return cued ? scene_cues.ptr<uchar>(y) : nullptr; };
   const auto subjectIn = [&](int y) {
     const uchar* row = silhouette.ptr<uchar>(y);
+    const uchar* cues = cuesRow(y);
     int n = 0;
-    for (int x = x0; x < x1; ++x) n += row[x] != 0;
+    for (int x = x0; x < x1; ++x) n += subject(row, cues, x);
     return n;
   };
   int top = -1;
@@ -39,12 +52,13 @@ bool headCentreFromOutline(const cv::Mat& silhouette, cv::Point2d predicted_px, 
   const int band_end = std::min(y1, top + std::max(2, static_cast<int>(std::ceil(0.6 * radius_px))));
   for (int y = top; y < band_end; ++y) {
     const uchar* row = silhouette.ptr<uchar>(y);
+    const uchar* cues = cuesRow(y);
     for (int x = x0; x < x1; ++x)
-      if (row[x] != 0) {
+      if (subject(row, cues, x)) {
         sum_x += x;
         ++count;
       }
-    full_rows += row[x0] != 0 && row[x1 - 1] != 0;
+    full_rows += subject(row, cues, x0) && subject(row, cues, x1 - 1);
   }
   // Wider than three head radii under its top: the shoulders or the back of a deep bow (seen
   // above the head by cameras higher than it), not the head.

@@ -11,14 +11,17 @@
 namespace reachlab::pipeline::detail {
 
 // In one view: the head's centre (pixels) from `silhouette` (CV_8U, non-zero = subject) in a
-// window around `predicted_px` scaled by the head's radius in pixels. The outline's top row is
+// window around `predicted_px` scaled by the head's radius in pixels; with `scene_cues` (the
+// segmenter's sceneCues(), may be empty) the pixels the empty-scene test found changed (also
+// those the silhouette dropped as small parts) or shaded count as subject too (the hair of a
+// bowed head in front of a surface of its colour). The outline's top row is
 // the first row from the window's top with at least a third of a radius of subject in the
 // head's columns; the centre lies a radius below it, at the mean column of the subject in the
 // 0.6 radius of rows under the top (the crown). False when the window holds no such row, or when the subject
 // reaches the window's top edge (something is higher there: a raised arm, a box), or when the
 // subject under the top spans the whole window in most rows (the back of a deep bow or the
 // shoulders: wider than a head). No allocation.
-bool headCentreFromOutline(const cv::Mat& silhouette, cv::Point2d predicted_px, double radius_px,
-                           cv::Point2d& centre_px);
+bool headCentreFromOutline(const cv::Mat& silhouette, const cv::Mat& scene_cues, cv::Point2d predicted_px,
+                           double radius_px, cv::Point2d& centre_px);
 
 }  // namespace reachlab::pipeline::detail

@@ -183,14 +183,18 @@ void ImageSegmenter::reset() {
 // The subject is what differs from the empty scene; skin is looked for later, inside it only.
 // Without a learned scene nothing is subject: the state the GUI shows until one is captured.
 void ImageSegmenter::classifyAgainstScene(const cv::Mat& bgr) {
+  m_cues.create(bgr.size(), CV_8UC1);
   if (!m_scene || !m_scene->ready() || m_scene->learned().mean.size() != bgr.size()) {
-    for (int y = 0; y < m_raw.rows; ++y) std::memset(m_raw.ptr<unsigned char>(y), 0, m_raw.cols);
+    for (int y = 0; y < m_raw.rows; ++y) {
+      std::memset(m_raw.ptr<unsigned char>(y), 0, m_raw.cols);
+      std::memset(m_cues.ptr<unsigned char>(y), 0, m_cues.cols);
+    }
     return;
   }
   m_scene->estimateGain(bgr, m_subject_area);
   // Noise speckles all over the image would stretch the work box (cleanUp) to the whole
   // image: outside the box of dense blocks they are cleared here, inside the opening does.
-  const cv::Rect dense = m_scene->classify(bgr, m_raw);
+  const cv::Rect dense = m_scene->classify(bgr, m_raw, &m_cues);
   for (int y = 0; y < m_raw.rows; ++y) {
     unsigned char* row = m_raw.ptr<unsigned char>(y);
     if (y < dense.y || y >= dense.y + dense.height) {
@@ -205,6 +209,7 @@ void ImageSegmenter::classifyAgainstScene(const cv::Mat& bgr) {
 void ImageSegmenter::classify(const cv::Mat& bgr, const ColourClassifier& classifier) {
   m_raw.create(bgr.size(), CV_8UC1);
   m_skin.create(bgr.size(), CV_8UC1);
+  if (!m_use_scene) m_cues.release();
   if (m_use_scene) {
     classifyAgainstScene(bgr);
     cleanUp();

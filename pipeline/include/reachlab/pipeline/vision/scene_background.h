@@ -77,12 +77,23 @@ class SceneBackgroundModel {
   // 255 where `bgr` is subject, 0 where it is the scene (lit, shadowed or highlighted), in
   // `subject` (CV_8UC1 of the image's size, allocated by the caller). Returns the box of the
   // 4x4 blocks holding at least 3 subject pixels: where something is, without the isolated
-  // noise speckles strewn over the whole image (empty: nothing).
-  cv::Rect classify(const cv::Mat& bgr, cv::Mat& subject);
+  // noise speckles strewn over the whole image (empty: nothing). With `cues` (CV_8UC1 of the
+  // image's size, allocated by the caller) also what the test saw in each pixel (cuesOf).
+  cv::Rect classify(const cv::Mat& bgr, cv::Mat& subject, cv::Mat* cues = nullptr);
   // The same test for the one pixel (x, y) whose BGR colour is `p` (after estimateGain).
   bool isSubject(const unsigned char* p, int x, int y) const {
     const unsigned char* e = m_mean8.ptr<unsigned char>(y) + 3 * x;
     return differs(p, e, m_energy.ptr<float>(y)[x], m_noise.ptr<float>(y)[x]);
+  }
+  // A scene pixel darker than the scene beyond the noise, of its colour: a shadow, or something
+  // of the scene's colour but darker in front of it (dark hair before a brown panel). Which of
+  // the two only the place can tell: vision looks for a bowed head's hair there (head_outline.h).
+  static constexpr unsigned char kSubjectCue = 1;  // what classify's `subject` sets
+  static constexpr unsigned char kShaded = 2;
+  // The cues classify gives the pixel (x, y) of colour `p`: kSubjectCue, kShaded or 0.
+  unsigned char cuesOf(const unsigned char* p, int x, int y) const {
+    const unsigned char* e = m_mean8.ptr<unsigned char>(y) + 3 * x;
+    return cues(p, e, m_energy.ptr<float>(y)[x], m_noise.ptr<float>(y)[x]);
   }
   // The model's empty-scene colour (BGR, rounded) at (x, y).
   const unsigned char* modelPixel(int x, int y) const { return m_mean8.ptr<unsigned char>(y) + 3 * x; }
@@ -98,7 +109,7 @@ class SceneBackgroundModel {
   void refreshRow(int y);
   void refreshThresholds();
   void classifyRow(const unsigned char* p, const unsigned char* e, const float* energy, const float* noise,
-                   unsigned char* out, int n) const;
+                   unsigned char* out, unsigned char* cues, int n) const;
   // alpha = ie / ee is the brightness ratio; the brightness change (1 - alpha)|E| is compared
   // with the noise, the colour distortion |I - alpha E|^2 = ii - ie^2 / ee with the noise plus
   // a fraction of alpha|E| (both sides times ee: no division).
@@ -110,6 +121,12 @@ class SceneBackgroundModel {
     const bool too_dark = ie < m_lo * ee && beyond_noise;
     const bool too_bright = ie > m_hi * ee && beyond_noise;
     return too_dark || too_bright || ii * ee - m_c1 * ie * ie > te;
+  }
+  unsigned char cues(const unsigned char* p, const unsigned char* e, float ee, float noise) const {
+    if (differs(p, e, ee, noise)) return kSubjectCue;
+    const float ie = static_cast<float>(p[0] * e[0] + p[1] * e[1] + p[2] * e[2]);
+    const float te = noise * ee, drop = ee - ie;
+    return drop > 0.0f && drop * drop > te ? kShaded : 0;
   }
 
   BackgroundImage m_learned;

@@ -112,6 +112,9 @@ class ImageSegmenter {
 
   const cv::Mat& silhouette() const { return m_silhouette; }  // CV_8U, 255 = subject
   const cv::Mat& skin() const { return m_skin; }              // CV_8U, 255 = skin inside the silhouette box
+  // With the EmptyScene method, what the empty-scene test saw in each pixel, before any clean-up
+  // (SceneBackgroundModel::cuesOf); empty with the other methods.
+  const cv::Mat& sceneCues() const { return m_cues; }
   cv::Rect silhouetteBox() const { return m_box; }
   const SilhouetteMoments& moments() const { return m_moments; }
 
@@ -140,6 +143,7 @@ class ImageSegmenter {
   SceneBackgroundModel* m_scene = nullptr;
   cv::Rect m_subject_area;  // the last silhouette box found, padded: the scene model's blind spot
   cv::Mat m_raw, m_skin, m_tmp, m_silhouette;
+  cv::Mat m_cues;                  // EmptyScene only, see sceneCues()
   ComponentLabeller m_components;  // the silhouette's, then the skin's (one at a time)
   BinaryMorphology m_morphology;
   int m_open_radius = 0, m_close_radius = 0;
