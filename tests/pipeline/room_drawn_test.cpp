@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 
 #include "drawn_scene.h"
 #include "reachlab/pipeline/vision/scene_background.h"
@@ -102,6 +103,73 @@ TEST(RoomDrawn, ABowedHeadsHairBeforeAPanelOfItsColourIsKept) {
     worst = std::max(worst, run.error(Effector::Head, body.head_W));
   }
   EXPECT_LT(worst, 0.03);
+}
+
+// How much of a hand half in front of cardboard of nearly its colour the segmentation keeps, as
+// silhouette and as skin, with the hysteresis' `weak_fraction`.
+struct HandKept {
+  double silhouette = 0.0, skin = 0.0;  // shares of the hand's pixels before the cardboard
+};
+
+HandKept handBeforeCardboard(double weak_fraction) {
+  const cv::Size size(160, 120);
+  const cv::Rect card(80, 0, 80, 120);
+  cv::Mat room(size, CV_8UC3, kWall);
+  room(card).setTo(cv::Scalar(80, 132, 175));  // the lab's boxes
+  PipelineSettings settings;
+  settings.segmentation.method = SegmentationMethod::EmptyScene;
+  settings.segmentation.scene_weak_fraction = weak_fraction;
+  std::mt19937 rng(3);
+  BackgroundLearner learner;
+  learner.start(size);
+  std::string error;
+  for (int i = 0; i < 15; ++i) EXPECT_TRUE(learner.add(noisy(room, rng), noisy(room, rng), error)) << error;
+  StereoBackground background;
+  EXPECT_TRUE(learner.finish(background).ok);
+  SceneBackgroundModel model;
+  model.configure(settings.segmentation);
+  model.setLearned(background.views[0]);
+  ImageSegmenter segmenter;
+  segmenter.configure(settings);
+  segmenter.setSceneModel(&model);
+  ColourClassifier classifier;
+  classifier.configure(settings.segmentation, settings.skin);
+  cv::Mat frame = room.clone();
+  const cv::Point centre(80, 60);
+  cv::ellipse(frame, centre, cv::Size(22, 12), 20.0, 0.0, 360.0, cv::Scalar(117, 145, 196), cv::FILLED);
+  cv::Mat hand(size, CV_8UC1, cv::Scalar(0));
+  cv::ellipse(hand, centre, cv::Size(22, 12), 20.0, 0.0, 360.0, cv::Scalar(255), cv::FILLED);
+  hand(cv::Rect(0, 0, card.x, size.height)).setTo(0);  // the half before the cardboard
+  std::vector<SkinBlob> blobs;
+  blobs.reserve(16);
+  segmenter.process(noisy(frame, rng), classifier, blobs);
+  HandKept kept;
+  int n = 0, silhouette = 0, skin = 0;
+  const cv::Rect box = segmenter.silhouetteBox();
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      if (!hand.at<uchar>(y, x)) continue;
+      ++n;
+      silhouette += segmenter.silhouette().at<uchar>(y, x) != 0;
+      skin += box.contains({x, y}) && segmenter.skin().at<uchar>(y, x) != 0;
+    }
+  kept.silhouette = static_cast<double>(silhouette) / n;
+  kept.skin = static_cast<double>(skin) / n;
+  return kept;
+}
+
+// Skin in front of cardboard of nearly its colour passes the empty-scene test in most pixels but
+// not all: noise left it speckled and the opening erased the hand's part there (far-lateral-reach's
+// right hand before the lab's boxes: 40 mm). The hysteresis keeps what passes a weaker test next
+// to what passes the test.
+TEST(RoomDrawn, AHandBeforeCardboardOfNearlyItsColourIsKeptWhole) {
+  const HandKept with = handBeforeCardboard(SegmentationSettings{}.scene_weak_fraction);
+  const HandKept without = handBeforeCardboard(1.0);
+  std::printf("hand before cardboard kept: silhouette %.3f, skin %.3f (without the hysteresis %.3f, %.3f)\n",
+              with.silhouette, with.skin, without.silhouette, without.skin);
+  EXPECT_GE(with.silhouette, 0.98);
+  EXPECT_GE(with.skin, 0.95);
+  EXPECT_LT(without.skin, 0.9);  // what the hysteresis is for
 }
 
 }  // namespace

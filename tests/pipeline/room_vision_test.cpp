@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <string>
+#include <tuple>
 
 #include "reachlab/pipeline/evaluation/evaluation.h"
 #include "reachlab/pipeline/performer/performer_motion.h"
@@ -55,61 +57,76 @@ SyntheticSourceOptions roomOptions(const std::string& motion, int style) {
   return o;
 }
 
-// A motion's name as a test name (gtest allows no '-').
-std::string motionTestName(const ::testing::TestParamInfo<std::string>& info) {
-  std::string n = info.param;
+// A motion in a room style (0 office, 1 workshop, 2 lab); as a test name, no '-' (gtest).
+using MotionInRoom = std::tuple<std::string, int>;
+
+std::string roomName(int style) {
+  static const char* const names[] = {"office", "workshop", "lab"};
+  return names[style];
+}
+
+std::string motionInRoomName(const ::testing::TestParamInfo<MotionInRoom>& info) {
+  std::string n = std::get<0>(info.param) + "_" + roomName(std::get<1>(info.param));
   for (char& c : n)
     if (c == '-') c = '_';
   return n;
 }
 
-struct RoomAcceptance : ::testing::TestWithParam<std::string> {};
-
-// The targets in the office room (the one with skin-coloured wood and a portrait), the
-// whole live pipeline as `reachlab-cli evaluate --motion M --background room` runs it.
-TEST_P(RoomAcceptance, HeadWristsLostFramesAndSwapsWithinTarget) {
+EvaluationResult evaluateIn(const std::string& motion, int style) {
   EvaluationOptions o;
-  o.source.motion = GetParam();
-  applyBackdrop(o, Backdrop::Room);
+  o.source.motion = motion;
+  if (style >= 0) {
+    applyBackdrop(o, Backdrop::Room);
+    o.source.appearance.room_style = style;
+  } else {
+    applyBackdrop(o, Backdrop::Studio);
+  }
   const EvaluationResult r = runEvaluation(o);
-  const double frames = static_cast<double>(r.frames);
-  std::printf("%-18s room: head %.1f, wrists %.1f / %.1f mm RMS; lost %zu/%zu/%zu of %lld; swaps %zu\n",
-              GetParam().c_str(), 1e3 * r.vision_head.rmse(), 1e3 * r.vision_wrist[0].rmse(),
-              1e3 * r.vision_wrist[1].rmse(), r.lost_frames[0], r.lost_frames[1], r.lost_frames[2],
-              static_cast<long long>(r.frames), r.swap_frames);
+  std::printf(
+      "%-24s %-8s: head %.1f, wrists %.1f / %.1f mm RMS; lost %zu/%zu/%zu, frames with a lost goal %zu of "
+      "%lld; "
+      "swaps %zu\n",
+      motion.c_str(), style >= 0 ? roomName(style).c_str() : "studio", 1e3 * r.vision_head.rmse(),
+      1e3 * r.vision_wrist[0].rmse(), 1e3 * r.vision_wrist[1].rmse(), r.lost_frames[0], r.lost_frames[1],
+      r.lost_frames[2], r.frames_with_a_lost_goal, static_cast<long long>(r.frames), r.swap_frames);
+  return r;
+}
+
+struct RoomAcceptance : ::testing::TestWithParam<MotionInRoom> {};
+
+// The targets in every room (the office with skin-coloured wood and a portrait, the
+// workshop with a wooden crate, the lab with cardboard boxes), the whole live pipeline as
+// `reachlab-cli evaluate --motion M --background room --room-style S` runs it.
+TEST_P(RoomAcceptance, HeadWristsLostFramesAndSwapsWithinTarget) {
+  const EvaluationResult r = evaluateIn(std::get<0>(GetParam()), std::get<1>(GetParam()));
   EXPECT_EQ(r.empty_frames, 30);
   EXPECT_LE(r.vision_head.rmse(), 0.020);
   EXPECT_LE(r.vision_wrist[0].rmse(), 0.030);
   EXPECT_LE(r.vision_wrist[1].rmse(), 0.030);
-  EXPECT_LE(static_cast<double>(r.frames_with_a_lost_goal), 0.02 * frames);
+  EXPECT_LE(static_cast<double>(r.frames_with_a_lost_goal), 0.02 * static_cast<double>(r.frames));
   EXPECT_EQ(r.swap_frames, 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(BuiltinMotions, RoomAcceptance, ::testing::ValuesIn(builtinMotionNames()),
-                         motionTestName);
+INSTANTIATE_TEST_SUITE_P(BuiltinMotions, RoomAcceptance,
+                         ::testing::Combine(::testing::ValuesIn(builtinMotionNames()),
+                                            ::testing::Values(0, 1, 2)),
+                         motionInRoomName);
 
-struct RoomStandingWork : ::testing::TestWithParam<std::string> {};
+struct RoomStandingWork : ::testing::TestWithParam<MotionInRoom> {};
 
-// The motions of standing work (not yet under every acceptance test): the head passes in front
-// of the office's skin-coloured poster while the performer shifts, steps, rises or turns, where
-// it used to shrink to the part still seen (46-105 mm). In the room the head meets the target
-// and nothing swaps; each target the studio meets, the room meets too (overhead-tiptoe's wrists
-// miss in the studio as well: a vision problem, not the room's).
+// The motions of standing work (not yet under every acceptance test) in every room: the head
+// passes in front of the office's skin-coloured poster while the performer shifts, steps, rises
+// or turns, where it used to shrink to the part still seen (46-105 mm); bend-low-shelf's bowed
+// head shows hair only, which before the office's brown panel reads as the panel in shadow (lost
+// in 39 of 211 frames until the outline took the shaded pixels for the hair); turn-side-table's
+// hand passes before the workshop's wooden crate (lost in 47 frames until the hysteresis kept
+// it). In the room the head meets the target and nothing swaps; each target the studio meets,
+// the room meets too (overhead-tiptoe's wrists miss in the studio as well: a vision problem, not
+// the room's).
 TEST_P(RoomStandingWork, HeadWithinTargetAndNoWorseThanTheStudio) {
-  EvaluationResult runs[2];
-  for (int room = 0; room < 2; ++room) {
-    EvaluationOptions o;
-    o.source.motion = GetParam();
-    applyBackdrop(o, room ? Backdrop::Room : Backdrop::Studio);
-    runs[room] = runEvaluation(o);
-    const EvaluationResult& r = runs[room];
-    std::printf(
-        "%-24s %-6s: head %.1f, wrists %.1f / %.1f mm RMS; frames with a lost goal %zu of %lld; swaps %zu\n",
-        GetParam().c_str(), room ? "room" : "studio", 1e3 * r.vision_head.rmse(),
-        1e3 * r.vision_wrist[0].rmse(), 1e3 * r.vision_wrist[1].rmse(), r.frames_with_a_lost_goal,
-        static_cast<long long>(r.frames), r.swap_frames);
-  }
-  const EvaluationResult &studio = runs[0], &room = runs[1];
+  const std::string& motion = std::get<0>(GetParam());
+  const EvaluationResult studio = evaluateIn(motion, -1);
+  const EvaluationResult room = evaluateIn(motion, std::get<1>(GetParam()));
   EXPECT_LE(room.vision_head.rmse(), 0.020);
   EXPECT_EQ(room.swap_frames, 0u);
   for (int side = 0; side < 2; ++side) {
@@ -117,16 +134,15 @@ TEST_P(RoomStandingWork, HeadWithinTargetAndNoWorseThanTheStudio) {
       EXPECT_LE(room.vision_wrist[side].rmse(), 0.030) << side;
     }
   }
-  // bend-low-shelf's bowed head shows hair only, which in front of the office's brown panel
-  // reads as the panel in shadow: it was lost in 39 of 211 frames until the outline took the
-  // shaded pixels for the hair (RoomDrawn.ABowedHeadsHairBeforeAPanelOfItsColourIsKept).
   if (studio.frames_with_a_lost_goal <= 0.02 * static_cast<double>(studio.frames)) {
     EXPECT_LE(static_cast<double>(room.frames_with_a_lost_goal), 0.02 * static_cast<double>(room.frames));
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(PendingMotions, RoomStandingWork, ::testing::ValuesIn(pendingMotionNames()),
-                         motionTestName);
+INSTANTIATE_TEST_SUITE_P(PendingMotions, RoomStandingWork,
+                         ::testing::Combine(::testing::ValuesIn(pendingMotionNames()),
+                                            ::testing::Values(0, 1, 2)),
+                         motionInRoomName);
 
 // Per frame, against the renderer's labels: silhouette pixels off the body (the shadow on
 // floor and wall, the room) and body pixels missed, the shoes' share found, and whether any

@@ -179,21 +179,25 @@ TEST(SceneBackgroundModel, ClassifyAgreesWithThePixelTestEverywhere) {
       learned.mean.convertTo(frame, CV_8UC3, 0.5 + 0.05 * trial);
     }
     model.estimateGain(frame, {});
-    cv::Mat mask(size, CV_8UC1), cues(size, CV_8UC1);
-    model.classify(frame, mask, &cues);
+    cv::Mat mask(size, CV_8UC1);
+    model.classify(frame, mask);
     for (int y = 0; y < size.height; ++y)
       for (int x = 0; x < size.width; ++x) {
         const uchar* p = frame.ptr<uchar>(y) + 3 * x;
         ASSERT_EQ(mask.at<uchar>(y, x) != 0, model.isSubject(p, x, y))
             << "trial " << trial << " at " << x << "," << y;
-        ASSERT_EQ(cues.at<uchar>(y, x), model.cuesOf(p, x, y))
-            << "trial " << trial << " at " << x << "," << y;
+        const uchar cues = model.cuesOf(p, x, y);
+        ASSERT_EQ((cues & SceneBackgroundModel::kSubjectCue) != 0, model.isSubject(p, x, y));
+        if (cues & SceneBackgroundModel::kSubjectCue) {
+          ASSERT_TRUE(cues & SceneBackgroundModel::kWeak);
+        }
+        ASSERT_EQ(model.passesWeakTest(p, x, y), (cues & SceneBackgroundModel::kWeak) != 0);
       }
   }
 }
 
 // Something of the scene's colour but darker in front of it is the scene in shadow to the test:
-// not subject, but shaded in the cues (where vision looks for a bowed head's hair), as a real
+// not subject, but shaded in its cues (where vision looks for a bowed head's hair), as a real
 // shadow is; the lit scene is neither, the subject is the subject.
 TEST(SceneBackgroundModel, DarkerInTheScenesColourIsShadedNotSubject) {
   SceneBackgroundModel model = modelOf(learned(2.0));
@@ -204,19 +208,47 @@ TEST(SceneBackgroundModel, DarkerInTheScenesColourIsShadedNotSubject) {
   scaled(frame(shadow), 0.75).copyTo(frame(shadow));
   frame(shirt).setTo(cv::Scalar(150, 70, 45));
   model.estimateGain(frame, {});
-  cv::Mat mask(kSize, CV_8UC1), cues(kSize, CV_8UC1);
-  model.classify(frame, mask, &cues);
   const auto count = [&](const cv::Rect& r, uchar cue) {
     int n = 0;
     for (int y = r.y; y < r.y + r.height; ++y)
-      for (int x = r.x; x < r.x + r.width; ++x) n += cues.at<uchar>(y, x) == cue;
+      for (int x = r.x; x < r.x + r.width; ++x)
+        n += (model.cuesOf(frame.ptr<uchar>(y) + 3 * x, x, y) & cue) != 0;
     return n;
   };
-  EXPECT_EQ(subjectPixels(mask, hair), 0);
+  const cv::Rect all(0, 0, kSize.width, kSize.height);
+  EXPECT_EQ(count(hair, SceneBackgroundModel::kSubjectCue), 0);
   EXPECT_EQ(count(hair, SceneBackgroundModel::kShaded), hair.area());
   EXPECT_EQ(count(shadow, SceneBackgroundModel::kShaded), shadow.area());
   EXPECT_EQ(count(shirt, SceneBackgroundModel::kSubjectCue), shirt.area());
-  EXPECT_LE(cv::countNonZero(cues) - hair.area() - shadow.area() - shirt.area(), kSize.area() / 500);
+  EXPECT_EQ(count(shirt, SceneBackgroundModel::kShaded), 0);
+  EXPECT_LE(count(all, SceneBackgroundModel::kShaded) - hair.area() - shadow.area(), kSize.area() / 500);
+}
+
+// The hysteresis' weaker test (scene_weak_fraction of the chroma fraction and of the highlight's
+// excess) passes what differs a little less than the test wants: skin a little nearer the colour
+// of the cardboard behind it, a highlight somewhat too bright; at 1 it is the test itself.
+TEST(SceneBackgroundModel, TheWeakerTestPassesWhatIsNearlySubject) {
+  BackgroundImage card;
+  card.mean = cv::Mat(kSize, CV_32FC3, cv::Scalar(80, 132, 175));  // the lab's cardboard
+  card.spread = cv::Mat(kSize, CV_32FC1, cv::Scalar(2.0));
+  for (const double weak : {0.5, 1.0}) {
+    SegmentationSettings settings;
+    settings.scene_weak_fraction = weak;
+    SceneBackgroundModel model;
+    model.configure(settings);
+    model.setLearned(card);
+    const unsigned char skin[3] = {117, 145, 196};      // colour distortion 26 grey levels, the bound 23
+    const unsigned char nearly[3] = {108, 146, 195};    // 18: over the weaker test's 13
+    const unsigned char brighter[3] = {100, 165, 219};  // 1.25 times as bright, the bound 1.35
+    const unsigned char card_pixel[3] = {81, 131, 176};
+    EXPECT_TRUE(model.isSubject(skin, 3, 3));
+    EXPECT_TRUE(model.passesWeakTest(skin, 3, 3));
+    EXPECT_FALSE(model.isSubject(nearly, 3, 3));
+    EXPECT_FALSE(model.isSubject(brighter, 3, 3));
+    EXPECT_EQ(model.passesWeakTest(nearly, 3, 3), weak < 1.0) << weak;
+    EXPECT_EQ(model.passesWeakTest(brighter, 3, 3), weak < 1.0) << weak;
+    EXPECT_FALSE(model.passesWeakTest(card_pixel, 3, 3));
+  }
 }
 
 TEST(SceneBackgroundModel, TooFewSceneSamplesKeepTheLastGain) {

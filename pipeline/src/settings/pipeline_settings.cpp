@@ -38,6 +38,7 @@ void readImageStages(ObjectReader& root, PipelineSettings& s) {
     r.number("scene_shadow_min", x.scene_shadow_min, 0.0, 1.0);
     r.number("scene_highlight_max", x.scene_highlight_max, 1.0, 10.0);
     r.number("scene_min_spread", x.scene_min_spread, 0.1, 50.0);
+    r.number("scene_weak_fraction", x.scene_weak_fraction, 0.0, 1.0);
     r.number("scene_update_rate", x.scene_update_rate, 0.0, 0.25);
     r.finish();
   }
@@ -151,6 +152,7 @@ json write(const PipelineSettings& s) {
                        {"scene_shadow_min", g.scene_shadow_min},
                        {"scene_highlight_max", g.scene_highlight_max},
                        {"scene_min_spread", g.scene_min_spread},
+                       {"scene_weak_fraction", g.scene_weak_fraction},
                        {"scene_update_rate", g.scene_update_rate}};
   j["skin"] = {{"mean_rg", s.skin.mean_rg},
                {"cov_rg", s.skin.cov_rg},

@@ -206,14 +206,11 @@ bool EffectorTracker::measureHeadOutline(Track& head, const std::array<ImageSegm
   const Eigen::Vector3d predicted = head.kalman.position();
   std::array<cv::Point2d, 2> centre;
   for (int v = 0; v < 2; ++v) {
-    const cv::Mat& silhouette = segmenters[v].silhouette();
     const Eigen::Isometry3d X_WC = v == 0 ? m_calib.X_WCl : m_calib.X_WCr();
     const cv::Point2d at = detail::project(m_calib, v, predicted);
     const cv::Point2d side = detail::project(m_calib, v, predicted + radius_m * X_WC.rotation().col(0));
     if (!detail::finite(at) || !detail::finite(side)) return false;
-    if (!detail::headCentreFromOutline(silhouette, segmenters[v].sceneCues(), at, cv::norm(side - at),
-                                       centre[v]))
-      return false;
+    if (!detail::headCentreFromOutline(segmenters[v], at, cv::norm(side - at), centre[v])) return false;
   }
   const Triangulation t = triangulate(m_calib, centre[0], centre[1]);
   if (!t.valid || t.ray_gap > m_tracking3d.max_ray_gap_m) return false;

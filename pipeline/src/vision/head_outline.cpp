@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "reachlab/pipeline/vision/scene_background.h"
+#include "reachlab/pipeline/vision/segmentation.h"
+
 namespace reachlab::pipeline::detail {
 
-bool headCentreFromOutline(const cv::Mat& silhouette, const cv::Mat& scene_cues, cv::Point2d predicted_px,
-                           double radius_px, cv::Point2d& centre_px) {
+bool headCentreFromOutline(const ImageSegmenter& view, cv::Point2d predicted_px, double radius_px,
+                           cv::Point2d& centre_px) {
+  const cv::Mat& silhouette = view.silhouette();
   if (silhouette.empty() || silhouette.type() != CV_8UC1) return false;
-  const bool cued = !scene_cues.empty();
-  if (cued && (scene_cues.size() != silhouette.size() || scene_cues.type() != CV_8UC1)) return false;
   if (!std::isfinite(predicted_px.x) || !std::isfinite(predicted_px.y) || !(radius_px >= 2.0)) return false;
   // Columns: the head's width and a half on either side of the prediction; rows: from three
   // radii above it (the prediction lags a head that rises) to two below.
@@ -25,15 +27,14 @@ bool headCentreFromOutline(const cv::Mat& silhouette, const cv::Mat& scene_cues,
   // reads as that surface in shadow. Near the predicted head that is the head: its own shadow
   // falls elsewhere, and any other shadow triangulates onto the wall or floor it lies on,
   // outside the track's gate.
-  const auto subject = [&](const uchar* row, const uchar* cues, int x) {
-    return row[x] != 0 || (cues && cues[x] != 0);
+  constexpr unsigned char kCues = SceneBackgroundModel::kSubjectCue | SceneBackgroundModel::kShaded;
+  const auto subject = [&](const uchar* row, int x, int y) {
+    return row[x] != 0 || (view.sceneCueAt(x, y) & kCues) != 0;
   };
-  const auto cuesRow = [&](int y) { return cued ? scene_cues.ptr<uchar>(y) : nullptr; };
   const auto subjectIn = [&](int y) {
     const uchar* row = silhouette.ptr<uchar>(y);
-    const uchar* cues = cuesRow(y);
     int n = 0;
-    for (int x = x0; x < x1; ++x) n += subject(row, cues, x);
+    for (int x = x0; x < x1; ++x) n += subject(row, x, y);
     return n;
   };
   int top = -1;
@@ -52,13 +53,12 @@ bool headCentreFromOutline(const cv::Mat& silhouette, const cv::Mat& scene_cues,
   const int band_end = std::min(y1, top + std::max(2, static_cast<int>(std::ceil(0.6 * radius_px))));
   for (int y = top; y < band_end; ++y) {
     const uchar* row = silhouette.ptr<uchar>(y);
-    const uchar* cues = cuesRow(y);
     for (int x = x0; x < x1; ++x)
-      if (subject(row, cues, x)) {
+      if (subject(row, x, y)) {
         sum_x += x;
         ++count;
       }
-    full_rows += subject(row, cues, x0) && subject(row, cues, x1 - 1);
+    full_rows += subject(row, x0, y) && subject(row, x1 - 1, y);
   }
   // Wider than three head radii under its top: the shoulders or the back of a deep bow (seen
   // above the head by cameras higher than it), not the head.

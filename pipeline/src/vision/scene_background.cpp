@@ -245,6 +245,10 @@ void SceneBackgroundModel::refreshThresholds() {
   m_lo = static_cast<float>(m_settings.scene_shadow_min * m_gain);
   m_hi = static_cast<float>(m_settings.scene_highlight_max * m_gain);
   m_c1 = 1.0f + static_cast<float>(m_settings.scene_chroma_fraction * m_settings.scene_chroma_fraction);
+  const double weak = std::clamp(m_settings.scene_weak_fraction, 0.0, 1.0);
+  m_hi_weak = static_cast<float>((1.0 + weak * (m_settings.scene_highlight_max - 1.0)) * m_gain);
+  const double chroma_weak = weak * m_settings.scene_chroma_fraction;
+  m_c1_weak = 1.0f + static_cast<float>(chroma_weak * chroma_weak);
 }
 
 namespace {
@@ -270,13 +274,10 @@ inline void toFloat(const cv::v_uint8x16& v, cv::v_float32x4 (&f)[4]) {
 // operations in the same order as differs() (the integer dot products are exact in float), so
 // both give the same mask.
 void SceneBackgroundModel::classifyRow(const unsigned char* p, const unsigned char* e, const float* energy,
-                                       const float* noise, unsigned char* out, unsigned char* cues_out,
-                                       int n) const {
+                                       const float* noise, unsigned char* out, int n) const {
   int x = 0;
 #if CV_SIMD128
   const cv::v_float32x4 lo = cv::v_setall_f32(m_lo), hi = cv::v_setall_f32(m_hi), c1 = cv::v_setall_f32(m_c1);
-  const cv::v_float32x4 zero = cv::v_setzero_f32();
-  const cv::v_uint8x16 subject_bit = cv::v_setall_u8(kSubjectCue), shaded_bit = cv::v_setall_u8(kShaded);
   for (; x + 16 <= n; x += 16) {
     cv::v_uint8x16 pb, pg, pr, eb, eg, er;
     cv::v_load_deinterleave(p + 3 * x, pb, pg, pr);
@@ -284,7 +285,7 @@ void SceneBackgroundModel::classifyRow(const unsigned char* p, const unsigned ch
     cv::v_float32x4 fpb[4], fpg[4], fpr[4], feb[4], feg[4], fer[4];
     toFloat(pb, fpb), toFloat(pg, fpg), toFloat(pr, fpr);
     toFloat(eb, feb), toFloat(eg, feg), toFloat(er, fer);
-    cv::v_uint32x4 mask[4], shaded[4];
+    cv::v_uint32x4 mask[4];
     for (int k = 0; k < 4; ++k) {
       const cv::v_float32x4 ie = fpb[k] * feb[k] + fpg[k] * feg[k] + fpr[k] * fer[k];
       const cv::v_float32x4 ii = fpb[k] * fpb[k] + fpg[k] * fpg[k] + fpr[k] * fpr[k];
@@ -294,29 +295,17 @@ void SceneBackgroundModel::classifyRow(const unsigned char* p, const unsigned ch
       const cv::v_float32x4 too_dark = (ie < lo * ee) & beyond_noise;
       const cv::v_float32x4 too_bright = (ie > hi * ee) & beyond_noise;
       const cv::v_float32x4 other_colour = ii * ee - c1 * ie * ie > te;
-      const cv::v_float32x4 subject = too_dark | too_bright | other_colour;
-      mask[k] = cv::v_reinterpret_as_u32(subject);
-      shaded[k] = cv::v_reinterpret_as_u32((drop > zero) & beyond_noise & ~subject);
+      mask[k] = cv::v_reinterpret_as_u32(too_dark | too_bright | other_colour);
     }
-    const cv::v_uint8x16 subject8 = cv::v_pack(cv::v_pack(mask[0], mask[1]), cv::v_pack(mask[2], mask[3]));
-    cv::v_store(out + x, subject8);
-    if (cues_out) {
-      const cv::v_uint8x16 shaded8 =
-          cv::v_pack(cv::v_pack(shaded[0], shaded[1]), cv::v_pack(shaded[2], shaded[3]));
-      cv::v_store(cues_out + x, (subject8 & subject_bit) | (shaded8 & shaded_bit));
-    }
+    cv::v_store(out + x, cv::v_pack(cv::v_pack(mask[0], mask[1]), cv::v_pack(mask[2], mask[3])));
   }
 #endif
-  for (; x < n; ++x) {
-    out[x] = differs(p + 3 * x, e + 3 * x, energy[x], noise[x]) ? 255 : 0;
-    if (cues_out) cues_out[x] = cues(p + 3 * x, e + 3 * x, energy[x], noise[x]);
-  }
+  for (; x < n; ++x) out[x] = differs(p + 3 * x, e + 3 * x, energy[x], noise[x]) ? 255 : 0;
 }
 
-cv::Rect SceneBackgroundModel::classify(const cv::Mat& bgr, cv::Mat& subject, cv::Mat* cues) {
+cv::Rect SceneBackgroundModel::classify(const cv::Mat& bgr, cv::Mat& subject) {
   CV_Assert(ready() && bgr.type() == CV_8UC3 && bgr.size() == m_mean.size());
   CV_Assert(subject.type() == CV_8UC1 && subject.size() == bgr.size());
-  CV_Assert(!cues || (cues->type() == CV_8UC1 && cues->size() == bgr.size()));
   constexpr int kBlock = 4, kMinInBlock = 3;
   const int block_cols = (bgr.cols + kBlock - 1) / kBlock;
   m_block_counts.assign(static_cast<std::size_t>(block_cols), 0);  // sized by setLearned
@@ -328,7 +317,7 @@ cv::Rect SceneBackgroundModel::classify(const cv::Mat& bgr, cv::Mat& subject, cv
     const float* energy = m_energy.ptr<float>(y);
     const float* noise = m_noise.ptr<float>(y);
     unsigned char* out = subject.ptr<unsigned char>(y);
-    classifyRow(p, e, energy, noise, out, cues ? cues->ptr<unsigned char>(y) : nullptr, bgr.cols);
+    classifyRow(p, e, energy, noise, out, bgr.cols);
     int x = 0;
     for (; x + kBlock <= bgr.cols; x += kBlock) {  // set bytes of four: 0 or 255 each
       std::uint32_t word;

@@ -180,21 +180,26 @@ void ImageSegmenter::reset() {
     m_mog2 = cv::createBackgroundSubtractorMOG2(m_seg.mog2_history, m_seg.mog2_var_threshold, true);
 }
 
+namespace {
+
+// A row of the hysteresis once no later row looks at it: its joined pixels (1) become subject.
+void finishJoined(unsigned char* row, int n) {
+  for (int x = 0; x < n; ++x) row[x] = row[x] ? 255 : 0;
+}
+
+}  // namespace
+
 // The subject is what differs from the empty scene; skin is looked for later, inside it only.
 // Without a learned scene nothing is subject: the state the GUI shows until one is captured.
 void ImageSegmenter::classifyAgainstScene(const cv::Mat& bgr) {
-  m_cues.create(bgr.size(), CV_8UC1);
   if (!m_scene || !m_scene->ready() || m_scene->learned().mean.size() != bgr.size()) {
-    for (int y = 0; y < m_raw.rows; ++y) {
-      std::memset(m_raw.ptr<unsigned char>(y), 0, m_raw.cols);
-      std::memset(m_cues.ptr<unsigned char>(y), 0, m_cues.cols);
-    }
+    for (int y = 0; y < m_raw.rows; ++y) std::memset(m_raw.ptr<unsigned char>(y), 0, m_raw.cols);
     return;
   }
   m_scene->estimateGain(bgr, m_subject_area);
   // Noise speckles all over the image would stretch the work box (cleanUp) to the whole
   // image: outside the box of dense blocks they are cleared here, inside the opening does.
-  const cv::Rect dense = m_scene->classify(bgr, m_raw, &m_cues);
+  const cv::Rect dense = m_scene->classify(bgr, m_raw);
   for (int y = 0; y < m_raw.rows; ++y) {
     unsigned char* row = m_raw.ptr<unsigned char>(y);
     if (y < dense.y || y >= dense.y + dense.height) {
@@ -204,12 +209,55 @@ void ImageSegmenter::classifyAgainstScene(const cv::Mat& bgr) {
     std::memset(row, 0, dense.x);
     std::memset(row + dense.x + dense.width, 0, m_raw.cols - dense.x - dense.width);
   }
+  growIntoWeak(bgr, dense);
+}
+
+// Hysteresis: the pixels within kWeakReach of the subject that pass the weaker test join it
+// (and count as differing from the scene, for the skin). Skin before wood or cardboard of
+// nearly its colour passes the test in most pixels but not all: noise leaves it speckled, and
+// the opening then erased the hand's part there (turn-side-table's hand before the workshop's
+// crate, far-lateral-reach's before the lab's boxes). Joined pixels are 1 until the end, so
+// that only the test's own subject pixels (255) reach: no chain grows away from them.
+void ImageSegmenter::growIntoWeak(const cv::Mat& bgr, const cv::Rect& dense) {
+  constexpr int kWeakReach = 2;  // pixels: the gaps noise leaves in a marginal region
+  static_assert(kWeakReach == 2, "the columns' OR below is written out for a reach of 2");
+  if (dense.empty() || m_seg.scene_weak_fraction >= 1.0) return;
+  const cv::Rect box =
+      ((dense + cv::Size(2 * kWeakReach, 2 * kWeakReach)) - cv::Point(kWeakReach, kWeakReach)) &
+      cv::Rect(0, 0, m_raw.cols, m_raw.rows);
+  // Rows of the image's width with kWeakReach of zeros either side (sized once per width).
+  m_reach_rows.resize(2 * static_cast<std::size_t>(m_raw.cols + 2 * kWeakReach));
+  unsigned char* column = m_reach_rows.data() + kWeakReach;    // subject within reach rows
+  unsigned char* near = column + m_raw.cols + 2 * kWeakReach;  // ... and columns
+  const int x0 = box.x, x1 = box.x + box.width, y_end = box.y + box.height;
+  std::memset(column + x0 - kWeakReach, 0, box.width + 2 * kWeakReach);
+  for (int y = box.y; y < y_end; ++y) {
+    std::memset(column + x0, 0, box.width);
+    for (int r = std::max(box.y, y - kWeakReach); r <= std::min(y_end - 1, y + kWeakReach); ++r) {
+      const unsigned char* raw = m_raw.ptr<unsigned char>(r);
+      for (int x = x0; x < x1; ++x) column[x] |= raw[x] >> 7;  // 255 counts, a joined 1 does not
+    }
+    for (int x = x0; x < x1; ++x)
+      near[x] = column[x - 2] | column[x - 1] | column[x] | column[x + 1] | column[x + 2];
+    unsigned char* raw = m_raw.ptr<unsigned char>(y);
+    const unsigned char* p = bgr.ptr<unsigned char>(y);
+    for (int x = x0; x < x1; ++x)
+      if (near[x] && !raw[x] && m_scene->passesWeakTest(p + 3 * x, x, y)) raw[x] = 1;
+    if (y - kWeakReach >= box.y) finishJoined(m_raw.ptr<unsigned char>(y - kWeakReach) + x0, box.width);
+  }
+  for (int y = std::max(box.y, y_end - kWeakReach); y < y_end; ++y)
+    finishJoined(m_raw.ptr<unsigned char>(y) + x0, box.width);
+}
+
+unsigned char ImageSegmenter::sceneCueAt(int x, int y) const {
+  if (!m_use_scene || !m_frame || !m_scene || !m_scene->ready()) return 0;
+  if (x < 0 || y < 0 || x >= m_frame->cols || y >= m_frame->rows) return 0;
+  return m_scene->cuesOf(m_frame->ptr<unsigned char>(y) + 3 * x, x, y);
 }
 
 void ImageSegmenter::classify(const cv::Mat& bgr, const ColourClassifier& classifier) {
   m_raw.create(bgr.size(), CV_8UC1);
   m_skin.create(bgr.size(), CV_8UC1);
-  if (!m_use_scene) m_cues.release();
   if (m_use_scene) {
     classifyAgainstScene(bgr);
     cleanUp();
@@ -243,6 +291,10 @@ void ImageSegmenter::cleanUp() {
   m_work &= cv::Rect(0, 0, m_raw.cols, m_raw.rows);
   if (m_work.empty()) return;
   m_tmp.create(m_raw.size(), CV_8UC1);
+  if (m_use_scene) {  // what differs from the scene, before the opening and closing change it
+    m_changed.create(m_raw.size(), CV_8UC1);
+    m_raw(m_work).copyTo(m_changed(m_work));
+  }
   // Inside the box only, with a neutral border: the pixels around the box (of m_tmp above
   // all) are stale, and reading them once made results depend on the heap, run to run.
   cv::Mat work = m_raw(m_work), scratch = m_tmp(m_work);
@@ -308,18 +360,17 @@ void ImageSegmenter::findBlobs(const cv::Mat& bgr, const ColourClassifier& class
   if (m_use_scene) {
     // Skin only inside the silhouette, so wood, posters or furniture of skin colour in the
     // room are never looked at; and only where the pixel itself differs from the empty scene
-    // (as the chroma key's skin needs the subject bit): the closing fills gaps of the
-    // silhouette with the room, whose pale walls can pass for skin.
+    // (as the chroma key's skin needs the subject bit; the hysteresis' pixels included): the
+    // closing fills gaps of the silhouette with the room, whose pale walls can pass for skin.
     const unsigned char* lut = classifier.table();
     for (int y = 0; y < m_box.height; ++y) {
       const unsigned char* p = bgr.ptr<unsigned char>(y + m_box.y) + 3 * m_box.x;
       const unsigned char* in = m_silhouette.ptr<unsigned char>(y + m_box.y) + m_box.x;
+      const unsigned char* changed = m_changed.ptr<unsigned char>(y + m_box.y) + m_box.x;
       unsigned char* out = skin.ptr<unsigned char>(y);
       for (int x = 0; x < m_box.width; ++x, p += 3) {
         const unsigned char c = lut[((p[0] >> 3) << 10) | ((p[1] >> 3) << 5) | (p[2] >> 3)];
-        out[x] = (c & ColourClassifier::kSkinBit) && in[x] && m_scene->isSubject(p, x + m_box.x, y + m_box.y)
-                     ? 255
-                     : 0;
+        out[x] = (c & ColourClassifier::kSkinBit) && in[x] && changed[x] ? 255 : 0;
       }
     }
   } else {
@@ -464,6 +515,7 @@ void ImageSegmenter::splitBlob(int blob, int count, const cv::Point2d* seeds, co
 
 void ImageSegmenter::process(const cv::Mat& bgr, const ColourClassifier& classifier,
                              std::vector<SkinBlob>& blobs) {
+  m_frame = &bgr;
   classify(bgr, classifier);
   keepSubjectComponents();
   updateScene(bgr);

@@ -120,6 +120,7 @@ void Vision::process(const StereoFrame& frame, VisionResult& out, ik::EffectorGo
     }
   }
 
+  for (auto& s : m_segmenters) s.releaseFrame();  // the frame's images are the caller's
   for (int v = 0; v < 2; ++v) {
     ViewOverlay& o = out.views[v];
     o.scene_gain = m_scene.view(v).gain();

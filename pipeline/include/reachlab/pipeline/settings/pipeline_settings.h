@@ -40,6 +40,11 @@ struct SegmentationSettings {
   double scene_shadow_min = 0.45;       // brightness ratio below this: too dark for a shadow
   double scene_highlight_max = 1.35;    // brightness ratio above this: too bright for a highlight
   double scene_min_spread = 2.0;        // grey levels: floor of the learned per-pixel noise
+  // Hysteresis: next to pixels that pass the test, a pixel is subject too when it passes a weaker
+  // one, whose chroma fraction and highlight excess (scene_highlight_max - 1) are this fraction
+  // of the test's: skin before wood or cardboard of nearly its colour, which noise otherwise
+  // leaves as speckle for the opening to erase. 1: no hysteresis.
+  double scene_weak_fraction = 0.5;
   // The model follows slow changes of the scene outside the subject's box (never under the
   // subject) at this rate per frame; 0 keeps the learned scene.
   double scene_update_rate = 0.02;

@@ -77,23 +77,30 @@ class SceneBackgroundModel {
   // 255 where `bgr` is subject, 0 where it is the scene (lit, shadowed or highlighted), in
   // `subject` (CV_8UC1 of the image's size, allocated by the caller). Returns the box of the
   // 4x4 blocks holding at least 3 subject pixels: where something is, without the isolated
-  // noise speckles strewn over the whole image (empty: nothing). With `cues` (CV_8UC1 of the
-  // image's size, allocated by the caller) also what the test saw in each pixel (cuesOf).
-  cv::Rect classify(const cv::Mat& bgr, cv::Mat& subject, cv::Mat* cues = nullptr);
+  // noise speckles strewn over the whole image (empty: nothing).
+  cv::Rect classify(const cv::Mat& bgr, cv::Mat& subject);
   // The same test for the one pixel (x, y) whose BGR colour is `p` (after estimateGain).
   bool isSubject(const unsigned char* p, int x, int y) const {
     const unsigned char* e = m_mean8.ptr<unsigned char>(y) + 3 * x;
     return differs(p, e, m_energy.ptr<float>(y)[x], m_noise.ptr<float>(y)[x]);
   }
-  // A scene pixel darker than the scene beyond the noise, of its colour: a shadow, or something
-  // of the scene's colour but darker in front of it (dark hair before a brown panel). Which of
-  // the two only the place can tell: vision looks for a bowed head's hair there (head_outline.h).
-  static constexpr unsigned char kSubjectCue = 1;  // what classify's `subject` sets
+  // What the test sees in the pixel (x, y) of colour `p` beyond its verdict (after estimateGain):
+  static constexpr unsigned char kSubjectCue = 1;  // isSubject
+  // Darker than the scene beyond the noise, in its colour: a shadow, or something of the scene's
+  // colour but darker in front of it (dark hair before a brown panel). Which of the two only the
+  // place can tell: vision looks for a bowed head's hair there (head_outline.h).
   static constexpr unsigned char kShaded = 2;
-  // The cues classify gives the pixel (x, y) of colour `p`: kSubjectCue, kShaded or 0.
+  // Passes the weaker test of the hysteresis (SegmentationSettings::scene_weak_fraction); every
+  // subject pixel does.
+  static constexpr unsigned char kWeak = 4;
   unsigned char cuesOf(const unsigned char* p, int x, int y) const {
     const unsigned char* e = m_mean8.ptr<unsigned char>(y) + 3 * x;
     return cues(p, e, m_energy.ptr<float>(y)[x], m_noise.ptr<float>(y)[x]);
+  }
+  // cuesOf(p, x, y) & kWeak (every subject pixel passes it).
+  bool passesWeakTest(const unsigned char* p, int x, int y) const {
+    const unsigned char* e = m_mean8.ptr<unsigned char>(y) + 3 * x;
+    return weak(p, e, m_energy.ptr<float>(y)[x], m_noise.ptr<float>(y)[x]);
   }
   // The model's empty-scene colour (BGR, rounded) at (x, y).
   const unsigned char* modelPixel(int x, int y) const { return m_mean8.ptr<unsigned char>(y) + 3 * x; }
@@ -109,7 +116,7 @@ class SceneBackgroundModel {
   void refreshRow(int y);
   void refreshThresholds();
   void classifyRow(const unsigned char* p, const unsigned char* e, const float* energy, const float* noise,
-                   unsigned char* out, unsigned char* cues, int n) const;
+                   unsigned char* out, int n) const;
   // alpha = ie / ee is the brightness ratio; the brightness change (1 - alpha)|E| is compared
   // with the noise, the colour distortion |I - alpha E|^2 = ii - ie^2 / ee with the noise plus
   // a fraction of alpha|E| (both sides times ee: no division).
@@ -122,11 +129,23 @@ class SceneBackgroundModel {
     const bool too_bright = ie > m_hi * ee && beyond_noise;
     return too_dark || too_bright || ii * ee - m_c1 * ie * ie > te;
   }
-  unsigned char cues(const unsigned char* p, const unsigned char* e, float ee, float noise) const {
-    if (differs(p, e, ee, noise)) return kSubjectCue;
+  // The hysteresis' weaker test: differs() with the weaker highlight and chroma bounds (its
+  // darkness bound is the same).
+  bool weak(const unsigned char* p, const unsigned char* e, float ee, float noise) const {
     const float ie = static_cast<float>(p[0] * e[0] + p[1] * e[1] + p[2] * e[2]);
+    const float ii = static_cast<float>(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
     const float te = noise * ee, drop = ee - ie;
-    return drop > 0.0f && drop * drop > te ? kShaded : 0;
+    const bool beyond_noise = drop * drop > te;
+    const bool too_dark = ie < m_lo * ee && beyond_noise;
+    const bool too_bright = ie > m_hi_weak * ee && beyond_noise;
+    return too_dark || too_bright || ii * ee - m_c1_weak * ie * ie > te;
+  }
+  unsigned char cues(const unsigned char* p, const unsigned char* e, float ee, float noise) const {
+    if (differs(p, e, ee, noise)) return kSubjectCue | kWeak;
+    const float ie = static_cast<float>(p[0] * e[0] + p[1] * e[1] + p[2] * e[2]);
+    const float drop = ee - ie;
+    const bool shaded = drop > 0.0f && drop * drop > noise * ee;
+    return static_cast<unsigned char>((weak(p, e, ee, noise) ? kWeak : 0) | (shaded ? kShaded : 0));
   }
 
   BackgroundImage m_learned;
@@ -137,6 +156,7 @@ class SceneBackgroundModel {
   SegmentationSettings m_settings;
   double m_gain = 1.0;
   float m_lo = 0.0f, m_hi = 0.0f, m_c1 = 1.0f;  // brightness bounds times the gain, 1 + fraction^2
+  float m_hi_weak = 0.0f, m_c1_weak = 1.0f;     // the same of the hysteresis' weaker test
   int m_phase = 0;
   std::array<int, 256> m_histogram{};
   std::vector<int> m_block_counts;  // subject pixels per 4x4 block of one block row

@@ -112,9 +112,11 @@ class ImageSegmenter {
 
   const cv::Mat& silhouette() const { return m_silhouette; }  // CV_8U, 255 = subject
   const cv::Mat& skin() const { return m_skin; }              // CV_8U, 255 = skin inside the silhouette box
-  // With the EmptyScene method, what the empty-scene test saw in each pixel, before any clean-up
-  // (SceneBackgroundModel::cuesOf); empty with the other methods.
-  const cv::Mat& sceneCues() const { return m_cues; }
+  // With the EmptyScene method, what the empty-scene test sees in pixel (x, y) of the image of
+  // the last process() (SceneBackgroundModel::cuesOf), while that image lives (until
+  // releaseFrame()); 0 with the other methods, outside the image or after releaseFrame().
+  unsigned char sceneCueAt(int x, int y) const;
+  void releaseFrame() { m_frame = nullptr; }
   cv::Rect silhouetteBox() const { return m_box; }
   const SilhouetteMoments& moments() const { return m_moments; }
 
@@ -130,6 +132,7 @@ class ImageSegmenter {
  private:
   void classify(const cv::Mat& bgr, const ColourClassifier& classifier);
   void classifyAgainstScene(const cv::Mat& bgr);
+  void growIntoWeak(const cv::Mat& bgr, const cv::Rect& dense);
   void cleanUp();
   void keepSubjectComponents();
   void updateScene(const cv::Mat& bgr);
@@ -143,8 +146,10 @@ class ImageSegmenter {
   SceneBackgroundModel* m_scene = nullptr;
   cv::Rect m_subject_area;  // the last silhouette box found, padded: the scene model's blind spot
   cv::Mat m_raw, m_skin, m_tmp, m_silhouette;
-  cv::Mat m_cues;                  // EmptyScene only, see sceneCues()
-  ComponentLabeller m_components;  // the silhouette's, then the skin's (one at a time)
+  cv::Mat m_changed;                        // EmptyScene: the subject before the opening and closing
+  const cv::Mat* m_frame = nullptr;         // the image of the last process(), until releaseFrame()
+  std::vector<unsigned char> m_reach_rows;  // growIntoWeak's two rows
+  ComponentLabeller m_components;           // the silhouette's, then the skin's (one at a time)
   BinaryMorphology m_morphology;
   int m_open_radius = 0, m_close_radius = 0;
   cv::Rect m_box;
