@@ -60,7 +60,7 @@ RecordingSummary recordSession(RecordingRequest request) {
     throw InputError("the source '" + source->describe() + "' has no calibration to record with");
   const ik::Skeleton& skeleton = request.skeleton;
   const ik::AnalyticSettings analytic;
-  const ik::PikSettings pik;  // 5 steps, the live budget
+  const ik::PikSettings& pik = request.pik;  // 5 steps, the live budget, by default
   sessions::SessionMetadata meta;
   meta.source = source->describe();
   meta.frame_rate = source->frameRate();

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "reachlab/ik/pik_solver.h"
 #include "reachlab/ik/scene.h"
 #include "reachlab/ik/skeleton.h"
 #include "reachlab/pipeline/calibration/stereo_calibration.h"
@@ -25,6 +26,7 @@ struct RecordingRequest {
   std::optional<pipeline::StereoCalibration> calibration;  // default: the source's own
   ik::Skeleton skeleton;
   pipeline::PipelineSettings settings;                   // recorded in /settings "pipeline"
+  ik::PikSettings pik;                                   // the numeric solver's, recorded in /settings "pik"
   std::optional<ik::Scene> scene;                        // collision + reach stage, recorded in /scene
   std::optional<pipeline::StereoBackground> background;  // the empty scene, recorded in /background
   std::string path;

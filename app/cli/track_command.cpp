@@ -44,7 +44,15 @@ struct TrackOptions {
   int room = -1;                          // synth: a textured room of this style (-1: the green studio)
   std::uint64_t seed = 1;                 // synthetic sources: rendering noise and calibration clicks
   pipeline::OperatorOptions calibration;  // synthetic sources: clicked on a frame of the clip
+  std::string pik_body = std::string(ik::layoutName(ik::PikSettings{}.body.layout));
 };
+
+// The numeric solver's settings: the defaults on the chosen body.
+ik::PikSettings pikSettingsOf(const TrackOptions& o) {
+  ik::PikSettings pik;
+  pik.body.layout = valueNamed<ik::BodyLayout>(o.pik_body, ik::kBodyLayoutNames);
+  return pik;
+}
 
 nlohmann::json summaryJson(const ErrorSummary& s) {
   return {{"count", s.count},     {"rmse_m", s.rmse}, {"mean_m", s.mean},
@@ -194,6 +202,7 @@ void runLive(const TrackOptions& o, std::unique_ptr<FrameSource> source, const S
   spec.settings = settings;
   spec.background = background;
   spec.scene = scene;
+  spec.numeric = pikSettingsOf(o);
   BuiltPipeline built;
   try {
     built = buildFramePipeline(spec);
@@ -271,6 +280,7 @@ void runTrack(const TrackOptions& o, const GlobalOptions& global) {
     request.settings = settings;
     request.scene = scene;
     request.background = background;
+    request.pik = pikSettingsOf(o);
     request.path = o.out;
     request.writer.images = sessions::parseImageStorage(o.images);
     request.real_time = o.real_time;
@@ -326,6 +336,12 @@ const CommandRegistration registration(30, [](CLI::App& root, const GlobalOption
          "for 1 s (use with --background first:1)")
       ->check(CLI::Range(0, 2));
   cmd->add_option("--seed", o->seed, "synth: only: seed of the rendering noise and of the calibration clicks")
+      ->capture_default_str();
+  cmd->add_option(
+         "--pik-body", o->pik_body,
+         "Body of the numeric IK: virtual_foot (the paper's rigid lower body) or pelvis (on legs: knee "
+         "bends, weight shifts, bows from the hips), recorded with the session")
+      ->check(namesOf(ik::kBodyLayoutNames))
       ->capture_default_str();
   addCalibrationOptions(*cmd, o->calibration);
   cmd->callback([&options, o] { runTrack(*o, options); });

@@ -16,6 +16,7 @@
 #include "gui/calibration_window.h"
 #include "gui/frame_presenter.h"
 #include "gui/live_ergonomics.h"
+#include "gui/pipeline_factory.h"
 #include "gui/reach_display.h"
 #include "gui/rendering.h"
 #include "gui/session_ergonomics.h"
@@ -23,6 +24,7 @@
 #include "reachlab/pipeline/frame/collision_stage.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
 #include "reachlab/pipeline/scene/scene_file.h"
+#include "reachlab/pipeline/settings/solver_settings_json.h"
 #include "reachlab/sessions/session_exports.h"
 #include "reachlab/widgets/calibration_flow.h"
 #include "reachlab/widgets/ergonomics_panel.h"
@@ -387,6 +389,11 @@ sessions::SessionMetadata MainWindow::recordingMetadata() const {
   meta.skeleton = m_skeleton;
   // The vision settings and the empty scene they segment against: what a reanalysis reruns.
   meta.settings_json["pipeline"] = pipeline::settingsToJson(m_settings);
+  // The solvers as the panel has them now (the worker applies the panel's values between frames),
+  // so a reanalysis reruns the recorded PIK body, hierarchy and budget.
+  const widgets::SolverTuning tuning = m_panel->tuning();
+  meta.settings_json["analytic"] = pipeline::analyticSettingsToJson(analyticSettingsFor(tuning));
+  meta.settings_json["pik"] = pipeline::pikSettingsToJson(pikSettingsFor(tuning));
   if (m_settings.segmentation.method == pipeline::SegmentationMethod::EmptyScene)
     meta.background = m_background;
   // The scene the recording starts with, as a scene file would hold it.

@@ -104,15 +104,9 @@ OpenedPipeline openPipeline(const widgets::SourceRequest& request,
     opened.processor = std::make_unique<ImagesOnlyProcessor>();
     return opened;
   }
-  ik::AnalyticSettings analytic_settings;
-  ik::PikSettings pik_settings;
-  if (tuning) {
-    analytic_settings.trunk_hand_weight = tuning->trunk_weight;
-    pik_settings.steps = tuning->pik_steps;
-    pik_settings.wrist.damping = tuning->pik_damping;
-    pik_settings.hierarchy = tuning->pik_hierarchy;
-    analytic_settings.trunk_model = tuning->trunk_model;
-  }
+  const ik::AnalyticSettings analytic_settings =
+      tuning ? analyticSettingsFor(*tuning) : ik::AnalyticSettings{};
+  const ik::PikSettings pik_settings = tuning ? pikSettingsFor(*tuning) : ik::PikSettings{};
   auto analytic = std::make_unique<RetunableSolver>(skeleton, analytic_settings);
   auto numeric = std::make_unique<RetunableSolver>(skeleton, pik_settings);
   opened.analytic = analytic.get();
@@ -121,6 +115,7 @@ OpenedPipeline openPipeline(const widgets::SourceRequest& request,
   opened.tuning.pik_damping = numeric->pikSettings().wrist.damping;
   opened.tuning.trunk_weight = analytic->analyticSettings().trunk_hand_weight;
   opened.tuning.pik_hierarchy = numeric->pikSettings().hierarchy;
+  opened.tuning.pik_body = numeric->pikSettings().body.layout;
   opened.tuning.trunk_model = analytic->analyticSettings().trunk_model;
   pipeline::PipelineSpec spec;
   spec.calibration = *opened.calibration;
@@ -140,6 +135,22 @@ OpenedPipeline openPipeline(const widgets::SourceRequest& request,
   return opened;
 }
 
+ik::AnalyticSettings analyticSettingsFor(const widgets::SolverTuning& tuning) {
+  ik::AnalyticSettings settings;
+  settings.trunk_hand_weight = tuning.trunk_weight;
+  settings.trunk_model = tuning.trunk_model;
+  return settings;
+}
+
+ik::PikSettings pikSettingsFor(const widgets::SolverTuning& tuning) {
+  ik::PikSettings settings;
+  settings.steps = tuning.pik_steps;
+  settings.wrist.damping = tuning.pik_damping;
+  settings.hierarchy = tuning.pik_hierarchy;
+  settings.body.layout = tuning.pik_body;
+  return settings;
+}
+
 pipeline::Runner::Command tuningCommand(const OpenedPipeline& opened, const widgets::SolverTuning& tuning,
                                         std::function<void(const std::string&)> on_error) {
   RetunableSolver* analytic = opened.analytic;
@@ -150,6 +161,7 @@ pipeline::Runner::Command tuningCommand(const OpenedPipeline& opened, const widg
         numeric->setPikSteps(tuning.pik_steps);
         numeric->setPikWristDamping(tuning.pik_damping);
         numeric->setPikHierarchy(tuning.pik_hierarchy);
+        numeric->setPikBody(tuning.pik_body);
       }
       if (analytic) {
         analytic->setTrunkHandWeight(tuning.trunk_weight);

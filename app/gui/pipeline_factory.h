@@ -71,6 +71,11 @@ OpenedPipeline openPipeline(const widgets::SourceRequest& request,
                             const std::optional<widgets::SolverTuning>& tuning = std::nullopt,
                             const ik::Scene& scene = {}, const PipelineCalibration& calibrated = {});
 
+// The solvers' settings for a tuning: their defaults with the panel's values. What the worker's
+// solvers start with (openPipeline) and what a recording stores for its reanalysis.
+ik::AnalyticSettings analyticSettingsFor(const widgets::SolverTuning& tuning);
+ik::PikSettings pikSettingsFor(const widgets::SolverTuning& tuning);
+
 // Runner commands applying a tuning change to the solvers of an opened pipeline. They run on
 // the worker; a value a solver rejects is reported through `on_error` (worker thread).
 pipeline::Runner::Command tuningCommand(const OpenedPipeline& opened, const widgets::SolverTuning& tuning,

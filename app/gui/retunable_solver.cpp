@@ -35,10 +35,20 @@ void RetunableSolver::setPikHierarchy(ik::PikHierarchy hierarchy) {
   rebuildPik(settings);
 }
 
+void RetunableSolver::setPikBody(ik::BodyLayout layout) {
+  if (m_kind != ik::SolverKind::Numeric || layout == m_pik_settings.body.layout) return;
+  ik::PikSettings settings = m_pik_settings;
+  settings.body.layout = layout;
+  rebuildPik(settings);
+}
+
 void RetunableSolver::rebuildPik(const ik::PikSettings& settings) {
   auto next = std::make_unique<ik::PikSolver>(m_skeleton, settings);  // throws for a bad value
-  // Continue from where the old solver was, so the posture does not jump back to rest.
-  next->setJointAngles(static_cast<const ik::PikSolver&>(*m_solver).jointAngles());
+  // Continue from where the old solver was, so the posture does not jump back to rest. Not across
+  // bodies: their first dofs mean different things (the foot's tilts, the pelvis' translations),
+  // so a new body starts standing.
+  const auto& previous = static_cast<const ik::PikSolver&>(*m_solver);
+  if (next->model().layout() == previous.model().layout()) next->setJointAngles(previous.jointAngles());
   m_pik_settings = settings;
   m_solver = std::move(next);
 }

@@ -32,6 +32,7 @@ class RetunableSolver final : public ik::PostureSolver {
   // The model variants (CLI --pik-hierarchy, --analytic-trunk): rebuild the solver, the PIK
   // continuing from its joint angles.
   void setPikHierarchy(ik::PikHierarchy hierarchy);
+  void setPikBody(ik::BodyLayout layout);  // the ReachLab PIK's body (virtual foot or legs)
   void setAnalyticTrunkModel(ik::AnalyticTrunkModel model);
 
   const ik::AnalyticSettings& analyticSettings() const { return m_analytic_settings; }

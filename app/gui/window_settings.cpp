@@ -35,6 +35,7 @@ widgets::SolverTuning readTuning(QSettings& s, widgets::SolverTuning t) {
   t.trunk_weight = s.value("solvers/trunk_weight", t.trunk_weight).toDouble();
   t.pik_hierarchy =
       named(s.value("solvers/pik_hierarchy").toString(), ik::kPikHierarchyNames, t.pik_hierarchy);
+  t.pik_body = named(s.value("solvers/pik_body").toString(), ik::kBodyLayoutNames, t.pik_body);
   t.trunk_model =
       named(s.value("solvers/analytic_trunk").toString(), ik::kAnalyticTrunkModelNames, t.trunk_model);
   return t;
@@ -112,6 +113,7 @@ void writeRememberedState(QSettings& s, const RememberedState& state) {
   s.setValue("solvers/pik_damping", t.pik_damping);
   s.setValue("solvers/trunk_weight", t.trunk_weight);
   s.setValue("solvers/pik_hierarchy", text(ik::hierarchyName(t.pik_hierarchy)));
+  s.setValue("solvers/pik_body", text(ik::layoutName(t.pik_body)));
   s.setValue("solvers/analytic_trunk", ik::kAnalyticTrunkModelNames[static_cast<std::size_t>(t.trunk_model)]);
   if (state.source) writeSource(s, *state.source);
   s.setValue("scene/last", state.scene);

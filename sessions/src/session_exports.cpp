@@ -51,10 +51,16 @@ bool isHip(std::size_t j) {
 
 // The hips hang from the back joint but the pelvis turns apart from the lumbar spine (a bow from
 // the hips, a weight shift): like the shoulders they carry position channels, and the back's
-// rotation follows the thorax alone.
-bool hasPositionChannels(std::size_t j) {
+// rotation follows the thorax alone. The back joint itself gets them when the postures move it
+// off its distance from the foot joint (`back_moves`): the PIK's legged body carries the pelvis on
+// knees that bend, while its foot joint stays on the floor.
+bool isBack(std::size_t j) {
+  return j == ik::index(Joint::Back);
+}
+
+bool hasPositionChannels(std::size_t j, bool back_moves) {
   return kParent[j] < 0 || j == ik::index(Joint::ShoulderLeft) || j == ik::index(Joint::ShoulderRight) ||
-         isHip(j);
+         isHip(j) || (back_moves && isBack(j));
 }
 
 std::vector<std::size_t> childrenOf(std::size_t j) {
@@ -64,11 +70,23 @@ std::vector<std::size_t> childrenOf(std::size_t j) {
   return out;
 }
 
-// The children a joint's rotation is fitted to: all but the hips (position channels).
-std::vector<std::size_t> rotationChildrenOf(std::size_t j) {
+// The children a joint's rotation is fitted to: all but the hips (position channels), and the
+// back when it has them.
+std::vector<std::size_t> rotationChildrenOf(std::size_t j, bool back_moves) {
   std::vector<std::size_t> out = childrenOf(j);
-  out.erase(std::remove_if(out.begin(), out.end(), isHip), out.end());
+  out.erase(std::remove_if(out.begin(), out.end(),
+                           [&](std::size_t c) { return isHip(c) || (back_moves && isBack(c)); }),
+            out.end());
   return out;
+}
+
+// Whether a valid posture moves the back joint off its rest distance from the foot joint.
+bool backMoves(const ik::Skeleton& skeleton, const std::vector<ik::Posture>& postures) {
+  const double rest = (skeleton.rest(Joint::Back) - skeleton.rest(Joint::Foot)).norm();
+  return std::any_of(postures.begin(), postures.end(), [&](const ik::Posture& posture) {
+    return posture.valid &&
+           std::abs((posture.position(Joint::Back) - posture.position(Joint::Foot)).norm() - rest) > 1e-5;
+  });
 }
 
 // Rotation R (world) with R * a_k ≈ b_k for the offset pairs: the smallest rotation for one
@@ -121,12 +139,14 @@ constexpr double kMetresToBvh = 100.0;  // centimetres
 // parents first): a leaf takes its parent's, the thorax its own frame (thoraxRotation).
 std::array<Eigen::Matrix3d, ik::kJointCount> worldRotations(
     const std::array<Eigen::Vector3d, ik::kJointCount>& rest,
-    const std::array<Eigen::Vector3d, ik::kJointCount>& p, const std::vector<std::size_t>& order) {
+    const std::array<Eigen::Vector3d, ik::kJointCount>& p, const std::vector<std::size_t>& order,
+    bool back_moves) {
   std::array<Eigen::Matrix3d, ik::kJointCount> R_world;
   for (std::size_t j : order) {
-    const auto children = rotationChildrenOf(j);
-    if (children.empty()) {
-      R_world[j] = R_world[static_cast<std::size_t>(kParent[j])];
+    const auto children = rotationChildrenOf(j, back_moves);
+    if (children.empty()) {  // a leaf takes its parent's; a root without one stays unturned
+      R_world[j] =
+          kParent[j] < 0 ? Eigen::Matrix3d::Identity() : R_world[static_cast<std::size_t>(kParent[j])];
       continue;
     }
     if (j == ik::index(Joint::Thorax)) {
@@ -156,6 +176,7 @@ void writePostureBvh(const std::string& path, const ik::Skeleton& skeleton,
   pipeline::BvhClip clip;
   clip.frame_time = frame_time_s;
   clip.frame_count = static_cast<int>(postures.size());
+  const bool back_moves = backMoves(skeleton, postures);
   std::vector<std::size_t> order;  // joints in channel order
   std::function<void(std::size_t, int)> add = [&](std::size_t j, int parent) {
     pipeline::BvhJoint joint;
@@ -164,7 +185,7 @@ void writePostureBvh(const std::string& path, const ik::Skeleton& skeleton,
     joint.offset =
         kMetresToBvh *
         (kParent[j] < 0 ? rest[j] : Eigen::Vector3d(rest[j] - rest[static_cast<std::size_t>(kParent[j])]));
-    if (hasPositionChannels(j))
+    if (hasPositionChannels(j, back_moves))
       joint.channels = {BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition};
     joint.channels.insert(joint.channels.end(),
                           {BvhChannel::Zrotation, BvhChannel::Xrotation, BvhChannel::Yrotation});
@@ -193,17 +214,17 @@ void writePostureBvh(const std::string& path, const ik::Skeleton& skeleton,
     if (posture.valid && std::all_of(posture.p_W.begin(), posture.p_W.end(),
                                      [](const Eigen::Vector3d& v) { return v.allFinite(); }))
       p = posture.p_W;
-    const std::array<Eigen::Matrix3d, ik::kJointCount> R_world = worldRotations(rest, p, order);
+    const std::array<Eigen::Matrix3d, ik::kJointCount> R_world = worldRotations(rest, p, order, back_moves);
     for (std::size_t j : order) {
       const Eigen::Matrix3d local =
           kParent[j] < 0
               ? R_world[j]
               : Eigen::Matrix3d(R_world[static_cast<std::size_t>(kParent[j])].transpose() * R_world[j]);
       const Eigen::Vector3d zxy = local.eulerAngles(2, 0, 1);  // local = Rz * Rx * Ry
-      if (hasPositionChannels(j)) {
-        // The root's channels hold its world position; a shoulder's (a hip's) its displacement
-        // from the rest offset, in the thorax (back) frame (the reader adds channel values to the
-        // OFFSET).
+      if (hasPositionChannels(j, back_moves)) {
+        // The root's channels hold its world position; a shoulder's (a hip's, the back's) its
+        // displacement from the rest offset, in the thorax (back, foot) frame (the reader adds channel values
+        // to the OFFSET).
         const std::size_t parent = static_cast<std::size_t>(std::max(kParent[j], 0));
         const Eigen::Vector3d value = kParent[j] < 0
                                           ? p[j]

@@ -66,6 +66,7 @@ TEST(WindowSettings, WhatWasWrittenReadsBack) {
   state.view.overlay.truth = true;
   state.tuning.pik_steps = 12;
   state.tuning.pik_hierarchy = ik::PikHierarchy::Paper;
+  state.tuning.pik_body = ik::BodyLayout::Pelvis;
   state.tuning.trunk_model = ik::AnalyticTrunkModel::Paper;
   widgets::SourceRequest source;
   source.kind = widgets::SourceKind::Bvh;
@@ -84,6 +85,7 @@ TEST(WindowSettings, WhatWasWrittenReadsBack) {
   EXPECT_TRUE(read.view.overlay.truth);
   EXPECT_EQ(read.tuning.pik_steps, 12);
   EXPECT_EQ(read.tuning.pik_hierarchy, ik::PikHierarchy::Paper);
+  EXPECT_EQ(read.tuning.pik_body, ik::BodyLayout::Pelvis);
   EXPECT_EQ(read.tuning.trunk_model, ik::AnalyticTrunkModel::Paper);
   ASSERT_TRUE(read.source.has_value());
   EXPECT_EQ(read.source->kind, widgets::SourceKind::Bvh);
@@ -98,11 +100,13 @@ TEST(WindowSettings, NothingRememberedKeepsTheDefaultsAndAnUnknownVariantName) {
   ASSERT_TRUE(dir.isValid());
   QSettings settings(dir.filePath("reachlab.ini"), QSettings::IniFormat);
   settings.setValue("solvers/pik_hierarchy", "no-such-hierarchy");
+  settings.setValue("solvers/pik_body", "stilts");
   widgets::SolverTuning defaults;
   defaults.pik_steps = 7;
   const RememberedState read = readRememberedState(settings, {}, defaults);
   EXPECT_EQ(read.tuning.pik_steps, 7);
   EXPECT_EQ(read.tuning.pik_hierarchy, defaults.pik_hierarchy);
+  EXPECT_EQ(read.tuning.pik_body, defaults.pik_body);
   EXPECT_FALSE(read.source.has_value());
   EXPECT_TRUE(read.scene.isEmpty());
 }

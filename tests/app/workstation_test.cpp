@@ -16,6 +16,7 @@
 #include "gui/main_window.h"
 #include "gui/retunable_solver.h"
 #include "gui/thread_priority.h"
+#include "reachlab/pipeline/settings/solver_settings_json.h"
 #include "reachlab/widgets/error_banner.h"
 #include "reachlab/widgets/obstacle_panel.h"
 #include "reachlab/widgets/pipeline_status_bar.h"
@@ -142,6 +143,16 @@ TEST(Workstation, ASettingChangedInThePanelReachesTheWorker) {
   window.controlPanel().trunkWeightBox()->setValue(0.8);
   EXPECT_EQ(before.first.hierarchy, ik::PikHierarchy::ReachLab);
   EXPECT_EQ(before.second.trunk_model, ik::AnalyticTrunkModel::Balanced);
+  EXPECT_EQ(before.first.body.layout, ik::BodyLayout::VirtualFoot);
+  QComboBox* body = window.controlPanel().pikBodyBox();
+  body->setCurrentIndex(body->findData(static_cast<int>(ik::BodyLayout::Pelvis)));
+  EXPECT_EQ(solverSettingsOnWorker(window).first.body.layout, ik::BodyLayout::Pelvis);
+  // A recording started now stores the solvers as the panel has them, for its reanalysis.
+  const sessions::SessionMetadata meta = window.recordingMetadata();
+  EXPECT_EQ(pipeline::pikSettingsFromJson(meta.settings_json.at("pik")).body.layout, ik::BodyLayout::Pelvis);
+  EXPECT_EQ(pipeline::pikSettingsFromJson(meta.settings_json.at("pik")).steps, 1);
+  EXPECT_DOUBLE_EQ(pipeline::analyticSettingsFromJson(meta.settings_json.at("analytic")).trunk_hand_weight,
+                   0.8);
   QComboBox* hierarchy = window.controlPanel().pikHierarchyBox();
   hierarchy->setCurrentIndex(hierarchy->findData(static_cast<int>(ik::PikHierarchy::Paper)));
   QComboBox* trunk = window.controlPanel().trunkModelBox();

@@ -322,37 +322,46 @@ TEST(Reanalysis, BadOptionsAreNamed) {
 }
 
 // The BVH export re-read by our BVH reader gives the posture's joint positions within 1 mm.
+// Both PIK bodies: the legged one (layout pelvis) moves the back joint on bending knees while its
+// foot joint stays on the floor, which the export's fixed foot-to-back offset missed by 12.9 mm.
 TEST(SessionExports, BvhRoundTripWithinOneMillimetre) {
   const std::string path = recordTruthGoals("bvh.h5", 3.0);
   const SessionReader reader(path);
-  ReanalysisOptions options;
-  options.name = "bvh";
-  options.analytic = true;
-  options.pik_steps = {5};
-  const auto result = computeIkReanalysis(reader, options);
-  for (const AnalysisTrack& track : result.analysis.tracks) {
-    const std::string bvh = tempPath("export_" + track.name + ".bvh");
-    writePostureBvh(bvh, *reader.metadata().skeleton, track.postures, 1.0 / 30.0);
-    // Read back with the project's BVH reader (pipeline/bvh.h): file units are centimetres.
-    const pipeline::BvhClip theirs = pipeline::readBvh(bvh);
-    ASSERT_EQ(theirs.frame_count, static_cast<int>(track.postures.size()));
-    std::vector<Eigen::Vector3d> p;
-    double worst_theirs = 0;
-    for (int f = 0; f < theirs.frame_count; ++f) {
-      if (!track.postures[static_cast<std::size_t>(f)].valid) continue;
-      theirs.positions(f, p);
-      for (std::size_t j = 0; j < ik::kJointCount; ++j) {
-        const int k = theirs.find(std::string(ik::jointName(static_cast<ik::Joint>(j))));
-        ASSERT_GE(k, 0);
-        worst_theirs = std::max(worst_theirs, (p[static_cast<std::size_t>(k)] / 100.0 -
-                                               track.postures[static_cast<std::size_t>(f)].p_W[j])
-                                                  .norm());
+  for (const ik::BodyLayout layout : {ik::BodyLayout::VirtualFoot, ik::BodyLayout::Pelvis}) {
+    ReanalysisOptions options;
+    options.name = "bvh";
+    options.analytic = layout == ik::BodyLayout::VirtualFoot;
+    options.pik_steps = {5};
+    options.pik_settings.body.layout = layout;
+    const auto result = computeIkReanalysis(reader, options);
+    for (const AnalysisTrack& track : result.analysis.tracks) {
+      SCOPED_TRACE(std::string(ik::layoutName(layout)));
+      const std::string bvh =
+          tempPath("export_" + track.name + "_" + std::string(ik::layoutName(layout)) + ".bvh");
+      writePostureBvh(bvh, *reader.metadata().skeleton, track.postures, 1.0 / 30.0);
+      // Read back with the project's BVH reader (pipeline/bvh.h): file units are centimetres.
+      const pipeline::BvhClip theirs = pipeline::readBvh(bvh);
+      ASSERT_EQ(theirs.frame_count, static_cast<int>(track.postures.size()));
+      std::vector<Eigen::Vector3d> p;
+      double worst_theirs = 0;
+      for (int f = 0; f < theirs.frame_count; ++f) {
+        if (!track.postures[static_cast<std::size_t>(f)].valid) continue;
+        theirs.positions(f, p);
+        for (std::size_t j = 0; j < ik::kJointCount; ++j) {
+          const int k = theirs.find(std::string(ik::jointName(static_cast<ik::Joint>(j))));
+          ASSERT_GE(k, 0);
+          worst_theirs = std::max(worst_theirs, (p[static_cast<std::size_t>(k)] / 100.0 -
+                                                 track.postures[static_cast<std::size_t>(f)].p_W[j])
+                                                    .norm());
+        }
       }
+      EXPECT_LT(worst_theirs, 1e-3) << track.name << ": worst joint position difference " << worst_theirs
+                                    << " m";
+      std::printf("[ bvh ] %s (PIK body %s): worst joint difference %.4f mm\n", track.name.c_str(),
+                  std::string(ik::layoutName(layout)).c_str(), worst_theirs * 1e3);
+      RecordProperty(track.name + "_" + std::string(ik::layoutName(layout)) + "_bvh_worst_mm",
+                     std::to_string(worst_theirs * 1e3));
     }
-    EXPECT_LT(worst_theirs, 1e-3) << track.name << ": worst joint position difference " << worst_theirs
-                                  << " m";
-    std::printf("[ bvh ] %s: worst joint difference %.4f mm\n", track.name.c_str(), worst_theirs * 1e3);
-    RecordProperty(track.name + "_bvh_worst_mm", std::to_string(worst_theirs * 1e3));
   }
 }
 

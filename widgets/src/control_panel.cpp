@@ -77,6 +77,7 @@ ControlPanel::ControlPanel(QWidget* parent)
       m_trunk_weight(new QDoubleSpinBox),
       m_trunk_slider(new QSlider(Qt::Horizontal)),
       m_pik_hierarchy(new QComboBox),
+      m_pik_body(new QComboBox),
       m_trunk_model(new QComboBox),
       m_overlaid(new QRadioButton("Overlaid")),
       m_side_by_side(new QRadioButton("Side by side")),
@@ -235,15 +236,24 @@ ControlPanel::ControlPanel(QWidget* parent)
   m_pik_hierarchy->setToolTip(
       "Numeric IK task hierarchy. Paper: CoM > wrists > shoulders > rest (Table 1). ReachLab adds the "
       "vision head goal and the thorax facing two-handed work between the wrists and the shoulders.");
+  m_pik_body->addItem("Rigid lower body (virtual foot)", static_cast<int>(ik::BodyLayout::VirtualFoot));
+  m_pik_body->addItem("On legs (pelvis, knees)", static_cast<int>(ik::BodyLayout::Pelvis));
+  m_pik_body->setToolTip(
+      "Body of the ReachLab numeric IK. Virtual foot: the paper's rigid lower body leaning about a point on "
+      "the floor. On legs: a floating pelvis on two-bone legs, so knee bends, weight shifts and bows from "
+      "the "
+      "hips are followed (balance toward the measured CoG; the head's height is the knee bend's evidence). "
+      "The Paper hierarchy always uses the virtual foot.");
   m_trunk_model->addItem("Balanced (whole-body CoM)", static_cast<int>(ik::AnalyticTrunkModel::Balanced));
   m_trunk_model->addItem("Paper (rigid trunk, §5.1)", static_cast<int>(ik::AnalyticTrunkModel::Paper));
   m_trunk_model->setToolTip(
       "Analytic IK trunk. Paper: one rigid body along head − CoG. Balanced: the lower body tilts at the "
       "feet, back and thorax lean so the head meets its goal and the whole-body CoM the CoG.");
   solver_form->addRow("PIK hierarchy", m_pik_hierarchy);
+  solver_form->addRow("PIK body", m_pik_body);
   solver_form->addRow("Analytic trunk", m_trunk_model);
   layout->addWidget(solver_box);
-  for (QComboBox* box : {m_pik_hierarchy, m_trunk_model})
+  for (QComboBox* box : {m_pik_hierarchy, m_pik_body, m_trunk_model})
     connect(box, QOverload<int>::of(&QComboBox::currentIndexChanged), this, [this] { emitTuning(); });
   connect(m_pik_steps, QOverload<int>::of(&QSpinBox::valueChanged), this, [this] { emitTuning(); });
   connect(m_damping, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this] { emitTuning(); });
@@ -365,6 +375,7 @@ void ControlPanel::setTuning(const SolverTuning& t) {
   m_trunk_weight->setValue(t.trunk_weight);
   m_pik_hierarchy->setCurrentIndex(m_pik_hierarchy->findData(static_cast<int>(t.pik_hierarchy)));
   m_trunk_model->setCurrentIndex(m_trunk_model->findData(static_cast<int>(t.trunk_model)));
+  m_pik_body->setCurrentIndex(m_pik_body->findData(static_cast<int>(t.pik_body)));
   m_quiet = false;
 }
 
@@ -375,6 +386,7 @@ SolverTuning ControlPanel::tuning() const {
   t.trunk_weight = m_trunk_weight->value();
   t.pik_hierarchy = static_cast<ik::PikHierarchy>(m_pik_hierarchy->currentData().toInt());
   t.trunk_model = static_cast<ik::AnalyticTrunkModel>(m_trunk_model->currentData().toInt());
+  t.pik_body = static_cast<ik::BodyLayout>(m_pik_body->currentData().toInt());
   return t;
 }
 
@@ -384,6 +396,7 @@ void ControlPanel::setTuningEnabled(bool analytic, bool numeric) {
   m_trunk_weight->setEnabled(analytic);
   m_trunk_slider->setEnabled(analytic);
   m_pik_hierarchy->setEnabled(numeric);
+  m_pik_body->setEnabled(numeric);
   m_trunk_model->setEnabled(analytic);
 }
 

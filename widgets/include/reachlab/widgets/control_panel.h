@@ -49,9 +49,11 @@ struct SolverTuning {
   // The model variants the CLI selects with --pik-hierarchy and --analytic-trunk.
   ik::PikHierarchy pik_hierarchy = ik::PikSettings{}.hierarchy;
   ik::AnalyticTrunkModel trunk_model = ik::AnalyticSettings{}.trunk_model;
+  // The ReachLab PIK's body (--pik-body): the rigid lower body on the virtual foot, or on legs.
+  ik::BodyLayout pik_body = ik::PikSettings{}.body.layout;
   bool operator==(const SolverTuning& o) const {
     return pik_steps == o.pik_steps && pik_damping == o.pik_damping && trunk_weight == o.trunk_weight &&
-           pik_hierarchy == o.pik_hierarchy && trunk_model == o.trunk_model;
+           pik_hierarchy == o.pik_hierarchy && trunk_model == o.trunk_model && pik_body == o.pik_body;
   }
 };
 
@@ -81,6 +83,7 @@ class ControlPanel : public QWidget {
   QDoubleSpinBox* dampingBox() const { return m_damping; }
   QDoubleSpinBox* trunkWeightBox() const { return m_trunk_weight; }
   QComboBox* pikHierarchyBox() const { return m_pik_hierarchy; }
+  QComboBox* pikBodyBox() const { return m_pik_body; }
   QComboBox* trunkModelBox() const { return m_trunk_model; }
   QCheckBox* elbowCueBox() const { return m_elbow_cue; }
   QComboBox* backdropBox() const { return m_backdrop; }
@@ -121,6 +124,7 @@ class ControlPanel : public QWidget {
   QDoubleSpinBox* m_trunk_weight;
   QSlider* m_trunk_slider;
   QComboBox* m_pik_hierarchy;
+  QComboBox* m_pik_body;
   QComboBox* m_trunk_model;
 
   QRadioButton* m_overlaid;
