@@ -57,6 +57,12 @@ void addOptions(CLI::App& cli, StartupOptions& o) {
   cli.add_flag("--headless", o.headless, "No window: run the pipeline for --frames N and print the rate");
   cli.add_flag("--side-by-side", o.side_by_side, "Start with the two solvers in two synchronised 3D views");
   cli.add_flag("--truth", o.truth, "Show the ground-truth skeleton (synthetic performer)");
+  cli.add_option(
+         "--pik-body", o.pik_body,
+         "Body of the numeric IK (the solver panel's PIK body): virtual_foot (the paper's rigid lower "
+         "body) or pelvis (on legs: knee bends, weight shifts, bows from the hips)")
+      ->check(
+          CLI::IsMember(std::vector<std::string>(ik::kBodyLayoutNames.begin(), ik::kBodyLayoutNames.end())));
   cli.add_flag("--no-settings", o.no_settings, "Neither read nor write remembered window and settings state");
   cli.add_option("--max-display-fps", o.max_display_fps, "Upper bound of the display rate (0: unbounded)");
   cli.add_option(
@@ -75,6 +81,16 @@ void addOptions(CLI::App& cli, StartupOptions& o) {
   cli.add_option("--rounds", o.rounds, "With --report-rate: headless/GUI pairs to run (default 3)")
       ->check(CLI::PositiveNumber);
   addErgonomicsOptions(cli, o);
+}
+
+// Applies --pik-body over what the window remembered, before the source opens with the panel's
+// tuning.
+void applySolverOptions(MainWindow& window, const StartupOptions& o) {
+  if (o.pik_body.empty()) return;
+  widgets::SolverTuning tuning = window.controlPanel().tuning();
+  for (std::size_t k = 0; k < ik::kBodyLayoutNames.size(); ++k)
+    if (o.pik_body == ik::kBodyLayoutNames[k]) tuning.pik_body = static_cast<ik::BodyLayout>(k);
+  window.controlPanel().setTuning(tuning);
 }
 
 // Applies --side-by-side and --truth over what the window remembered.
@@ -165,8 +181,15 @@ int parseStartupOptions(int argc, char** argv, StartupOptions& options) {
   addOptions(cli, options);
   try {
     cli.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return cli.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // The message as CLI11 words it, the status as the header and reachlab-cli say: 2 is bad usage
+    // (CLI11's own codes, 105 for a value outside its set, meant nothing to a script).
+    cli.exit(e);
+    return 2;
   }
   options.source_given = cli.count("--demo") > 0 || cli.count("--bvh") > 0;
   options.scene_given = cli.count("--scene") > 0 || cli.count("--box") > 0 || cli.count("--target") > 0;
@@ -260,6 +283,7 @@ int runWindowStartup(const StartupOptions& options) {
   window_options.max_display_fps = o.max_display_fps;
   MainWindow window(window_options);
   applyViewOptions(window, o);
+  applySolverOptions(window, o);
   // A bad --scene is shown in the window (and on stderr); the demo runs without obstacles.
   const RememberedState& last = window.remembered();
   QString scene_error;

@@ -27,6 +27,7 @@ struct StartupOptions {
   bool headless = false;
   bool side_by_side = false;
   bool truth = false;
+  std::string pik_body;  // the numeric IK's body (virtual_foot, pelvis); empty: as remembered
   bool no_settings = false;
   double max_display_fps = 30.0;
   std::string open_session;  // with --screenshot: grab the session window instead

@@ -33,6 +33,11 @@ set_tests_properties(app.gui_unknown_demo_says_why PROPERTIES LABELS "app;gui")
 add_test(NAME app.gui_missing_session_exit_3
          COMMAND sh -c "out=$($<TARGET_FILE:reachlab> --open-session /nonexistent/s.h5 --frames 3 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/nosession.png 2>&1); rc=$?; echo \"$out\"; test $rc -eq 3 && echo \"$out\" | grep -q 'cannot open the session /nonexistent/s.h5' && ! echo \"$out\" | grep -q 'could not write'")
 set_tests_properties(app.gui_missing_session_exit_3 PROPERTIES LABELS "app;gui")
+# Bad usage of the window's command line exits 2 with CLI11's message, as reachlab-cli does (it
+# exited 105, CLI11's code for a value outside its set). No display needed: it stops parsing.
+add_test(NAME app.gui_bad_usage_exits_2
+         COMMAND sh -c "out=$($<TARGET_FILE:reachlab> --pik-body stilts 2>&1); rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q 'pik-body: stilts not in' && $<TARGET_FILE:reachlab> --room 7 >/dev/null 2>&1; test $? -eq 2")
+set_tests_properties(app.gui_bad_usage_exits_2 PROPERTIES LABELS app)
 
 # calibrate-stereo on OpenCV's real chessboard pairs (opencv-doc; 13 pairs, 9x6 inner corners).
 # Debian may ship the images gzip-compressed: then a fixture decompresses them first.
@@ -68,7 +73,7 @@ set_tests_properties(app.cli_calibrate_stereo_unreadable_image_exit_3 PROPERTIES
 
 # bench and evaluate (issue 10): every key of the documented JSON layout is present and numeric.
 add_test(NAME app.cli_bench_json_keys
-         COMMAND sh -c "$<TARGET_FILE:reachlab-cli> bench --json --repetitions 3 --warmup 1 | /usr/bin/python3 -c 'import json,sys; j=json.load(sys.stdin); keys=[\"analytic_us\",\"pik_iteration_us\",\"vision_320x240_ms\",\"vision_640x480_ms\",\"collision_10_boxes_us\",\"render_640x480_ms\",\"frame_640x480_ms\"]; objs=[j[k] for k in keys]+[j[\"pik_steps_us\"][s] for s in (\"1\",\"5\",\"10\",\"20\")]; ok=all(isinstance(o[f],(int,float)) and o[f]>0 for o in objs for f in (\"median\",\"p95\")) and isinstance(j[\"cpu\"],str) and j[\"cpu\"]; sys.exit(0 if ok else 1)'")
+         COMMAND sh -c "$<TARGET_FILE:reachlab-cli> bench --json --repetitions 3 --warmup 1 | /usr/bin/python3 -c 'import json,sys; j=json.load(sys.stdin); keys=[\"analytic_us\",\"pik_iteration_us\",\"pik_iteration_legs_us\",\"vision_320x240_ms\",\"vision_640x480_ms\",\"collision_10_boxes_us\",\"render_640x480_ms\",\"frame_640x480_ms\"]; objs=[j[k] for k in keys]+[j[\"pik_steps_us\"][s] for s in (\"1\",\"5\",\"10\",\"20\")]; ok=all(isinstance(o[f],(int,float)) and o[f]>0 for o in objs for f in (\"median\",\"p95\")) and isinstance(j[\"cpu\"],str) and j[\"cpu\"]; sys.exit(0 if ok else 1)'")
 set_tests_properties(app.cli_bench_json_keys PROPERTIES LABELS app)
 add_test(NAME app.cli_evaluate_json_keys
          COMMAND sh -c "$<TARGET_FILE:reachlab-cli> evaluate --motion arm-flex --seconds 0.5 --json | /usr/bin/python3 -c 'import json,sys; j=json.load(sys.stdin); num=lambda o: isinstance(o[\"rmse\"],(int,float)) and isinstance(o[\"std\"],(int,float)); v=j[\"vision\"]; ok=j[\"frames\"]>=15 and all(num(v[k]) for k in (\"head_mm\",\"wrist_left_mm\",\"wrist_right_mm\")); t=[\"wrist_left_mm\",\"wrist_right_mm\",\"elbow_left_mm\",\"elbow_right_mm\",\"shoulder_left_mm\",\"shoulder_right_mm\",\"head_mm\",\"com_mm\"]; ok=ok and all(num(j[\"solvers\"][s][\"goal\"][w]) for s in (\"analytic\",\"pik1\",\"pik5\",\"pik10\",\"pik20\") for w in t[:2]) and all(num(j[\"solvers\"][s][\"truth\"][k]) for s in (\"analytic\",\"pik1\",\"pik5\",\"pik10\",\"pik20\") for k in t); sys.exit(0 if ok else 1)'")

@@ -59,6 +59,26 @@ BENCHMARK(BM_PikSteps)
     ->ArgNames({"steps", "hierarchy"})
     ->Unit(benchmark::kMicrosecond);
 
+// The ReachLab PIK on legs (--pik-body pelvis: the pelvis' translations, two-bone legs, the leg
+// extension and reach rows), goals from a motion of that body; issue 17 bounds its iteration at
+// 6 us as the virtual foot's.
+void BM_PikStepsOnLegs(benchmark::State& state) {
+  PikSettings settings;
+  settings.body.layout = BodyLayout::Pelvis;
+  settings.tolerance = 0.0;
+  settings.stall_threshold = 0.0;
+  PikSolver solver(defaultSkeleton(1.75), settings);
+  const std::vector<EffectorGoals> goals = trackingGoals(solver.model(), 300);
+  const int steps = static_cast<int>(state.range(0));
+  std::size_t frame = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(solver.solve(goals[frame], steps).stats.iterations);
+    frame = (frame + 1) % goals.size();
+  }
+  state.SetItemsProcessed(state.iterations() * steps);  // items = PIK iterations
+}
+BENCHMARK(BM_PikStepsOnLegs)->Arg(1)->Arg(5)->ArgNames({"steps"})->Unit(benchmark::kMicrosecond);
+
 // FK + the three Jacobians alone, for the cost split.
 void BM_PikKinematics(benchmark::State& state) {
   const BodyModel model(defaultSkeleton(1.75));

@@ -291,6 +291,14 @@ SpeedBenchmarkResult runSpeedBenchmark(const SpeedBenchmarkOptions& options,
     r.pik_iteration_us =
         summarize(solverPass(options, goals, [&](const ik::EffectorGoals& g) { solver.solve(g, 1); }));
   }
+  say("PIK iteration on legs");
+  {
+    ik::PikSettings on_legs = forcedSteps(1);
+    on_legs.body.layout = ik::BodyLayout::Pelvis;  // --pik-body pelvis: pelvis, legs, leg and reach rows
+    ik::PikSolver solver(skeleton, on_legs);
+    r.pik_iteration_legs_us =
+        summarize(solverPass(options, goals, [&](const ik::EffectorGoals& g) { solver.solve(g, 1); }));
+  }
   r.pik_steps = {1, 5, 10, 20};
   for (int steps : r.pik_steps) {
     say("PIK " + std::to_string(steps) + " steps");
