@@ -37,11 +37,9 @@ std::vector<EffectorGoals> trackingGoals(const BodyModel& model, int frames) {
   return goals;
 }
 
-// Every step runs: tolerance 0 and no stall test, so `steps` iterations are always done.
-// Second argument: the PikHierarchy (0 paper, 1 ReachLab).
-void BM_PikSteps(benchmark::State& state) {
-  PikSettings settings;
-  settings.hierarchy = static_cast<PikHierarchy>(state.range(1));
+// Every step runs: tolerance 0 and no stall test, so `steps` (the first argument) iterations are
+// always done, on goals of a motion of the solver's own body.
+void runSteps(benchmark::State& state, PikSettings settings) {
   settings.tolerance = 0.0;
   settings.stall_threshold = 0.0;
   PikSolver solver(defaultSkeleton(1.75), settings);
@@ -54,6 +52,13 @@ void BM_PikSteps(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * steps);  // items = PIK iterations
 }
+
+// Second argument: the PikHierarchy (0 paper, 1 ReachLab).
+void BM_PikSteps(benchmark::State& state) {
+  PikSettings settings;
+  settings.hierarchy = static_cast<PikHierarchy>(state.range(1));
+  runSteps(state, settings);
+}
 BENCHMARK(BM_PikSteps)
     ->ArgsProduct({{1, 5, 10, 20}, {0, 1}})
     ->ArgNames({"steps", "hierarchy"})
@@ -65,17 +70,7 @@ BENCHMARK(BM_PikSteps)
 void BM_PikStepsOnLegs(benchmark::State& state) {
   PikSettings settings;
   settings.body.layout = BodyLayout::Pelvis;
-  settings.tolerance = 0.0;
-  settings.stall_threshold = 0.0;
-  PikSolver solver(defaultSkeleton(1.75), settings);
-  const std::vector<EffectorGoals> goals = trackingGoals(solver.model(), 300);
-  const int steps = static_cast<int>(state.range(0));
-  std::size_t frame = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(solver.solve(goals[frame], steps).stats.iterations);
-    frame = (frame + 1) % goals.size();
-  }
-  state.SetItemsProcessed(state.iterations() * steps);  // items = PIK iterations
+  runSteps(state, settings);
 }
 BENCHMARK(BM_PikStepsOnLegs)->Arg(1)->Arg(5)->ArgNames({"steps"})->Unit(benchmark::kMicrosecond);
 

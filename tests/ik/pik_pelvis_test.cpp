@@ -19,6 +19,15 @@ PikSettings pelvisSettings() {
   return settings;
 }
 
+// The head where the skeleton has it and the wrists where the solver's rest posture has them.
+EffectorGoals standingGoals(const Skeleton& sk, const PikSolver& solver) {
+  EffectorGoals goals;
+  goals.head_W = sk.rest(Joint::Head);
+  goals.wrist_left_W = solver.kinematics().position(Joint::WristLeft);
+  goals.wrist_right_W = solver.kinematics().position(Joint::WristRight);
+  return goals;
+}
+
 Eigen::Vector3d pelvisCentre(const BodyKinematics& kin) {
   return 0.5 * (kin.position(Joint::HipLeft) + kin.position(Joint::HipRight));
 }
@@ -68,10 +77,7 @@ TEST(PikPelvis, AKneeBendSeenThroughHeadAndWristsIsFollowedByThePelvisAndLegs) {
 TEST(PikPelvis, AStepMovesTheAnkleAndThePelvisGoesOverTheNewSupport) {
   const Skeleton sk = defaultSkeleton(1.75);
   PikSolver solver(sk, pelvisSettings());
-  EffectorGoals goals;
-  goals.head_W = sk.rest(Joint::Head);
-  goals.wrist_left_W = solver.kinematics().position(Joint::WristLeft);
-  goals.wrist_right_W = solver.kinematics().position(Joint::WristRight);
+  EffectorGoals goals = standingGoals(sk, solver);
   solver.solve(goals, 30);
   const Eigen::Vector2d before = solver.balanceTarget();
   // A step to the left with the left foot, then the weight on it; the head and wrists go along.
@@ -98,10 +104,7 @@ TEST(PikPelvis, AStepMovesTheAnkleAndThePelvisGoesOverTheNewSupport) {
 TEST(PikPelvis, AWeightShiftSeenThroughTheCogPutsTheCentreOfMassOnIt) {
   const Skeleton sk = defaultSkeleton(1.75);
   PikSolver solver(sk, pelvisSettings());
-  EffectorGoals goals;
-  goals.head_W = sk.rest(Joint::Head);
-  goals.wrist_left_W = solver.kinematics().position(Joint::WristLeft);
-  goals.wrist_right_W = solver.kinematics().position(Joint::WristRight);
+  EffectorGoals goals = standingGoals(sk, solver);
   const Eigen::Vector3d rest_com = solver.kinematics().com_W;
   const Eigen::Vector3d shift(0.0, 0.06, 0.0);
   goals.cog_W = rest_com + shift;

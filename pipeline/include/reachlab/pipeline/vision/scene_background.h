@@ -121,24 +121,23 @@ class SceneBackgroundModel {
   // with the noise, the colour distortion |I - alpha E|^2 = ii - ie^2 / ee with the noise plus
   // a fraction of alpha|E| (both sides times ee: no division).
   bool differs(const unsigned char* p, const unsigned char* e, float ee, float noise) const {
-    const float ie = static_cast<float>(p[0] * e[0] + p[1] * e[1] + p[2] * e[2]);
-    const float ii = static_cast<float>(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-    const float te = noise * ee, drop = ee - ie;
-    const bool beyond_noise = drop * drop > te;
-    const bool too_dark = ie < m_lo * ee && beyond_noise;
-    const bool too_bright = ie > m_hi * ee && beyond_noise;
-    return too_dark || too_bright || ii * ee - m_c1 * ie * ie > te;
+    return differsWithin(p, e, ee, noise, m_hi, m_c1);
   }
   // The hysteresis' weaker test: differs() with the weaker highlight and chroma bounds (its
   // darkness bound is the same).
   bool weak(const unsigned char* p, const unsigned char* e, float ee, float noise) const {
+    return differsWithin(p, e, ee, noise, m_hi_weak, m_c1_weak);
+  }
+  // The test itself, with the highlight bound `hi` and the chroma bound `c1` given.
+  bool differsWithin(const unsigned char* p, const unsigned char* e, float ee, float noise, float hi,
+                     float c1) const {
     const float ie = static_cast<float>(p[0] * e[0] + p[1] * e[1] + p[2] * e[2]);
     const float ii = static_cast<float>(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
     const float te = noise * ee, drop = ee - ie;
     const bool beyond_noise = drop * drop > te;
     const bool too_dark = ie < m_lo * ee && beyond_noise;
-    const bool too_bright = ie > m_hi_weak * ee && beyond_noise;
-    return too_dark || too_bright || ii * ee - m_c1_weak * ie * ie > te;
+    const bool too_bright = ie > hi * ee && beyond_noise;
+    return too_dark || too_bright || ii * ee - c1 * ie * ie > te;
   }
   unsigned char cues(const unsigned char* p, const unsigned char* e, float ee, float noise) const {
     if (differs(p, e, ee, noise)) return kSubjectCue | kWeak;
