@@ -18,6 +18,7 @@
 #include "gui/rate_report.h"
 #include "gui/session_window.h"
 #include "gui/window_settings.h"
+#include "reachlab/ik/enum_names.h"
 #include "reachlab/pipeline/performer/bvh.h"
 #include "reachlab/pipeline/scene/scene_file.h"
 #include "reachlab/widgets/calibration_flow.h"
@@ -88,8 +89,8 @@ void addOptions(CLI::App& cli, StartupOptions& o) {
 void applySolverOptions(MainWindow& window, const StartupOptions& o) {
   if (o.pik_body.empty()) return;
   widgets::SolverTuning tuning = window.controlPanel().tuning();
-  for (std::size_t k = 0; k < ik::kBodyLayoutNames.size(); ++k)
-    if (o.pik_body == ik::kBodyLayoutNames[k]) tuning.pik_body = static_cast<ik::BodyLayout>(k);
+  // CLI11 has checked the name against the same table.
+  tuning.pik_body = ik::enumNamed<ik::BodyLayout>(o.pik_body, ik::kBodyLayoutNames).value_or(tuning.pik_body);
   window.controlPanel().setTuning(tuning);
 }
 

@@ -250,7 +250,8 @@ double PikSolver::computeErrors(const EffectorGoals& goals) {
   countConverging(com.norm(), sum);
   armErrors(goals, sum);
   headError(goals, sum);
-  legAndFacingErrors(goals, sum);
+  legErrors(sum);
+  facingError(goals, sum);
   extraTaskErrors(goals, sum);
   return sum;
 }
@@ -261,22 +262,14 @@ void PikSolver::armErrors(const EffectorGoals& goals, double& sum) {
   for (int s = 0; s < 2; ++s) {
     const Side side = static_cast<Side>(s);
     m_ik.setActive(m_wrist_task[s], wrist_goal[s]->has_value());
+    std::optional<Eigen::Vector3d> target;
     if (*wrist_goal[s]) {
       auto& e = m_ik.error(m_wrist_task[s]);
-      const Eigen::Vector3d target = wristTarget(side, **wrist_goal[s]);
-      e = target - m_kin.position(wristOf(side));
+      target = wristTarget(side, **wrist_goal[s]);
+      e = *target - m_kin.position(wristOf(side));
       countConverging(e.norm(), sum);
-      if (m_reach_task[s] >= 0) {
-        // What the arm cannot reach, asked of the shoulder (counted: a goal the body can reach
-        // by moving the trunk is not "converged" until it is reached).
-        const Eigen::Vector3d beyond = **wrist_goal[s] - target;
-        m_ik.setActive(m_reach_task[s], beyond.squaredNorm() > 0.0);
-        m_ik.error(m_reach_task[s]) = beyond;
-        countConverging(beyond.norm(), sum);
-      }
-    } else if (m_reach_task[s] >= 0) {
-      m_ik.setActive(m_reach_task[s], false);
     }
+    reachError(s, *wrist_goal[s], target, sum);
     auto& e = m_ik.error(m_shoulder_task[s]);
     // The shoulder's place on the thorax (without the clavicle's lift): the attraction holds
     // the trunk, and must not fight the shoulder girdle's rhythm as the arm rises. On legs the
@@ -301,16 +294,7 @@ void PikSolver::headError(const EffectorGoals& goals, double& sum) {
   if (pelvisBody()) countConverging(std::abs(miss.z()), sum);
 }
 
-void PikSolver::legAndFacingErrors(const EffectorGoals& goals, double& sum) {
-  for (int s = 0; s < 2; ++s) {
-    if (m_leg_task[s] < 0) continue;
-    // Outside the leg's extension range the hip is pulled back to its edge (the error is the
-    // overshoot of the hip-to-ankle distance, signed).
-    const double overshoot = legOvershoot(s);
-    m_ik.setActive(m_leg_task[s], overshoot != 0.0);
-    m_ik.error(m_leg_task[s])[0] = -overshoot;
-    countConverging(std::abs(overshoot), sum);
-  }
+void PikSolver::facingError(const EffectorGoals& goals, double& sum) {
   if (m_facing_task < 0) return;
   const double weight = facingWeight(goals);
   m_ik.setActive(m_facing_task, weight > 0.0);
@@ -414,27 +398,18 @@ void PikSolver::computeJacobians() {
     // The shoulder's place on the thorax (see computeErrors): the trunk dofs only. On legs its
     // target moves with the pelvis' translation, so those columns cancel.
     pointJacobian(m_model, m_kin, shoulderOf(side), m_jacobian, ClavicleColumns::WithoutClavicle);
+    // The reach beyond the arm moves the same point, with every column.
+    if (m_reach_task[s] >= 0 && m_ik.active(m_reach_task[s])) m_ik.jacobian(m_reach_task[s]) = m_jacobian;
     if (pelvisBody())
       for (int d : {0, 1, 5}) m_jacobian.col(d).setZero();
     m_ik.jacobian(m_shoulder_task[s]) = m_jacobian;
-    if (m_reach_task[s] >= 0 && m_ik.active(m_reach_task[s])) {
-      pointJacobian(m_model, m_kin, shoulderOf(side), m_jacobian, ClavicleColumns::WithoutClavicle);
-      m_ik.jacobian(m_reach_task[s]) = m_jacobian;
-    }
   }
   if (m_head_task >= 0 && m_ik.active(m_head_task)) {
     pointJacobian(m_model, m_kin, Joint::Head, m_jacobian);
     auto& J = m_ik.jacobian(m_head_task);
     J = m_jacobian.topRows(J.rows());
   }
-  for (int s = 0; s < 2; ++s) {
-    if (m_leg_task[s] < 0 || !m_ik.active(m_leg_task[s])) continue;
-    // d |hip − ankle| / dθ = uᵀ d hip / dθ (the ankle goal is fixed).
-    const Side side = static_cast<Side>(s);
-    const Eigen::Vector3d u = (m_kin.position(hipOf(side)) - m_kin.ankle_goal_W[s]).normalized();
-    pointJacobian(m_model, m_kin, hipOf(side), m_jacobian);
-    m_ik.jacobian(m_leg_task[s]) = u.transpose() * m_jacobian;
-  }
+  legJacobians();
   if (m_facing_task >= 0 && m_ik.active(m_facing_task)) {
     // d heading / dθ of the thorax's forward axis f: each trunk dof turns f at a_d × f, and the
     // heading atan2(f_y, f_x) changes by (f_x ḟ_y − f_y ḟ_x) / (f_x² + f_y²). Exact for any
@@ -466,20 +441,7 @@ void PikSolver::computeJacobians() {
 void PikSolver::computeOptimisation(const EffectorGoals& goals) {
   auto& z = m_ik.optimisation();
   z = -m_settings.rest_gain * (m_kin.q - m_model.restAngles());
-  if (pelvisBody()) {
-    // The pelvis is attracted to standing over the feet: its height to the calibration stance's,
-    // its horizontal place to where the calibration has it relative to the planted ankles.
-    Eigen::Vector2d base = Eigen::Vector2d::Zero();
-    int n = 0;
-    for (int s = 0; s < 2; ++s)
-      if (m_feet.planted[s] || !(m_feet.planted[0] || m_feet.planted[1]))
-        base += m_feet.ankle_W[s].head<2>(), ++n;
-    const Eigen::Vector2d over_feet = base / n - m_rest_ankles_xy;
-    z[dofIndex(BodyDof::PelvisForward)] =
-        -m_settings.rest_gain * (m_kin.q[dofIndex(BodyDof::PelvisForward)] - over_feet.x());
-    z[dofIndex(BodyDof::PelvisLeft)] =
-        -m_settings.rest_gain * (m_kin.q[dofIndex(BodyDof::PelvisLeft)] - over_feet.y());
-  }
+  if (pelvisBody()) attractPelvisOverFeet();
   const double norm = z.norm();
   if (norm > m_settings.max_optimisation_norm) z *= m_settings.max_optimisation_norm / norm;
   const PikObserverSettings& obs = m_settings.observer;

@@ -1,6 +1,6 @@
 // The ReachLab PIK's Pelvis body (BodyLayout::Pelvis): standing on the feet, the shoulder
-// targets carried with the pelvis and the legs' extension range. The rest of PikSolver is
-// pik_solver.cpp.
+// targets carried with the pelvis, the legs' extension range, the reach beyond the arm and the
+// pelvis' attraction over the feet. The rest of PikSolver is pik_solver.cpp.
 #include <cmath>
 
 #include "reachlab/ik/pik_solver.h"
@@ -27,6 +27,58 @@ Eigen::Vector3d PikSolver::wristTarget(Side side, const Eigen::Vector3d& goal) c
   const double reach = m_model.armLength(side);
   const double distance = to_goal.norm();
   return distance > reach ? Eigen::Vector3d(shoulder + (reach / distance) * to_goal) : goal;
+}
+
+void PikSolver::reachError(int s, const std::optional<Eigen::Vector3d>& goal,
+                           const std::optional<Eigen::Vector3d>& target, double& sum) {
+  if (m_reach_task[s] < 0) return;
+  m_ik.setActive(m_reach_task[s], false);
+  if (!goal) return;
+  // What the arm cannot reach, asked of the shoulder (counted: a goal the body can reach by
+  // moving the trunk is not "converged" until it is reached).
+  const Eigen::Vector3d beyond = *goal - *target;
+  m_ik.setActive(m_reach_task[s], beyond.squaredNorm() > 0.0);
+  m_ik.error(m_reach_task[s]) = beyond;
+  countConverging(beyond.norm(), sum);
+}
+
+void PikSolver::legErrors(double& sum) {
+  for (int s = 0; s < 2; ++s) {
+    if (m_leg_task[s] < 0) continue;
+    // Outside the leg's extension range the hip is pulled back to its edge (the error is the
+    // overshoot of the hip-to-ankle distance, signed).
+    const double overshoot = legOvershoot(s);
+    m_ik.setActive(m_leg_task[s], overshoot != 0.0);
+    m_ik.error(m_leg_task[s])[0] = -overshoot;
+    countConverging(std::abs(overshoot), sum);
+  }
+}
+
+void PikSolver::legJacobians() {
+  for (int s = 0; s < 2; ++s) {
+    if (m_leg_task[s] < 0 || !m_ik.active(m_leg_task[s])) continue;
+    // d |hip − ankle| / dθ = uᵀ d hip / dθ (the ankle goal is fixed).
+    const Side side = static_cast<Side>(s);
+    const Eigen::Vector3d u = (m_kin.position(hipOf(side)) - m_kin.ankle_goal_W[s]).normalized();
+    pointJacobian(m_model, m_kin, hipOf(side), m_jacobian);
+    m_ik.jacobian(m_leg_task[s]) = u.transpose() * m_jacobian;
+  }
+}
+
+void PikSolver::attractPelvisOverFeet() {
+  // The pelvis is attracted to standing over the feet: its height to the calibration stance's,
+  // its horizontal place to where the calibration has it relative to the planted ankles.
+  auto& z = m_ik.optimisation();
+  Eigen::Vector2d base = Eigen::Vector2d::Zero();
+  int n = 0;
+  for (int s = 0; s < 2; ++s)
+    if (m_feet.planted[s] || !(m_feet.planted[0] || m_feet.planted[1]))
+      base += m_feet.ankle_W[s].head<2>(), ++n;
+  const Eigen::Vector2d over_feet = base / n - m_rest_ankles_xy;
+  z[dofIndex(BodyDof::PelvisForward)] =
+      -m_settings.rest_gain * (m_kin.q[dofIndex(BodyDof::PelvisForward)] - over_feet.x());
+  z[dofIndex(BodyDof::PelvisLeft)] =
+      -m_settings.rest_gain * (m_kin.q[dofIndex(BodyDof::PelvisLeft)] - over_feet.y());
 }
 
 double PikSolver::legOvershoot(int side) const {

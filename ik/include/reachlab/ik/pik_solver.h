@@ -228,12 +228,19 @@ class PikSolver final : public PostureSolver {
   void countConverging(double norm, double& sum);
   void armErrors(const EffectorGoals& goals, double& sum);  // wrists (counted), shoulders
   void headError(const EffectorGoals& goals, double& sum);
-  void legAndFacingErrors(const EffectorGoals& goals, double& sum);
+  void legErrors(double& sum);  // Pelvis body: the legs' extension range
+  void facingError(const EffectorGoals& goals, double& sum);
+  // Pelvis body, wrist_within_reach: the part of a wrist goal beyond `target` (the arm's reach),
+  // asked of the shoulder. Off while the goal is absent.
+  void reachError(int s, const std::optional<Eigen::Vector3d>& goal,
+                  const std::optional<Eigen::Vector3d>& target, double& sum);
   void extraTaskErrors(const EffectorGoals& goals, double& sum);  // elbows, attractions
   // 0 when the ReachLab facing task is off for these goals, else its weight in (0, 1];
   // sets m_facing_yaw.
   double facingWeight(const EffectorGoals& goals);
   void computeJacobians();
+  void legJacobians();           // Pelvis body: the legs' extension rows
+  void attractPelvisOverFeet();  // Pelvis body: the pelvis' share of the joint-space vector
   void computeOptimisation(const EffectorGoals& goals);
   void correctBalance();
   // The balance task's Jacobian at m_kin: the CoM's trunk columns (see pik_solver.cpp).
