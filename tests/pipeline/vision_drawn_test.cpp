@@ -94,6 +94,45 @@ TEST(VisionDrawn, AHeadShowingOnlyHairIsMeasuredFromTheOutline) {
   EXPECT_LT(worst, 0.03);
 }
 
+// A hand held up out of the top of the picture (overhead-tiptoe: the wrist 0.11 m off): its
+// blob is only the part inside the image, whose centroid lies toward the inside. The hand is
+// measured from its end toward the wrist, which is still seen, with the reach the whole hand
+// showed: its centre stays within 8 mm while nearly half of it is above the image (5 mm when
+// written; the cut centroid alone put it 12.5 mm off).
+TEST(VisionDrawn, AHandCutByTheImageBorderIsMeasuredFromItsWristEnd) {
+  DrawnRun run;
+  DrawnBody body;
+  // The hand's centre 3 px below the top image row: the camera 1.1 m high, 2.45 m from the
+  // hand, f 600 px, the principal point at row 240.
+  const double top_z = 1.1 + 2.45 * (240.0 - 3.0) / 600.0;
+  for (int i = 0; i < 10; ++i) run.step(body);
+  while (body.hand_left_W.z() < top_z - 0.3) {  // raised above the shoulder
+    body.hand_left_W.z() += 0.03;
+    run.step(body);
+  }
+  for (int i = 0; i < 20; ++i) run.step(body);  // seen whole: the hand's reach is learned
+  const EffectorTrack& hand = run.out.effectors[index(Effector::HandLeft)];
+  ASSERT_EQ(hand.state, TrackState::Tracked);
+  while (body.hand_left_W.z() < top_z) {  // up until half the hand is above the image
+    body.hand_left_W.z() += 0.01;
+    run.step(body);
+  }
+  ASSERT_TRUE(run.goals.wrist_left_W.has_value());
+  const SkinBlob* blob = nullptr;
+  for (const SkinBlob& b : run.out.views[0].blobs)
+    if (b.effector == static_cast<int>(index(Effector::HandLeft))) blob = &b;
+  ASSERT_NE(blob, nullptr);
+  EXPECT_TRUE(blob->cut & SkinBlob::kCutTop);
+  for (int i = 0; i < 10; ++i) {
+    run.step(body);
+    EXPECT_EQ(hand.state, TrackState::Tracked);
+    EXPECT_LT(run.error(Effector::HandLeft, body.hand_left_W), 0.008);
+  }
+  // The wrist stays below the hand, toward the shoulder.
+  ASSERT_TRUE(run.goals.wrist_left_W.has_value());
+  EXPECT_LT(run.goals.wrist_left_W->z(), body.hand_left_W.z() - 0.02);
+}
+
 TEST(VisionDrawn, HandLeavingTheViewForOneSecondIsLostThenReacquired) {
   DrawnRun run;
   DrawnBody body;

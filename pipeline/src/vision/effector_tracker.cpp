@@ -100,7 +100,7 @@ const SkinBlob& EffectorTracker::itemBlob(int view, int item) const {
 // millimetres.
 bool EffectorTracker::sharedItem(int view, int item) const {
   const Item& it = m_items[view][static_cast<std::size_t>(item)];
-  if (it.part_of >= 0 || it.camouflaged) return true;
+  if (it.part_of >= 0 || it.unsure) return true;
   const unsigned l = (*m_blobs)[view][static_cast<std::size_t>(it.blob)].labels;
   return (l & (l - 1)) != 0;  // more than one label
 }
@@ -126,7 +126,8 @@ void EffectorTracker::splitMerged(const std::array<Labelling2D, 2>& labels, cons
   for (int v = 0; v < 2; ++v) {
     const int n = std::min(static_cast<int>((*m_blobs)[v].size()), kMaxBlobs);
     int count = 0;
-    for (int b = 0; b < n; ++b) m_items[v][static_cast<std::size_t>(count++)] = wholeBlobItem(v, b, labels);
+    for (int b = 0; b < n; ++b)
+      m_items[v][static_cast<std::size_t>(count++)] = wholeBlobItem(v, b, labels, segmenters[v]);
     std::array<bool, kEffectorCount> done{};
     for (std::size_t e = 0; e < kEffectorCount; ++e) {
       if (done[e] || !labels[v].merged[e] || labels[v].blob[e] < 0 || labels[v].blob[e] >= n) continue;
@@ -176,11 +177,20 @@ void EffectorTracker::splitMerged(const std::array<Labelling2D, 2>& labels, cons
 // disparity is not trusted; a hand is then measured as it is (the prediction drifts more than
 // its blob does).
 EffectorTracker::Item EffectorTracker::wholeBlobItem(int view, int blob,
-                                                     const std::array<Labelling2D, 2>& labels) const {
+                                                     const std::array<Labelling2D, 2>& labels,
+                                                     const ImageSegmenter& segmenter) const {
   const std::vector<SkinBlob>& blobs = (*m_blobs)[view];
   const std::vector<SkinBlob>& other_blobs = (*m_blobs)[1 - view];
   const SkinBlob& b = blobs[static_cast<std::size_t>(blob)];
   Item item{b.centroid, blob, -1, false};
+  // A hand's blob cut by the image border: from its wrist end while that is seen, else unsure.
+  for (int s = 0; s < 2 && b.cut != 0; ++s) {
+    const std::size_t e = s == 0 ? index(Effector::HandLeft) : index(Effector::HandRight);
+    const Track& t = m_tracks[e];
+    if (!t.active || b.labels != 1u << e) continue;
+    const AxisInView axis = handAxis(s, view, t.kalman.position());
+    item.unsure = !uncutCentroid(segmenter, blob, b, axis, t.hand_reach, item.px);
+  }
   if (b.camouflaged == 0) return item;
   for (std::size_t e = 0; e < kEffectorCount; ++e) {
     const Track& t = m_tracks[e];
@@ -195,9 +205,14 @@ EffectorTracker::Item EffectorTracker::wholeBlobItem(int view, int blob,
       now.remember(other_blobs[static_cast<std::size_t>(o)], depthInView(1 - view, p_W));
       if (now.known()) reach = now;
     }
-    item.camouflaged = !reach.correctedX(b, depthInView(view, p_W), item.px.x) && head;
+    item.unsure = !reach.correctedX(b, depthInView(view, p_W), item.px.x) && head;
   }
   return item;
+}
+
+AxisInView EffectorTracker::handAxis(int side, int view, const Eigen::Vector3d& p_W) const {
+  const std::optional<Eigen::Vector3d>& axis = m_hand_axis[static_cast<std::size_t>(side)];
+  return axis ? axisInView(m_calib, view, p_W, *axis) : AxisInView{};
 }
 
 bool EffectorTracker::measureHeadOutline(Track& head, const std::array<ImageSegmenter, 2>& segmenters) {
@@ -465,8 +480,9 @@ void EffectorTracker::acquire() {
   }
 }
 
-// Expected blob sizes for the next frame's labelling, from unshared blobs only.
-void EffectorTracker::learnMeasuredBlobs() {
+// Expected blob sizes for the next frame's labelling, from unshared blobs only, and a hand's
+// reach toward its wrist from its whole blobs.
+void EffectorTracker::learnMeasuredBlobs(const std::array<ImageSegmenter, 2>& segmenters) {
   for (std::size_t e = 0; e < kEffectorCount; ++e) {
     Track& t = m_tracks[e];
     // A head measured from its outline has no blob of its own to learn a size from.
@@ -477,9 +493,15 @@ void EffectorTracker::learnMeasuredBlobs() {
       std::vector<SkinBlob>& blobs = (*m_blobs)[v];
       const double a = blobs[static_cast<std::size_t>(idx[v])].area_px;
       t.area_px[v] = t.area_px[v] > 0.0 ? 0.5 * (t.area_px[v] + a) : a;
+      const SkinBlob& seen = blobs[static_cast<std::size_t>(idx[v])];
       if (e == index(Effector::Head))
-        t.reach[static_cast<std::size_t>(v)].remember(blobs[static_cast<std::size_t>(idx[v])],
-                                                      depthInView(v, t.kalman.position()));
+        t.reach[static_cast<std::size_t>(v)].remember(seen, depthInView(v, t.kalman.position()));
+      else if (seen.cut == 0 && (seen.labels & ~(1u << e)) == 0) {
+        const AxisInView axis = handAxis(e == index(Effector::HandLeft) ? 0 : 1, v, t.kalman.position());
+        bool at_border = false;
+        if (axis.valid)
+          t.hand_reach.remember(segmenters[v].reachAlong(idx[v], seen.centroid, axis.u, at_border), axis);
+      }
       // The 3D association is the final word on the labels shown.
       SkinBlob& blob = blobs[static_cast<std::size_t>(idx[v])];
       blob.effector = static_cast<int>(e);
@@ -526,7 +548,7 @@ void EffectorTracker::track(double t_s, std::array<std::vector<SkinBlob>, 2>& bl
   associate();
   update(labels, segmenters);
   acquire();
-  learnMeasuredBlobs();
+  learnMeasuredBlobs(segmenters);
 }
 
 void EffectorTracker::report(std::array<EffectorTrack, kEffectorCount>& effectors) const {

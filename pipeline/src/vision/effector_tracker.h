@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "border_cut.h"
 #include "reachlab/ik/skeleton.h"
 #include "reachlab/pipeline/calibration/stereo_calibration.h"
 #include "reachlab/pipeline/settings/pipeline_settings.h"
@@ -45,6 +46,10 @@ class EffectorTracker {
   void configure(const Tracking2DSettings& tracking2d, const Tracking3DSettings& tracking3d);
   // Forgets every track (and the last frame's time).
   void reset();
+  // The hands' axes (by ik::Side: the direction from the hand's centre toward its wrist, the
+  // wrist locator's last; none: not known) for the next track(): a hand blob cut by the image
+  // border is measured from its wrist end (border_cut.h).
+  void setHandAxes(const std::array<std::optional<Eigen::Vector3d>, 2>& axis_W) { m_hand_axis = axis_W; }
 
   // One frame at time `t_s` (seconds): predicts every track, labels each view's `blobs` by the
   // predictions, splits merged blobs between their effectors, pairs the views' measurements,
@@ -67,14 +72,14 @@ class EffectorTracker {
   static constexpr int kMaxBlobs = 16;                               // per view, as labelBlobs
   static constexpr int kMaxItems = kMaxBlobs + int(kEffectorCount);  // blobs, then split parts
   // What one view offers as a 2D measurement: a whole blob, or the part of a merged blob that
-  // the split gave to one effector (part_of: that effector; -1 for a whole blob). A camouflaged
-  // item is a whole blob that ends short in front of skin-coloured room and could not be put
-  // back: its disparity is not trusted (as a shared one's).
+  // the split gave to one effector (part_of: that effector; -1 for a whole blob). An unsure
+  // item is a whole blob that ends short (in front of skin-coloured room, or cut by the image
+  // border) and could not be put back: its disparity is not trusted (as a shared one's).
   struct Item {
     cv::Point2d px;
     int blob = -1;
     int part_of = -1;
-    bool camouflaged = false;
+    bool unsure = false;
   };
   struct Candidate {
     Eigen::Vector3d p_W;
@@ -95,6 +100,7 @@ class EffectorTracker {
     int lost_frames = 0;                  // frames since the track was lost
     double innovation_mahalanobis = 0.0;  // of this frame's accepted measurement, 0 when none
     std::array<BlobReach, 2> reach;       // the head blob's reach per view, while clear (camouflage.h)
+    HandReach hand_reach;                 // a hand's, toward its wrist (border_cut.h)
   };
   using Hypotheses = std::array<std::array<Hypothesis2D, kEffectorCount>, 2>;
   // The cheapest pairings found for each active effector (see associate).
@@ -104,7 +110,10 @@ class EffectorTracker {
   void predict(double dt, Hypotheses& hyp);
   void splitMerged(const std::array<Labelling2D, 2>& labels, const Hypotheses& hyp,
                    const std::array<ImageSegmenter, 2>& segmenters);
-  Item wholeBlobItem(int view, int blob, const std::array<Labelling2D, 2>& labels) const;
+  Item wholeBlobItem(int view, int blob, const std::array<Labelling2D, 2>& labels,
+                     const ImageSegmenter& segmenter) const;
+  // The hand of side `side` (ik::Side) as view `view` sees its axis at p_W (invalid: no axis).
+  AxisInView handAxis(int side, int view, const Eigen::Vector3d& p_W) const;
   double depthInView(int view, const Eigen::Vector3d& p_W) const;
   // A head whose skin no view shows, measured from the silhouette's outline (head_outline.h):
   // false when the outline does not give it inside the track's gate.
@@ -116,7 +125,7 @@ class EffectorTracker {
   bool clash(int candidate_a, int candidate_b) const;
   void update(const std::array<Labelling2D, 2>& labels, const std::array<ImageSegmenter, 2>& segmenters);
   void acquire();
-  void learnMeasuredBlobs();
+  void learnMeasuredBlobs(const std::array<ImageSegmenter, 2>& segmenters);
   const SkinBlob& itemBlob(int view, int item) const;
   bool sharedItem(int view, int item) const;
   bool sharedCandidate(const Candidate& c) const { return sharedItem(0, c.left) || sharedItem(1, c.right); }
@@ -129,6 +138,7 @@ class EffectorTracker {
   Tracking3DSettings m_tracking3d;
   std::array<std::vector<SkinBlob>, 2>* m_blobs = nullptr;  // the last track()'s
   std::array<Track, kEffectorCount> m_tracks;
+  std::array<std::optional<Eigen::Vector3d>, 2> m_hand_axis;
   std::array<std::array<Item, kMaxItems>, 2> m_items;
   std::array<int, 2> m_item_count{};
   std::array<std::array<SkinBlob, kEffectorCount>, 2> m_parts;  // split part per view, effector

@@ -426,6 +426,10 @@ void ImageSegmenter::findBlobs(const cv::Mat& bgr, const ColourClassifier& class
         static_cast<float>(angle * 180.0 / kPi));
     blob.bbox = box + m_box.tl();
     if (m_use_scene) blob.camouflaged = camouflagedSides(m_components, i, m_box.tl(), bgr, *m_scene);
+    blob.cut = static_cast<std::uint8_t>((blob.bbox.x <= 0 ? SkinBlob::kCutLeft : 0) |
+                                         (blob.bbox.br().x >= bgr.cols ? SkinBlob::kCutRight : 0) |
+                                         (blob.bbox.y <= 0 ? SkinBlob::kCutTop : 0) |
+                                         (blob.bbox.br().y >= bgr.rows ? SkinBlob::kCutBottom : 0));
     blobs.push_back(blob);
     m_blob_label.push_back(i);
   }
@@ -513,9 +517,41 @@ void ImageSegmenter::splitBlob(int blob, int count, const cv::Point2d* seeds, co
   }
 }
 
+double ImageSegmenter::reachAlong(int blob, const cv::Point2d& from, const cv::Point2d& u,
+                                  bool& at_border) const {
+  at_border = false;
+  if (blob < 0 || blob >= static_cast<int>(m_blob_label.size()))
+    return -std::numeric_limits<double>::infinity();
+  const int label = m_blob_label[static_cast<std::size_t>(blob)];
+  const ComponentLabeller::Component& comp = m_components.component(label);
+  const cv::Point2d origin = from - cv::Point2d(m_box.x, m_box.y);
+  double reach = -std::numeric_limits<double>::infinity();
+  for (int y = comp.y0; y <= comp.y1; ++y) {
+    const int* l = m_components.row(y);
+    for (int x = comp.x0; x <= comp.x1; ++x)
+      if (l[x] == label) reach = std::max(reach, (x - origin.x) * u.x + (y - origin.y) * u.y);
+  }
+  // Second pass: is any pixel that far on the image border?
+  for (int y = comp.y0; y <= comp.y1 && !at_border; ++y) {
+    const int* l = m_components.row(y);
+    const int image_y = y + m_box.y;
+    for (int x = comp.x0; x <= comp.x1; ++x) {
+      if (l[x] != label || (x - origin.x) * u.x + (y - origin.y) * u.y < reach - 1.0) continue;
+      const int image_x = x + m_box.x;
+      if (image_x <= 0 || image_y <= 0 || image_x + 1 >= m_image_size.width ||
+          image_y + 1 >= m_image_size.height) {
+        at_border = true;
+        break;
+      }
+    }
+  }
+  return reach;
+}
+
 void ImageSegmenter::process(const cv::Mat& bgr, const ColourClassifier& classifier,
                              std::vector<SkinBlob>& blobs) {
   m_frame = &bgr;
+  m_image_size = bgr.size();
   classify(bgr, classifier);
   keepSubjectComponents();
   updateScene(bgr);

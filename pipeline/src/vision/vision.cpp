@@ -85,6 +85,7 @@ void Vision::process(const StereoFrame& frame, VisionResult& out, ik::EffectorGo
 
   const std::array<int, 2> image_width = {images[0]->cols > 0 ? images[0]->cols : 640,
                                           images[1]->cols > 0 ? images[1]->cols : 640};
+  m_tracker->setHandAxes(m_wrists->handAxes());
   m_tracker->track(frame.t_s, m_blobs, m_segmenters, image_width);
   // A hand found again has no wrist direction worth keeping: the one it had is from before.
   if (m_tracker->acquired(Effector::HandLeft)) m_wrists->forgetDirection(0);

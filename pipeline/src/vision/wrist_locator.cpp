@@ -52,6 +52,13 @@ void WristLocator::reset() {
   m_hand_length_scaled = {0.0, 0.0};
 }
 
+std::array<std::optional<Eigen::Vector3d>, 2> WristLocator::handAxes() const {
+  std::array<std::optional<Eigen::Vector3d>, 2> axes;
+  for (int s = 0; s < 2; ++s)
+    if (m_wrist_offset_valid[s]) axes[s] = m_wrist_offset_W[s];
+  return axes;
+}
+
 void WristLocator::setElbows(const std::array<Eigen::Vector3d, 2>& elbow_W) {
   for (int s = 0; s < 2; ++s)
     if (elbow_W[s].allFinite()) m_elbow_W[s] = elbow_W[s];
@@ -130,6 +137,9 @@ void WristLocator::locate(const std::array<EffectorMeasurement, 2>& hands, Visio
     const unsigned other_hand = 1u << (s == 0 ? index(Effector::HandRight) : index(Effector::HandLeft));
     for (int v = 0; v < 2 && measured; ++v)
       if (hand.whole_blob_labels[v] & other_hand) measured = false;
+    // Cut by the image border in both views: no view shows the hand's axis (border_cut.h), and
+    // the priors alone turn it toward the IK elbow; the last direction is kept as well.
+    if (measured && hand.blob[0]->cut != 0 && hand.blob[1]->cut != 0) measured = false;
     if (measured) measureWristOffset(s, hand, out);
     if (!m_wrist_offset_valid[s]) continue;
     out.wrist_W[s] = hand.filtered_W + m_wrist_offset_W[s];
@@ -200,6 +210,9 @@ void WristLocator::addViewInformation(int s, int v, const EffectorMeasurement& h
   // went from 23.1 to 24.7 mm RMS (more views counted as end-on, the axis turned).
   const double major_scaled_m = blob.ellipse.size.width * (hand_W - camera).norm() / fx;
   const bool shared_view = hand.shared[v];
+  // A blob cut by the image border is the part inside the image: neither its length nor its
+  // ellipse's axis is the hand's (border_cut.h).
+  if (blob.cut != 0) return;
   // A split part is cut from a union: its length says nothing of the hand's.
   if (!shared_view) {
     if (major_m < kMaxHandLength) m_hand_length[s] = std::max(m_hand_length[s], major_m);

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 
 #include "effector_tracker.h"
 #include "reachlab/ik/skeleton.h"
@@ -36,6 +37,9 @@ class WristLocator {
   // Forgets the wrist direction of `side` (ik::Side): that hand was found again, and the
   // direction it had is from before.
   void forgetDirection(int side) { m_wrist_offset_valid[side] = false; }
+  // The hands' axes (by ik::Side): the last measured direction from the hand's centre toward
+  // its wrist; none while not known.
+  std::array<std::optional<Eigen::Vector3d>, 2> handAxes() const;
 
   // The wrists of `hands` (the tracker's hands after this frame, by ik::Side) into out.wrist_W,
   // wrist_found and wrist_px_reprojected, and the views' wrist_px, wrist_found and elbow_px.

@@ -128,6 +128,11 @@ class ImageSegmenter {
   // (area 0: the part came out empty). `seeds` start at the effectors' predicted positions,
   // `radius` from their expected areas. No allocation.
   void splitBlob(int blob, int count, const cv::Point2d* seeds, const double* radius, SkinBlob* parts) const;
+  // How far blob `blob` (an index into the blobs of the last process()) reaches from `from`
+  // along the unit image direction `u`, pixels: the largest (p - from).u over its pixels, and
+  // into `at_border` whether a pixel that far (within one pixel) lies on the image's border.
+  // -infinity for an index out of range. No allocation.
+  double reachAlong(int blob, const cv::Point2d& from, const cv::Point2d& u, bool& at_border) const;
 
  private:
   void classify(const cv::Mat& bgr, const ColourClassifier& classifier);
@@ -153,7 +158,8 @@ class ImageSegmenter {
   BinaryMorphology m_morphology;
   int m_open_radius = 0, m_close_radius = 0;
   cv::Rect m_box;
-  cv::Rect m_work;  // padded bounding box of the raw subject mask
+  cv::Size m_image_size;  // of the last process()
+  cv::Rect m_work;        // padded bounding box of the raw subject mask
   SilhouetteMoments m_moments;
   struct Candidate {
     int label;

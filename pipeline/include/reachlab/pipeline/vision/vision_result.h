@@ -60,6 +60,10 @@ struct SkinBlob {
   // there, so its centroid is off toward the other side.
   static constexpr std::uint8_t kCamouflagedLeft = 1, kCamouflagedRight = 2;
   std::uint8_t camouflaged = 0;
+  // Image borders the blob touches: it may go on beyond them, and then its centroid and ellipse
+  // are those of the part inside the image (a hand held up out of the top of the picture).
+  static constexpr std::uint8_t kCutLeft = 1, kCutRight = 2, kCutTop = 4, kCutBottom = 8;
+  std::uint8_t cut = 0;
 };
 
 // Everything drawn on one image of the pair.
