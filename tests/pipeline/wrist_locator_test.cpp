@@ -101,5 +101,45 @@ TEST(WristLocator, PutsTheWristOnTheHandsAxisTowardTheShoulder) {
   EXPECT_FALSE(out.wrist_found[0]);
 }
 
+// A hand tipped toward the cameras until its axis is 45 degrees from the viewing rays: its
+// image is 0.7 of its length, which the end-on test took for a hand seen end-on and put the axis
+// on the ray, its end toward the shoulder (overhead-tiptoe, CMU 115_02: wrists up to 0.17 m off;
+// here 0.20 m, toward the cameras). The image length only bounds the axis's angle to the ray (35
+// degrees for this hand's palm width), the priors keep the rest: the wrist within 3 cm (1.8 when
+// written).
+TEST(WristLocator, AForeshortenedHandIsNotPutOnTheViewingRay) {
+  HandScene scene;
+  WristLocator locator(scene.rig, scene.skeleton);
+  locator.configure(WristSettings{});
+  VisionResult out;
+  const auto blobOf = [&](int view, const Vector3d& fingers_W) {
+    SkinBlob b = handBlob(scene.rig, view, scene.centre_W, fingers_W);
+    // The palm keeps its width across the ray however the hand tips (handBlob scales it with
+    // the image length).
+    const Eigen::Isometry3d X_WC = view == 0 ? scene.rig.X_WCl : scene.rig.X_WCr();
+    const double width_px = scene.rig.M1(0, 0) * kHandWidth / (X_WC.inverse() * scene.centre_W).z();
+    b.ellipse.size.height = static_cast<float>(width_px);
+    return b;
+  };
+  // Tipped about the hand centre from hanging (across the rays) toward the cameras.
+  const Vector3d cameras_W = 0.5 * (scene.rig.X_WCl.translation() + scene.rig.X_WCr().translation());
+  const Vector3d ray_W = (scene.centre_W - cameras_W).normalized();
+  const Vector3d hanging_W = (-Vector3d::UnitZ() + ray_W.z() * ray_W).normalized();
+  Vector3d fingers_W = hanging_W;
+  for (int degrees = 0; degrees <= 45; degrees += 5) {
+    const double a = degrees * 3.14159265358979 / 180.0;
+    fingers_W = std::cos(a) * hanging_W - std::sin(a) * ray_W;
+    scene.blobs = {blobOf(0, fingers_W), blobOf(1, fingers_W)};
+    // The IK's elbow on the forearm, which continues the hand (the forearm reaches toward the
+    // cameras).
+    const Vector3d elbow_W = scene.centre_W - (0.5 * kHandLength + 0.25) * fingers_W;
+    locator.setElbows({elbow_W, scene.skeleton.rest(ik::Joint::ElbowRight)});
+    locator.locate(scene.hands(true), out);
+  }
+  ASSERT_TRUE(out.wrist_found[0]);
+  const Vector3d wrist_W = scene.centre_W - (0.5 * kHandLength + WristSettings{}.joint_inset_m) * fingers_W;
+  EXPECT_LT((out.wrist_W[0] - wrist_W).norm(), 0.03) << out.wrist_W[0].transpose();
+}
+
 }  // namespace
 }  // namespace reachlab::pipeline

@@ -17,14 +17,29 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kPreviousWeight = 1.0;  // prior on the last direction
 constexpr double kElbowWeight = 1.0;     // prior on the direction to the IK elbow
 constexpr double kPlaneWeight = 400.0;   // per plane, times (elongation - 1)^2: sharper ellipses count more
-constexpr double kRayWeight = 50.0;      // per end-on view
 // Major axis over the hand's length: at or above kEndOn + kBand the axis is the hand's
-// length (a plane), at or below kEndOn - kBand the palm's width (a ray), blended between.
+// length (a plane), at or below kEndOn - kBand the hand is foreshortened (the axis within the
+// angle to the ray its image length allows), blended between.
 constexpr double kEndOn = 0.8, kBand = 0.1;
 constexpr double kMaxHandLength = 0.20;  // metres: a longer blob is not one hand
 // A view whose hand is a part of a split union (or a shared blob): its ellipse is the part's,
 // cut by the split, so it counts less against the priors.
 constexpr double kSharedPlaneScale = 0.25;
+
+// `dir` (unit) turned toward the viewing ray `ray` (by `share` of the way) when it is farther
+// than `angle` from it, keeping its side of the ray and its azimuth around it (from `fallback`
+// when dir lies on the ray).
+Eigen::Vector3d withinEndOnCone(const Eigen::Vector3d& dir, const Eigen::Vector3d& ray, double share,
+                                double angle, const Eigen::Vector3d& fallback) {
+  const double along = dir.dot(ray);
+  Eigen::Vector3d across = dir - along * ray;
+  const double now = std::atan2(across.norm(), std::abs(along));
+  if (across.norm() < 1e-6) across = fallback - fallback.dot(ray) * ray;
+  if (across.norm() < 1e-6) return dir;
+  across.normalize();
+  const double turned = now + share * (std::min(now, angle) - now);
+  return (along < 0.0 ? -1.0 : 1.0) * std::cos(turned) * ray + std::sin(turned) * across;
+}
 
 // Where the ray from the ellipse centre along `u` (unit, image plane) leaves the ellipse.
 cv::Point2d ellipseExit(const cv::RotatedRect& ellipse, const cv::Point2d& u) {
@@ -50,6 +65,7 @@ void WristLocator::reset() {
   m_wrist_offset_valid = {false, false};
   m_hand_length = {0.0, 0.0};
   m_hand_length_scaled = {0.0, 0.0};
+  m_hand_width_scaled = {0.0, 0.0};
 }
 
 std::array<std::optional<Eigen::Vector3d>, 2> WristLocator::handAxes() const {
@@ -115,14 +131,17 @@ double WristLocator::imageLengthMetres(int view, const Eigen::Vector3d& p_W,
 // The wrist from the hand (paper §4, made 3D): the hand is rigid with the forearm and longest
 // along it, so the wrist lies on the hand's long axis, half the hand's length plus the joint
 // inset from the hand centre. The axis direction d minimises, by linear least squares,
-//   sum_views w_plane (n_v . d)^2 + w_ray |(I - r_v r_v^T) d|^2 + w_prev |d - d_prev|^2 + w_elbow |d - e|^2
+//   sum_views w_plane (n_v . d)^2 + w_prev |d - d_prev|^2 + w_elbow |d - e|^2
 // where n_v is the normal of the plane a view's ellipse major axis spans with its camera,
-// r_v the viewing ray of a view that sees the hand end-on (its major axis no longer than the
-// palm is wide), d_prev the last direction and e the direction to the IK elbow. The planes
-// fix what they see, end-on views pin the axis to the ray, and the priors fill in the rest
-// (the depth of an axis near the epipolar plane, round blobs) and give the sign. The IK elbow
-// alone is not enough: its swivel is free and was seen 0.3 m off (elbow-sweep), while the
-// priors alone freeze a stale direction.
+// d_prev the last direction and e the direction to the IK elbow. The planes fix what they see
+// and the priors fill in the rest (the depth of an axis near the epipolar plane, round blobs)
+// and give the sign. A view whose hand is foreshortened (its major axis well short of the
+// hand's length) bounds the axis's angle to its viewing ray (withinEndOnCone): the image length
+// is at least the sine of that angle times the length. The bound used to be the ray itself,
+// which put a hand seen at 40-50 degrees to the ray (image 0.65-0.75 of its length) on the ray
+// (overhead-tiptoe, CMU 115_02: the wrists up to 0.17 m off). The IK elbow alone is not enough:
+// its swivel is free and was seen 0.3 m off (elbow-sweep), while the priors alone freeze a stale
+// direction.
 void WristLocator::locate(const std::array<EffectorMeasurement, 2>& hands, VisionResult& out) {
   for (int s = 0; s < 2; ++s) {
     const EffectorMeasurement& hand = hands[s];
@@ -162,9 +181,11 @@ void WristLocator::measureWristOffset(int s, const EffectorMeasurement& hand, Vi
       m_wrist_offset_valid[s] ? Eigen::Vector3d(m_wrist_offset_W[s].normalized()) : elbow_dir;
   Eigen::Matrix3d information = (kPreviousWeight + kElbowWeight) * Eigen::Matrix3d::Identity();
   const Eigen::Vector3d moment = kPreviousWeight * previous_dir + kElbowWeight * elbow_dir;
-  for (int v = 0; v < 2; ++v) addViewInformation(s, v, hand, hand_W, information);
+  EndOnView end_on;
+  for (int v = 0; v < 2; ++v) addViewInformation(s, v, hand, hand_W, information, end_on);
   Eigen::Vector3d dir = information.ldlt().solve(moment);
   dir = dir.norm() > 1e-9 ? Eigen::Vector3d(dir.normalized()) : previous_dir;
+  if (end_on.share > 0.0) dir = withinEndOnCone(dir, end_on.ray, end_on.share, end_on.angle, previous_dir);
   // The end: the hand continues the forearm, so the wrist is the end toward the shoulder
   // (on every built-in clip the true hand-to-wrist direction is at least 0.35 from
   // perpendicular to the hand-to-shoulder one, toward it). The priors alone kept a flipped
@@ -191,10 +212,12 @@ void WristLocator::measureWristOffset(int s, const EffectorMeasurement& hand, Vi
 }
 
 // View `v`'s evidence on hand `s`'s axis, added to `information` (see locate): the plane its
-// ellipse's major axis spans with the camera, or the viewing ray when it sees the hand end-on,
-// or blended between. Learns the hand's length from it on the way.
+// ellipse's major axis spans with the camera, or into `end_on` the bound on the axis's angle to
+// the viewing ray when it sees the hand foreshortened (the strongest view's), or both blended.
+// Learns the hand's length and width from it on the way.
 void WristLocator::addViewInformation(int s, int v, const EffectorMeasurement& hand,
-                                      const Eigen::Vector3d& hand_W, Eigen::Matrix3d& information) {
+                                      const Eigen::Vector3d& hand_W, Eigen::Matrix3d& information,
+                                      EndOnView& end_on) {
   const SkinBlob& blob = *hand.blob[v];
   const double elongation = blob.ellipse.size.width / std::max(1e-3f, blob.ellipse.size.height);
   const Eigen::Vector3d camera =
@@ -218,6 +241,10 @@ void WristLocator::addViewInformation(int s, int v, const EffectorMeasurement& h
     if (major_m < kMaxHandLength) m_hand_length[s] = std::max(m_hand_length[s], major_m);
     if (major_scaled_m < kMaxHandLength)
       m_hand_length_scaled[s] = std::max(m_hand_length_scaled[s], major_scaled_m);
+    // The palm's width: the widest minor axis of a broadside view (a flat hand seen from its
+    // edge shows its thickness there instead); end-on, the major axis is that width.
+    if (major_scaled_m < kMaxHandLength && major_scaled_m >= (kEndOn + kBand) * m_hand_length_scaled[s])
+      m_hand_width_scaled[s] = std::max(m_hand_width_scaled[s], major_scaled_m / std::max(1.0, elongation));
   }
   const double view_weight = shared_view ? kSharedPlaneScale : 1.0;
   if (!m_settings.use_major_axis || elongation < m_settings.min_elongation) return;
@@ -225,9 +252,13 @@ void WristLocator::addViewInformation(int s, int v, const EffectorMeasurement& h
   const double plane_share = std::clamp((q - kEndOn) / kBand, 0.0, 1.0);
   const double ray_share = std::clamp((kEndOn - q) / kBand, 0.0, 1.0);
   if (ray_share > 0.0) {
-    const Eigen::Vector3d ray = (hand_W - camera).normalized();
-    information +=
-        view_weight * kRayWeight * ray_share * (Eigen::Matrix3d::Identity() - ray * ray.transpose());
+    // The image of an axis at angle a to the ray is q^2 = sin^2 a + c^2 cos^2 a of the hand's
+    // length, c the end-on width over the length: at least the palm's width seen broadside, so
+    // the angle is at most the one this gives (a flat hand's end-on image can be wider).
+    const double c = std::clamp(m_hand_width_scaled[s] / std::max(1e-3, m_hand_length_scaled[s]), 0.0, 0.95);
+    const double sin2 = std::clamp((q * q - c * c) / (1.0 - c * c), 0.0, 1.0);
+    const double share = view_weight * ray_share;
+    if (share > end_on.share) end_on = {share, (hand_W - camera).normalized(), std::asin(std::sqrt(sin2))};
   }
   if (plane_share > 0.0) {
     const double th = blob.ellipse.angle * kPi / 180.0;

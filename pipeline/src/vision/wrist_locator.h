@@ -48,8 +48,15 @@ class WristLocator {
 
  private:
   void measureWristOffset(int side, const EffectorMeasurement& hand, VisionResult& out);
+  // A view that sees the hand foreshortened (see addViewInformation): its viewing ray, how much
+  // it counts (0 none .. 1) and the largest angle to that ray the foreshortening allows the axis.
+  struct EndOnView {
+    double share = 0.0;
+    Eigen::Vector3d ray = Eigen::Vector3d::Zero();
+    double angle = 0.0;
+  };
   void addViewInformation(int side, int view, const EffectorMeasurement& hand, const Eigen::Vector3d& hand_W,
-                          Eigen::Matrix3d& information);
+                          Eigen::Matrix3d& information, EndOnView& end_on);
   Eigen::Vector3d axisPlaneNormal(int view, const Eigen::Vector3d& p_W, const cv::Point2d& axis) const;
   double imageLengthMetres(int view, const Eigen::Vector3d& p_W, const cv::Point2d& segment_px) const;
 
@@ -62,6 +69,7 @@ class WristLocator {
   std::array<bool, 2> m_wrist_offset_valid{};
   std::array<double, 2> m_hand_length{};         // longest hand major axis seen, across the ray, metres
   std::array<double, 2> m_hand_length_scaled{};  // the same, pixels x distance / fx (end-on test)
+  std::array<double, 2> m_hand_width_scaled{};   // widest minor axis of a broadside view, same scale
 };
 
 }  // namespace reachlab::pipeline
