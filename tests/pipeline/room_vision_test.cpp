@@ -130,7 +130,7 @@ TEST_P(RoomStandingWork, HeadWithinTargetAndNoWorseThanTheStudio) {
   EXPECT_LE(room.vision_head.rmse(), 0.020);
   EXPECT_EQ(room.swap_frames, 0u);
   // A known miss of issue 21, pinned so that it cannot grow unseen: overhead-tiptoe's left hand
-  // in the office (70.5 mm RMS; the studio's 29.5 since the hands cut by the top border are
+  // in the office (69.0 mm RMS; the studio's 27.3 since the hands cut by the top border are
   // measured from their wrist ends). On the way up and down it passes behind the head, in front
   // of the skin-coloured portrait, where the left view loses it for ten frames at a time and the
   // prediction drifts up to 0.2-0.29 m.
