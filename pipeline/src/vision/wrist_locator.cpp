@@ -241,10 +241,12 @@ void WristLocator::addViewInformation(int s, int v, const EffectorMeasurement& h
     if (major_m < kMaxHandLength) m_hand_length[s] = std::max(m_hand_length[s], major_m);
     if (major_scaled_m < kMaxHandLength)
       m_hand_length_scaled[s] = std::max(m_hand_length_scaled[s], major_scaled_m);
-    // The palm's width: the widest minor axis of a broadside view (a flat hand seen from its
-    // edge shows its thickness there instead); end-on, the major axis is that width.
-    if (major_scaled_m < kMaxHandLength && major_scaled_m >= (kEndOn + kBand) * m_hand_length_scaled[s])
-      m_hand_width_scaled[s] = std::max(m_hand_width_scaled[s], major_scaled_m / std::max(1.0, elongation));
+    // The hand's narrowest side: the smallest minor axis of a broadside view (a flat hand seen
+    // from its edge); end-on, the major axis is at least that.
+    if (major_scaled_m < kMaxHandLength && major_scaled_m >= (kEndOn + kBand) * m_hand_length_scaled[s]) {
+      const double width = major_scaled_m / std::max(1.0, elongation);
+      m_hand_width_scaled[s] = m_hand_width_scaled[s] > 0.0 ? std::min(m_hand_width_scaled[s], width) : width;
+    }
   }
   const double view_weight = shared_view ? kSharedPlaneScale : 1.0;
   if (!m_settings.use_major_axis || elongation < m_settings.min_elongation) return;
@@ -253,8 +255,8 @@ void WristLocator::addViewInformation(int s, int v, const EffectorMeasurement& h
   const double ray_share = std::clamp((kEndOn - q) / kBand, 0.0, 1.0);
   if (ray_share > 0.0) {
     // The image of an axis at angle a to the ray is q^2 = sin^2 a + c^2 cos^2 a of the hand's
-    // length, c the end-on width over the length: at least the palm's width seen broadside, so
-    // the angle is at most the one this gives (a flat hand's end-on image can be wider).
+    // length, c the end-on width over the length: at least the narrowest side seen broadside,
+    // so the angle is at most the one this gives (a flat hand's end-on image is often wider).
     const double c = std::clamp(m_hand_width_scaled[s] / std::max(1e-3, m_hand_length_scaled[s]), 0.0, 0.95);
     const double sin2 = std::clamp((q * q - c * c) / (1.0 - c * c), 0.0, 1.0);
     const double share = view_weight * ray_share;

@@ -69,7 +69,7 @@ class WristLocator {
   std::array<bool, 2> m_wrist_offset_valid{};
   std::array<double, 2> m_hand_length{};         // longest hand major axis seen, across the ray, metres
   std::array<double, 2> m_hand_length_scaled{};  // the same, pixels x distance / fx (end-on test)
-  std::array<double, 2> m_hand_width_scaled{};   // widest minor axis of a broadside view, same scale
+  std::array<double, 2> m_hand_width_scaled{};   // narrowest minor axis of a broadside view, same scale
 };
 
 }  // namespace reachlab::pipeline
