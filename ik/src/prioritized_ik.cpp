@@ -23,10 +23,9 @@ PrioritizedIk<Dofs, MaxLevelRows>::PrioritizedIk(int dofs) : m_dofs(dofs) {
   m_fixed_delta.setZero(dofs);
   m_scratch.setZero(dofs);
   m_y.setZero(std::max(dofs, MaxLevelRows));
-  m_J.setZero(MaxLevelRows, dofs);
   m_Jh.setZero(MaxLevelRows, dofs);
-  m_W.setZero(MaxLevelRows, dofs);
-  m_C.setZero(MaxLevelRows, dofs);
+  m_row_copy.setZero(dofs);
+  m_row_span.setZero(dofs);
   m_Q.setZero(dofs, dofs);
   m_e.setZero();
   m_lambda2.setZero();
@@ -71,18 +70,21 @@ void PrioritizedIk<Dofs, MaxLevelRows>::setLimits(const Vector& lower, const Vec
   m_upper = upper;
 }
 
-// Stacks the level's active tasks into m_J / m_e (errors cut to their validity domain).
+// Stacks the level's active tasks straight into the solve's inputs: m_Jh = J W (columns scaled,
+// clamped ones zero) and m_e = the error cut to its validity domain minus J Δθ (the residual
+// against the step so far, clamped joints included). Row by row, with the arithmetic of the
+// whole-level expressions it replaces (no stacked copy of J is needed).
 template <int Dofs, int MaxLevelRows>
-int PrioritizedIk<Dofs, MaxLevelRows>::gatherLevel(int level) {
+int PrioritizedIk<Dofs, MaxLevelRows>::gatherLevel(int level, const Vector& delta) {
   int m = 0;
   for (int t : m_level_tasks[level]) {
     const Task& task = m_tasks[t];
     if (!task.active) continue;
     const int r = task.config.rows;
-    m_J.middleRows(m, r) = task.J;
+    m_Jh.middleRows(m, r) = task.J * m_scale.asDiagonal();
     const double norm = task.e.norm();
     const double scale = norm > task.config.max_error_norm ? task.config.max_error_norm / norm : 1.0;
-    m_e.segment(m, r) = scale * task.e;
+    for (int i = 0; i < r; ++i) m_e[m + i] = scale * task.e[i] - task.J.row(i).dot(delta);
     m_lambda2.segment(m, r).setConstant(task.config.damping * task.config.damping);
     m += r;
   }
@@ -92,12 +94,12 @@ int PrioritizedIk<Dofs, MaxLevelRows>::gatherLevel(int level) {
 // Pivoted modified Gram–Schmidt of the projected rows m_Jh (already orthogonal to Q up to
 // rounding): appends an orthonormal basis of their span to Q. Rows left with less than
 // m_rank_tol of their unprojected norm are dependent and dropped: this is the rank threshold.
+// Works in m_Jh itself (the level's step has been taken from it already).
 template <int Dofs, int MaxLevelRows>
 void PrioritizedIk<Dofs, MaxLevelRows>::appendBasis(int rows) {
-  m_W.topRows(rows) = m_Jh.topRows(rows);
   std::array<double, MaxLevelRows> norm2{};
   std::array<bool, MaxLevelRows> used{};
-  for (int i = 0; i < rows; ++i) norm2[i] = m_W.row(i).squaredNorm();
+  for (int i = 0; i < rows; ++i) norm2[i] = m_Jh.row(i).squaredNorm();
   const double tol2 = m_rank_tol * m_rank_tol;
   for (int k = 0; k < rows && m_rank < m_dofs; ++k) {
     int best = -1;
@@ -107,28 +109,55 @@ void PrioritizedIk<Dofs, MaxLevelRows>::appendBasis(int rows) {
     if (best < 0) break;
     used[best] = true;
     // The tracked norm drifts by cancellation; decide the rank on the exact one.
-    best_norm2 = m_W.row(best).squaredNorm();
+    best_norm2 = m_Jh.row(best).squaredNorm();
     if (!(best_norm2 > tol2 * m_row_norm2[best] && best_norm2 > 1e-300)) {
       --k;
       continue;  // dependent on the rows and levels above: no new direction
     }
-    auto v = m_W.row(best);
+    auto v = m_Jh.row(best);
     v /= std::sqrt(best_norm2);
     // "Twice is enough": a row that lost most of its norm to the projections carries their
     // rounding (≈ ε / remaining fraction); project it once more against the whole basis.
     if (best_norm2 < 1e-4 * m_row_norm2[best] && m_rank > 0) {
-      m_y.head(m_rank).transpose().noalias() = v.lazyProduct(m_Q.topRows(m_rank).transpose());
-      v.noalias() -= m_y.head(m_rank).transpose().lazyProduct(m_Q.topRows(m_rank));
+      projectOutBasis(best);
       v.normalize();
     }
     m_Q.row(m_rank) = v;
     ++m_rank;
     for (int i = 0; i < rows; ++i) {
       if (used[i]) continue;
-      const double d = m_W.row(i).dot(v);
-      m_W.row(i) -= d * v;
+      const double d = m_Jh.row(i).dot(v);
+      m_Jh.row(i) -= d * v;
       norm2[i] -= d * d;
     }
+  }
+}
+
+namespace {
+
+// row −= Σ_r (row · Q_r) Q_r over the first `rank` rows of Q, every coordinate taken from the
+// unprojected row (classical Gram–Schmidt against an orthonormal Q), each sum in the order the
+// block products Ĵ Qᵀ and (Ĵ Qᵀ) Q summed it. `copy` and `span` are scratch rows of row's size.
+template <typename RowRef, typename BasisMatrix, typename ScratchRow>
+void removeSpan(RowRef row, const BasisMatrix& Q, int rank, ScratchRow& copy, ScratchRow& span) {
+  copy = row;
+  span.setZero();
+  for (int r = 0; r < rank; ++r) span.noalias() += copy.dot(Q.row(r)) * Q.row(r);
+  row -= span;
+}
+
+}  // namespace
+
+// Removes the basis' span from row i of m_Jh. Row by row on fixed-size rows held in registers:
+// the block products' dynamic inner size (the rank) kept Eigen from unrolling them, and this is
+// a third of their instructions.
+template <int Dofs, int MaxLevelRows>
+void PrioritizedIk<Dofs, MaxLevelRows>::projectOutBasis(int i) {
+  if constexpr (Dofs == Eigen::Dynamic) {
+    removeSpan(m_Jh.row(i), m_Q, m_rank, m_row_copy, m_row_span);  // members: no allocation
+  } else {
+    Row copy, span;
+    removeSpan(m_Jh.row(i), m_Q, m_rank, copy, span);
   }
 }
 
@@ -172,32 +201,26 @@ void PrioritizedIk<Dofs, MaxLevelRows>::solveLevels(Vector& delta, int deepest_l
   const bool z_nonzero = with_optimisation && !m_z.isZero(0.0);
   for (int level = 0; level <= deepest_level; ++level) {
     if (m_level_tasks[level].empty()) continue;
-    const int m = gatherLevel(level);
+    const int m = gatherLevel(level, delta);
     const int slot = m_report.level_count++;
     m_report.level_rows[slot] = m;
     m_report.level_rank[slot] = 0;
     if (m == 0) continue;
-    auto J = m_J.topRows(m);
     auto Jh = m_Jh.topRows(m);
-    // Residual against the step so far (clamped joints included): e − J Δθ.
     auto e = m_e.head(m);
-    e.noalias() -= J.lazyProduct(delta);
-    // Ĵ = J W P with P = D − QᵀQ, in weighted coordinates φ (θ = W φ): scale the columns,
-    // zero the clamped ones, then remove the higher levels' span.
-    Jh = J * m_scale.asDiagonal();
+    // Ĵ = J W P with P = D − QᵀQ, in weighted coordinates φ (θ = W φ): the columns are scaled
+    // and the clamped ones zero (gatherLevel); remove the higher levels' span.
     for (int i = 0; i < m; ++i) m_row_norm2[i] = Jh.row(i).squaredNorm();
-    if (m_rank > 0) {
-      auto Q = m_Q.topRows(m_rank);
-      auto Cm = m_C.topLeftCorner(m, m_rank);  // J's coordinates in the basis
-      Cm.noalias() = Jh.lazyProduct(Q.transpose());
-      Jh.noalias() -= Cm.lazyProduct(Q);
-    }
+    if (m_rank > 0)
+      for (int i = 0; i < m; ++i) projectOutBasis(i);
     // Damped Gram Ĵ Ĵᵀ + Λ² (SPD since every λ > 0): Cholesky in place, lower triangle.
     for (int i = 0; i < m; ++i)
       for (int j = 0; j <= i; ++j) m_G(i, j) = Jh.row(i).dot(Jh.row(j));
     for (int i = 0; i < m; ++i) m_G(i, i) += m_lambda2[i];
     choleskySolve(m, e);
-    m_scratch.noalias() = Jh.transpose().lazyProduct(m_y.head(m));
+    // Ĵᵀ y, row by row (each coefficient summed over the rows in order, as the product did).
+    m_scratch.setZero();
+    for (int i = 0; i < m; ++i) m_scratch.noalias() += m_y[i] * Jh.row(i).transpose();
     delta += m_scratch.cwiseProduct(m_weight);
     const int before = m_rank;
     if (level != last_level || z_nonzero) appendBasis(m);

@@ -90,6 +90,7 @@ class PrioritizedIk {
   using LevelVector = Eigen::Matrix<double, MaxLevelRows, 1>;
   using Gram = Eigen::Matrix<double, MaxLevelRows, MaxLevelRows>;
   using Basis = Eigen::Matrix<double, Dofs, Dofs, Eigen::RowMajor>;
+  using Row = Eigen::Matrix<double, 1, Dofs>;
 
   struct Task {
     IkTaskConfig config;
@@ -100,8 +101,9 @@ class PrioritizedIk {
 
   const IkStepReport& stepLevels(const Vector& theta, Vector& delta, int deepest_level,
                                  bool with_optimisation);
-  int gatherLevel(int level);
+  int gatherLevel(int level, const Vector& delta);
   void solveLevels(Vector& delta, int deepest_level, bool with_optimisation);
+  void projectOutBasis(int row);
   void appendBasis(int rows);
   template <typename Rhs>
   void choleskySolve(int m, const Rhs& b);
@@ -111,7 +113,8 @@ class PrioritizedIk {
   std::array<std::vector<int>, kMaxIkLevels> m_level_tasks;
   Vector m_lower, m_upper, m_z, m_mask, m_weight, m_scale, m_fixed_delta, m_scratch;
   double m_rank_tol = 1e-6;
-  LevelMatrix m_J, m_Jh, m_W, m_C;
+  LevelMatrix m_Jh;            // the level's rows: scaled, projected, then orthogonalised in place
+  Row m_row_copy, m_row_span;  // projectOutBasis' scratch rows when Dofs is Dynamic
   LevelVector m_e, m_lambda2, m_row_norm2;
   // Small coefficient vectors (level rows or basis size): max(Dofs, MaxLevelRows) long.
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0,
