@@ -465,20 +465,23 @@ void PikSolver::computeOptimisation(const EffectorGoals& goals) {
   }
 }
 
-void PikSolver::correctBalance() {
+bool PikSolver::correctBalance() {
   const double threshold = m_settings.balance_correction_threshold;
-  if (!(threshold > 0.0)) return;
+  bool moved = false;
+  if (!(threshold > 0.0)) return moved;
   for (int pass = 0; pass < 2; ++pass) {
     auto& e = m_ik.error(m_com_task);
     e = balanceError();
-    if (e.norm() <= threshold) return;
+    if (e.norm() <= threshold) return moved;
     balanceJacobian();
     m_ik.stepLevels(m_kin.q, m_delta, kComLevel);
     const BodyVector next =
         (m_kin.q + m_delta).cwiseMax(m_model.limits().lower).cwiseMin(m_model.limits().upper);
-    if (!next.allFinite()) return;
+    if (!next.allFinite()) return moved;
     forwardKinematics(m_model, next, m_kin);
+    moved = true;
   }
+  return moved;
 }
 
 void PikSolver::writeStats(SolveStatus status, int iterations, double elapsed_us) {
@@ -529,10 +532,9 @@ const Posture& PikSolver::solve(const EffectorGoals& goals, int max_steps) {
   // The paper's massless arms keep the correction after the step, as before.
   const bool balance_first = m_model.massModel() == BodyMassModel::FullBody;
   while (status != SolveStatus::Converged && iterations < max_steps) {
-    if (balance_first) {
-      correctBalance();
-      sum = computeErrors(goals);
-    }
+    // The errors are those of m_kin already unless the corrector moved the body (computeErrors
+    // is a function of the kinematics and the goals: not computing them again changes nothing).
+    if (balance_first && correctBalance()) sum = computeErrors(goals);
     computeJacobians();
     computeOptimisation(goals);
     m_step_report = m_ik.step(m_kin.q, m_delta);
@@ -558,8 +560,7 @@ const Posture& PikSolver::solve(const EffectorGoals& goals, int max_steps) {
       forwardKinematics(m_model, start + m_delta, m_kin);
       sum = computeErrors(goals);
     }
-    if (!balance_first) correctBalance();
-    sum = computeErrors(goals);
+    if (!balance_first && correctBalance()) sum = computeErrors(goals);
     ++iterations;
     if (m_worst_counted <= m_settings.tolerance && !m_elbow_pending) {
       status = SolveStatus::Converged;

@@ -2,6 +2,7 @@
 // targets carried with the pelvis, the legs' extension range, the reach beyond the arm and the
 // pelvis' attraction over the feet. The rest of PikSolver is pik_solver.cpp.
 #include <cmath>
+#include <cstring>
 
 #include "reachlab/ik/pik_solver.h"
 
@@ -107,6 +108,13 @@ void PikSolver::standOnFeet(const EffectorGoals& goals) {
   m_target_follows_cog = goals.cog_W.has_value() && m_settings.balance_target.cog_weight.y() > 0.0;
   m_balance_target = ik::balanceTarget(m_feet, support, m_model.restComXY() - m_rest_ankles_xy, goals.cog_W,
                                        m_settings.balance_target);
+  // m_kin holds the kinematics of m_kin.q on the last feet (every solve, reset and
+  // setJointAngles ends on a forward kinematics): unless the ankles or the heading changed (bit
+  // for bit), it is this frame's already. Vision gives no feet yet, so they stand still.
+  const bool feet_moved =
+      std::memcmp(m_kin.ankle_goal_W.data(), m_feet.ankle_W.data(), sizeof m_feet.ankle_W) != 0 ||
+      std::memcmp(&m_kin.pelvis_yaw, &m_feet.pelvis_yaw, sizeof m_feet.pelvis_yaw) != 0;
+  if (!feet_moved) return;
   m_kin.ankle_goal_W = m_feet.ankle_W;
   m_kin.pelvis_yaw = m_feet.pelvis_yaw;
   forwardKinematics(m_model, m_kin.q, m_kin);

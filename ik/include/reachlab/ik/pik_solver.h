@@ -242,7 +242,7 @@ class PikSolver final : public PostureSolver {
   void legJacobians();           // Pelvis body: the legs' extension rows
   void attractPelvisOverFeet();  // Pelvis body: the pelvis' share of the joint-space vector
   void computeOptimisation(const EffectorGoals& goals);
-  void correctBalance();
+  bool correctBalance();  // true when it moved the body (m_kin changed)
   // The balance task's Jacobian at m_kin: the CoM's trunk columns (see pik_solver.cpp).
   void balanceJacobian();
   // The balance task's error: target CoM (x, y) − current, with the lateral tolerance.
