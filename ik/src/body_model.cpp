@@ -362,6 +362,15 @@ void BodyModel::setUpPelvis(const MassPoints& points) {
                {dofIndex(BodyDof::ThoraxFlexion), 1.0, ey, lean, true},
                {bend, 1.0 - share, lateral, lean, false},
                {dofIndex(BodyDof::ThoraxTwist), 1.0, ez, 1.0, true}}};
+  for (int k = 0; k < kPelvisStages; ++k) {
+    PelvisStage& stage = m_stages[static_cast<std::size_t>(k)];
+    for (int j = k - 1; j >= 0; --j) {  // the latest equal one: any of them gives the same matrix
+      const PelvisStage& earlier = m_stages[static_cast<std::size_t>(j)];
+      if (earlier.dof != stage.dof || earlier.factor != stage.factor || earlier.axis != stage.axis) continue;
+      if (stage.rotation_of < 0) stage.rotation_of = j;
+      if (stage.head_rotation_of < 0 && earlier.head_factor == stage.head_factor) stage.head_rotation_of = j;
+    }
+  }
   // Which trunk dofs move each joint: the translations everything; the pelvis pitch (back
   // flexion) the back joint and the hips too; the thorax joint also the lumbar lateral bend.
   const unsigned translations = (1u << 0) | (1u << 1) | (1u << 5);

@@ -2,6 +2,7 @@
 // Jacobians of a floating pelvis with closed-form legs. The VirtualFoot layout is body_model.cpp.
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "body_model_detail.h"
@@ -22,17 +23,25 @@ void pelvisKinematics(const BodyModel& model, const BodyVector& q, BodyKinematic
   // The trunk's rotation stages in order (PelvisStage): pelvis pitch about the hips, lumbar
   // flexion and lateral bend at the back joint, thoracic flexion, lateral bend and twist at the
   // thorax joint. The head's own chain takes head_factor of each (eyes kept level).
-  Eigen::Matrix3d R = rotationAbout(ez, kin.pelvis_yaw);
+  const Eigen::Matrix3d yaw = rotationAbout(ez, kin.pelvis_yaw);
+  Eigen::Matrix3d R = yaw;
   Eigen::Matrix3d R_head = R;
+  // Each stage's own rotation, and the head chain's; a stage turning like an earlier one
+  // (PelvisStage::rotation_of) takes its matrix instead of another sine and cosine.
+  std::array<Eigen::Matrix3d, kPelvisStages> turn, head_turn;
   const auto stage = [&](int k, const Eigen::Vector3d& pivot) {
     const PelvisStage& st = model.pelvisStage(k);
     const double angle = st.factor * q[st.dof];
     kin.stage_axis_W[k] = R * st.axis;
     kin.stage_pivot_W[k] = pivot;
     if (st.primary) kin.axis_W[st.dof] = kin.stage_axis_W[k];
-    R = R * rotationAbout(st.axis, angle);
+    turn[k] = st.rotation_of >= 0 ? turn[st.rotation_of] : rotationAbout(st.axis, angle);
+    R = R * turn[k];
     kin.head_stage_axis_W[k] = R_head * st.axis;
-    R_head = R_head * rotationAbout(st.axis, st.head_factor * angle);
+    head_turn[k] = st.head_factor == 1.0      ? turn[k]
+                   : st.head_rotation_of >= 0 ? head_turn[st.head_rotation_of]
+                                              : rotationAbout(st.axis, st.head_factor * angle);
+    R_head = R_head * head_turn[k];
   };
   stage(0, kin.pelvis_W);
   kin.R_pelvis = R;
@@ -65,7 +74,7 @@ void pelvisKinematics(const BodyModel& model, const BodyVector& q, BodyKinematic
   }
   foot.z() = 0.0;
   kin.p_W[index(Joint::Foot)] = foot;
-  kin.R_W[index(Joint::Foot)] = rotationAbout(ez, kin.pelvis_yaw);
+  kin.R_W[index(Joint::Foot)] = yaw;
   kin.com_W.setZero();
   for (int i = 0; i < model.massPointCount(); ++i) {
     const MassPoint& m = model.segmentMassPoint(i);

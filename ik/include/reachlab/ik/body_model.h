@@ -111,6 +111,11 @@ struct PelvisStage {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitY();  // in the frame before the stage
   double head_factor = 1.0;                         // how much of it the neck → head segment takes
   bool primary = true;                              // its world axis is BodyKinematics::axis_W[dof]
+  // Set by the model: an earlier stage whose rotation is this one's at every posture (same dof,
+  // factor and axis: the pelvis pitch and the lumbar flexion at pelvis_rhythm 1, the two halves of
+  // the lateral bend), and the same for the head chain's; -1 for none. The kinematics reuses it.
+  int rotation_of = -1;
+  int head_rotation_of = -1;
 };
 inline constexpr int kPelvisStages = 6;
 
