@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "reachlab/ik/body_model.h"
 
@@ -81,10 +82,12 @@ int PrioritizedIk<Dofs, MaxLevelRows>::gatherLevel(int level, const Vector& delt
     const Task& task = m_tasks[t];
     if (!task.active) continue;
     const int r = task.config.rows;
-    m_Jh.middleRows(m, r) = task.J * m_scale.asDiagonal();
     const double norm = task.e.norm();
     const double scale = norm > task.config.max_error_norm ? task.config.max_error_norm / norm : 1.0;
-    for (int i = 0; i < r; ++i) m_e[m + i] = scale * task.e[i] - task.J.row(i).dot(delta);
+    for (int i = 0; i < r; ++i) {
+      m_Jh.row(m + i) = task.J.row(i).cwiseProduct(m_scale.transpose());
+      m_e[m + i] = scale * task.e[i] - task.J.row(i).dot(delta);
+    }
     m_lambda2.segment(m, r).setConstant(task.config.damping * task.config.damping);
     m += r;
   }
@@ -124,69 +127,78 @@ void PrioritizedIk<Dofs, MaxLevelRows>::appendBasis(int rows) {
     }
     m_Q.row(m_rank) = v;
     ++m_rank;
+    // The new direction in registers for the other rows (fixed Dofs; a member when Dynamic).
+    Row local_direction;
+    Row& direction = Dofs == Eigen::Dynamic ? m_row_copy : local_direction;
+    direction = v;
     for (int i = 0; i < rows; ++i) {
       if (used[i]) continue;
-      const double d = m_Jh.row(i).dot(v);
-      m_Jh.row(i) -= d * v;
+      const double d = m_Jh.row(i).dot(direction);
+      m_Jh.row(i) -= d * direction;
       norm2[i] -= d * d;
     }
   }
 }
 
-namespace {
-
-// row −= Σ_r (row · Q_r) Q_r over the first `rank` rows of Q, every coordinate taken from the
-// unprojected row (classical Gram–Schmidt against an orthonormal Q), each sum in the order the
-// block products Ĵ Qᵀ and (Ĵ Qᵀ) Q summed it. `copy` and `span` are scratch rows of row's size.
-template <typename RowRef, typename BasisMatrix, typename ScratchRow>
-void removeSpan(RowRef row, const BasisMatrix& Q, int rank, ScratchRow& copy, ScratchRow& span) {
+// Removes the basis' span from row i of m_Jh: Ĵ_i −= Σ_r (Ĵ_i · Q_r) Q_r, every coordinate
+// taken from the unprojected row (classical Gram–Schmidt against the orthonormal Q), each sum
+// in the order the block products Ĵ Qᵀ and (Ĵ Qᵀ) Q summed it. Row by row on fixed-size rows
+// held in registers: the block products' dynamic inner size (the rank) kept Eigen from
+// unrolling them, and this is a third of their instructions.
+template <int Dofs, int MaxLevelRows>
+void PrioritizedIk<Dofs, MaxLevelRows>::projectOutBasis(int i) {
+  // Fixed Dofs: local rows the compiler keeps in registers; Dynamic: the members (no allocation).
+  Row local_copy, local_span;
+  Row& copy = Dofs == Eigen::Dynamic ? m_row_copy : local_copy;
+  Row& span = Dofs == Eigen::Dynamic ? m_row_span : local_span;
+  auto row = m_Jh.row(i);
   copy = row;
   span.setZero();
-  for (int r = 0; r < rank; ++r) span.noalias() += copy.dot(Q.row(r)) * Q.row(r);
+  for (int r = 0; r < m_rank; ++r) span.noalias() += copy.dot(m_Q.row(r)) * m_Q.row(r);
   row -= span;
 }
 
-}  // namespace
-
-// Removes the basis' span from row i of m_Jh. Row by row on fixed-size rows held in registers:
-// the block products' dynamic inner size (the rank) kept Eigen from unrolling them, and this is
-// a third of their instructions.
+// Solves (L Lᵀ) y = m_e for the M x M SPD matrix in m_G's lower triangle (overwritten by L);
+// y goes to m_y. Hand-written: at M <= 12 Eigen's general LLT costs more in dispatch than in
+// flops. M is a template argument (choleskySolve picks it) so the loops unroll; the order of
+// every sum is the same for any M.
 template <int Dofs, int MaxLevelRows>
-void PrioritizedIk<Dofs, MaxLevelRows>::projectOutBasis(int i) {
-  if constexpr (Dofs == Eigen::Dynamic) {
-    removeSpan(m_Jh.row(i), m_Q, m_rank, m_row_copy, m_row_span);  // members: no allocation
-  } else {
-    Row copy, span;
-    removeSpan(m_Jh.row(i), m_Q, m_rank, copy, span);
-  }
-}
-
-// Solves (L Lᵀ) y = b for the m x m SPD matrix in m_G's lower triangle (overwritten by L);
-// y goes to m_y. Hand-written: at m <= 12 Eigen's general LLT costs more in dispatch than in flops.
-template <int Dofs, int MaxLevelRows>
-template <typename Rhs>
-void PrioritizedIk<Dofs, MaxLevelRows>::choleskySolve(int m, const Rhs& b) {
-  for (int j = 0; j < m; ++j) {
+template <int M>
+void PrioritizedIk<Dofs, MaxLevelRows>::choleskySolveFixed() {
+  for (int j = 0; j < M; ++j) {
     double d = m_G(j, j);
     for (int k = 0; k < j; ++k) d -= m_G(j, k) * m_G(j, k);
     d = std::sqrt(std::max(d, 1e-300));
     m_G(j, j) = d;
-    for (int i = j + 1; i < m; ++i) {
+    for (int i = j + 1; i < M; ++i) {
       double v = m_G(i, j);
       for (int k = 0; k < j; ++k) v -= m_G(i, k) * m_G(j, k);
       m_G(i, j) = v / d;
     }
   }
-  for (int i = 0; i < m; ++i) {
-    double v = b[i];
+  for (int i = 0; i < M; ++i) {
+    double v = m_e[i];
     for (int k = 0; k < i; ++k) v -= m_G(i, k) * m_y[k];
     m_y[i] = v / m_G(i, i);
   }
-  for (int i = m - 1; i >= 0; --i) {
+  for (int i = M - 1; i >= 0; --i) {
     double v = m_y[i];
-    for (int k = i + 1; k < m; ++k) v -= m_G(k, i) * m_y[k];
+    for (int k = i + 1; k < M; ++k) v -= m_G(k, i) * m_y[k];
     m_y[i] = v / m_G(i, i);
   }
+}
+
+template <int Dofs, int MaxLevelRows>
+template <std::size_t... M>
+constexpr auto PrioritizedIk<Dofs, MaxLevelRows>::choleskySolvers(std::index_sequence<M...>) {
+  return std::array<void (PrioritizedIk::*)(), sizeof...(M)>{
+      &PrioritizedIk::choleskySolveFixed<int(M) + 1>...};
+}
+
+template <int Dofs, int MaxLevelRows>
+void PrioritizedIk<Dofs, MaxLevelRows>::choleskySolve(int m) {
+  static constexpr auto solvers = choleskySolvers(std::make_index_sequence<MaxLevelRows>{});
+  (this->*solvers[static_cast<std::size_t>(m - 1)])();
 }
 
 template <int Dofs, int MaxLevelRows>
@@ -207,7 +219,6 @@ void PrioritizedIk<Dofs, MaxLevelRows>::solveLevels(Vector& delta, int deepest_l
     m_report.level_rank[slot] = 0;
     if (m == 0) continue;
     auto Jh = m_Jh.topRows(m);
-    auto e = m_e.head(m);
     // Ĵ = J W P with P = D − QᵀQ, in weighted coordinates φ (θ = W φ): the columns are scaled
     // and the clamped ones zero (gatherLevel); remove the higher levels' span.
     for (int i = 0; i < m; ++i) m_row_norm2[i] = Jh.row(i).squaredNorm();
@@ -217,7 +228,7 @@ void PrioritizedIk<Dofs, MaxLevelRows>::solveLevels(Vector& delta, int deepest_l
     for (int i = 0; i < m; ++i)
       for (int j = 0; j <= i; ++j) m_G(i, j) = Jh.row(i).dot(Jh.row(j));
     for (int i = 0; i < m; ++i) m_G(i, i) += m_lambda2[i];
-    choleskySolve(m, e);
+    choleskySolve(m);
     // Ĵᵀ y, row by row (each coefficient summed over the rows in order, as the product did).
     m_scratch.setZero();
     for (int i = 0; i < m; ++i) m_scratch.noalias() += m_y[i] * Jh.row(i).transpose();

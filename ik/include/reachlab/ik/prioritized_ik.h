@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace reachlab::ik {
@@ -105,8 +106,11 @@ class PrioritizedIk {
   void solveLevels(Vector& delta, int deepest_level, bool with_optimisation);
   void projectOutBasis(int row);
   void appendBasis(int rows);
-  template <typename Rhs>
-  void choleskySolve(int m, const Rhs& b);
+  void choleskySolve(int m);  // (Ĵ Ĵᵀ + Λ²) y = e for the level's m rows, into m_y
+  template <int M>
+  void choleskySolveFixed();
+  template <std::size_t... M>
+  static constexpr auto choleskySolvers(std::index_sequence<M...>);
 
   int m_dofs;
   std::vector<Task> m_tasks;
