@@ -225,8 +225,12 @@ void PrioritizedIk<Dofs, MaxLevelRows>::solveLevels(Vector& delta, int deepest_l
     if (m_rank > 0)
       for (int i = 0; i < m; ++i) projectOutBasis(i);
     // Damped Gram Ĵ Ĵᵀ + Λ² (SPD since every λ > 0): Cholesky in place, lower triangle.
-    for (int i = 0; i < m; ++i)
-      for (int j = 0; j <= i; ++j) m_G(i, j) = Jh.row(i).dot(Jh.row(j));
+    for (int i = 0; i < m; ++i) {
+      Row local_row;  // row i in registers across its dot products (fixed Dofs)
+      Row& row = Dofs == Eigen::Dynamic ? m_row_copy : local_row;
+      row = Jh.row(i);
+      for (int j = 0; j <= i; ++j) m_G(i, j) = row.dot(Jh.row(j));
+    }
     for (int i = 0; i < m; ++i) m_G(i, i) += m_lambda2[i];
     choleskySolve(m);
     // Ĵᵀ y, row by row (each coefficient summed over the rows in order, as the product did).
