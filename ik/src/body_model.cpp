@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -108,6 +109,18 @@ void addClavicleColumns(const BodyKinematics& kin, Joint joint, double weight, P
   }
 }
 
+const Eigen::Matrix3d& dofTurn(const BodyModel& model, int dof, double angle, BodyKinematics& kin) {
+  BodyKinematics::DofTurn& turn = kin.dof_turn[static_cast<std::size_t>(dof)];
+  const Eigen::Vector3d& axis = model.axisLocal(dof);
+  if (std::memcmp(&turn.angle, &angle, sizeof angle) != 0 ||
+      std::memcmp(turn.axis.data(), axis.data(), sizeof(double) * 3) != 0) {
+    turn.R = rotationAbout(axis, angle);
+    turn.axis = axis;
+    turn.angle = angle;
+  }
+  return turn.R;
+}
+
 void placeTreeJoint(const BodyModel& model, const BodyVector& q, Joint joint, BodyKinematics& kin) {
   const std::size_t j = index(joint);
   const std::size_t parent = index(model.parent(joint));
@@ -116,7 +129,7 @@ void placeTreeJoint(const BodyModel& model, const BodyVector& q, Joint joint, Bo
   const int first = model.firstDof(joint);
   for (int d = first; d < first + model.dofCount(joint); ++d) {
     kin.axis_W[d] = R * model.axisLocal(d);
-    R = R * rotationAbout(model.axisLocal(d), q[d] - model.restAngles()[d]);
+    R = R * dofTurn(model, d, q[d] - model.restAngles()[d], kin);
   }
   kin.R_W[j] = R;
 }
@@ -127,6 +140,7 @@ namespace {
 
 using detail::addClavicleColumns;
 using detail::addHeadChain;
+using detail::dofTurn;
 using detail::raiseClavicles;
 using detail::rotationAbout;
 
@@ -435,7 +449,7 @@ void forwardKinematics(const BodyModel& model, const BodyVector& q, BodyKinemati
     const int first = model.firstDof(joint);
     for (int d = first; d < first + model.dofCount(joint); ++d) {
       kin.axis_W[d] = R * model.axisLocal(d);
-      R = R * rotationAbout(model.axisLocal(d), q[d] - rest[d]);
+      R = R * dofTurn(model, d, q[d] - rest[d], kin);
     }
     kin.R_W[j] = R;
   }

@@ -10,6 +10,9 @@ namespace reachlab::ik::detail {
 
 // Rotation about a unit axis (Rodrigues), cheaper than going through AngleAxis.
 Eigen::Matrix3d rotationAbout(const Eigen::Vector3d& u, double angle);
+// Dof d's own rotation about its local axis by `angle`, from kin.dof_turn when axis and angle
+// are those it holds (bit for bit), else computed and stored there.
+const Eigen::Matrix3d& dofTurn(const BodyModel& model, int dof, double angle, BodyKinematics& kin);
 // One joint of the tree below the thorax (neck, shoulders, elbows, wrists): position from its
 // parent, its own dofs' axes and frame.
 void placeTreeJoint(const BodyModel& model, const BodyVector& q, Joint joint, BodyKinematics& kin);

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <string_view>
 
 #include "reachlab/ik/body_mass.h"
@@ -289,6 +290,15 @@ struct BodyKinematics {
   std::array<Eigen::Matrix3d, 2> clavicle_jacobian{};
   std::array<Eigen::Vector3d, kMaxMassPoints> mass_W{};
   Eigen::Vector3d com_W = Eigen::Vector3d::Zero();  // whole-body centre of mass, metres
+  // A cache, not a result: each dof's own rotation (about its local axis by its angle from the
+  // calibration posture), recomputed by the kinematics only when axis or angle changed bit for
+  // bit. The PIK's balance corrector moves the trunk alone: the arms' sines and cosines repeat.
+  struct DofTurn {
+    Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+    double angle = std::numeric_limits<double>::quiet_NaN();
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  };
+  std::array<DofTurn, kBodyDofs> dof_turn{};
 
   // Pelvis layout. Inputs the FK reads, set by the solver from the feet before solving: where
   // each leg's ankle goes (indexed by Side) and the pelvis heading about +z (radians).
