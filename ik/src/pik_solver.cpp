@@ -215,6 +215,7 @@ void PikSolver::reset() {
   m_target_follows_cog = false;
   m_kin.ankle_goal_W = m_feet.ankle_W;
   m_kin.pelvis_yaw = 0.0;
+  turnShoulderTargets();
   forwardKinematics(m_model, m_model.restAngles(), m_kin);
   m_rest_ankles_z = 0.5 * (m_feet.ankle_W[0].z() + m_feet.ankle_W[1].z());
   m_standing_head_z = m_kin.position(Joint::Head).z();

@@ -11,14 +11,20 @@ namespace reachlab::ik {
 Eigen::Vector3d PikSolver::shoulderTarget(Side side) const {
   const Eigen::Vector3d& rest = m_model.skeleton().rest(shoulderOf(side));
   if (!pelvisBody()) return rest;
-  const Eigen::Vector3d& mid = m_model.restPelvis();
   const Eigen::Vector3d translation(m_kin.q[dofIndex(BodyDof::PelvisForward)],
                                     m_kin.q[dofIndex(BodyDof::PelvisLeft)],
                                     m_kin.q[dofIndex(BodyDof::PelvisHeight)]);
+  return m_model.restPelvis() + translation + m_shoulder_from_pelvis[static_cast<int>(side)];
+}
+
+void PikSolver::turnShoulderTargets() {
+  const Eigen::Vector3d& mid = m_model.restPelvis();
   const double c = std::cos(m_kin.pelvis_yaw), sn = std::sin(m_kin.pelvis_yaw);
-  const Eigen::Vector3d offset = rest - mid;
-  return mid + translation +
-         Eigen::Vector3d(c * offset.x() - sn * offset.y(), sn * offset.x() + c * offset.y(), offset.z());
+  for (Side side : {Side::Left, Side::Right}) {
+    const Eigen::Vector3d offset = m_model.skeleton().rest(shoulderOf(side)) - mid;
+    m_shoulder_from_pelvis[static_cast<int>(side)] =
+        Eigen::Vector3d(c * offset.x() - sn * offset.y(), sn * offset.x() + c * offset.y(), offset.z());
+  }
 }
 
 Eigen::Vector3d PikSolver::wristTarget(Side side, const Eigen::Vector3d& goal) const {
@@ -117,6 +123,7 @@ void PikSolver::standOnFeet(const EffectorGoals& goals) {
   if (!feet_moved) return;
   m_kin.ankle_goal_W = m_feet.ankle_W;
   m_kin.pelvis_yaw = m_feet.pelvis_yaw;
+  turnShoulderTargets();
   forwardKinematics(m_model, m_kin.q, m_kin);
 }
 

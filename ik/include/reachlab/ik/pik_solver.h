@@ -252,6 +252,9 @@ class PikSolver final : public PostureSolver {
   void standOnFeet(const EffectorGoals& goals);
   // The shoulder task's target: the calibration place, on legs carried with the pelvis.
   Eigen::Vector3d shoulderTarget(Side side) const;
+  // Pelvis body: the shoulders' calibration offsets from the pelvis, turned by the pelvis heading
+  // (m_shoulder_from_pelvis); again whenever the heading changes, not per error pass.
+  void turnShoulderTargets();
   // How far a leg's hip-to-ankle distance lies outside the body's extension range (metres,
   // positive when too long, negative when too short, 0 inside).
   double legOvershoot(int side) const;
@@ -278,8 +281,9 @@ class PikSolver final : public PostureSolver {
   Eigen::Vector2d m_rest_ankles_xy = Eigen::Vector2d::Zero();  // mid-point of the calibration ankles
   double m_rest_ankles_z = 0.0;                                // their mean height
   double m_standing_head_z = 0.0;  // the model head's height in the calibration posture
-  int m_head_task = -1;            // ReachLab only
-  int m_facing_task = -1;          // ReachLab only
+  std::array<Eigen::Vector3d, 2> m_shoulder_from_pelvis{};  // turnShoulderTargets(), by Side
+  int m_head_task = -1;                                     // ReachLab only
+  int m_facing_task = -1;                                   // ReachLab only
   std::vector<ExtraTaskState> m_extra;
   std::array<int, kMaxIkLevels> m_level_slot{};  // level → stats slot, −1 when unused
   int m_level_count = 0;
