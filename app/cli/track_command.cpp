@@ -225,11 +225,10 @@ void runLive(const TrackOptions& o, std::unique_ptr<FrameSource> source, const S
   if (state == RunnerState::Failed) throw std::runtime_error("track: " + stats.last_message);
 }
 
-void runTrack(const TrackOptions& o, const GlobalOptions& global) {
-  TrackSource opened = openTrackSource(o);
-  std::unique_ptr<FrameSource>& source = opened.source;
-  const StereoCalibration& calib = opened.calib;
-  const ik::Skeleton& skeleton = opened.skeleton;
+// The pipeline settings of --settings, and the empty scene of --background (learned from the
+// source's first frames or a folder) with the segmentation that needs it.
+PipelineSettings trackSettings(const TrackOptions& o, FrameSource& source, const StereoCalibration& calib,
+                               std::optional<StereoBackground>& background) {
   PipelineSettings settings;
   if (!o.settings.empty()) {
     try {
@@ -238,7 +237,6 @@ void runTrack(const TrackOptions& o, const GlobalOptions& global) {
       throw InputError(o.settings + ": " + e.what());
     }
   }
-  std::optional<StereoBackground> background;
   if (!o.background.empty()) {
     EmptySceneSpec spec;
     try {
@@ -247,7 +245,7 @@ void runTrack(const TrackOptions& o, const GlobalOptions& global) {
       throw CLI::ValidationError("--background", e.what());
     }
     try {
-      background = learnEmptyScene(spec, *source, calib.image_size);
+      background = learnEmptyScene(spec, source, calib.image_size);
     } catch (const std::exception& e) {
       throw InputError(std::string("--background: ") + e.what());
     }
@@ -258,6 +256,16 @@ void runTrack(const TrackOptions& o, const GlobalOptions& global) {
         "the settings segment against the empty scene (empty_scene): say where it comes "
         "from with --background DIR|LEFT,RIGHT|first:SECONDS");
   }
+  return settings;
+}
+
+void runTrack(const TrackOptions& o, const GlobalOptions& global) {
+  TrackSource opened = openTrackSource(o);
+  std::unique_ptr<FrameSource>& source = opened.source;
+  const StereoCalibration& calib = opened.calib;
+  const ik::Skeleton& skeleton = opened.skeleton;
+  std::optional<StereoBackground> background;
+  const PipelineSettings settings = trackSettings(o, *source, calib, background);
   const std::string description = source->describe();
   std::optional<ik::Scene> scene;
   if (!o.scene.empty()) scene = sceneArgument(o.scene);

@@ -320,6 +320,58 @@ void readBodyModel(const json& body_json, ik::BodyModelOptions& body) {
   b.finish();
 }
 
+void readFacing(ObjectReader& r, ik::PikFacingSettings& facing) {
+  if (const json* o = r.object("facing")) {
+    ObjectReader f(*o, "facing");
+    f.number("min_forward", facing.min_forward, -kInf, kInf);
+    f.number("full_forward", facing.full_forward, -kInf, kInf);
+    f.number("min_separation", facing.min_separation, -kInf, kInf);
+    f.number("damping", facing.damping, -kInf, kInf);
+    f.number("max_error", facing.max_error, -kInf, kInf);
+    f.finish();
+  }
+}
+
+void readBalanceTarget(ObjectReader& r, ik::BalanceTargetSettings& target) {
+  if (const json* o = r.object("balance_target")) {
+    ObjectReader t(*o, "balance_target");
+    std::array<double, 2> cog_weight{target.cog_weight.x(), target.cog_weight.y()};
+    t.numbers("cog_weight", cog_weight);
+    target.cog_weight = Eigen::Vector2d(cog_weight[0], cog_weight[1]);
+    t.number("margin", target.margin, -kInf, kInf);
+    t.finish();
+  }
+}
+
+void readObserver(ObjectReader& r, ik::PikObserverSettings& observer) {
+  if (const json* o = r.object("observer")) {
+    ObjectReader ob(*o, "observer");
+    ob.boolean("enabled", observer.enabled);
+    ob.number("extension_threshold", observer.extension_threshold, -kInf, kInf);
+    ob.number("direction_threshold", observer.direction_threshold, -kInf, kInf);
+    ob.number("flexion_increment", observer.flexion_increment, -kInf, kInf);
+    ob.finish();
+  }
+}
+
+void readExtraTasks(ObjectReader& r, std::vector<ik::PikExtraTask>& tasks) {
+  if (const json* list = r.object("extra_tasks")) {
+    if (!list->is_array())
+      ObjectReader::fail("extra_tasks", "expected an array, got " + detail::shortText(*list));
+    tasks.clear();
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      ObjectReader e((*list)[i], "extra_tasks[" + std::to_string(i) + "]");
+      ik::PikExtraTask task;
+      e.choice("joint", task.joint, jointNames());
+      e.integer("level", task.level, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
+      readTask(e, "task", task.task);
+      e.boolean("counts_for_convergence", task.counts_for_convergence);
+      e.finish();
+      tasks.push_back(task);
+    }
+  }
+}
+
 }  // namespace
 
 ik::PikSettings pikSettingsFromJson(const std::string& text) {
@@ -337,15 +389,7 @@ ik::PikSettings pikSettingsFromJson(const std::string& text) {
   r.choice("hierarchy", s.hierarchy, ik::kPikHierarchyNames);
   readTask(r, "head", s.head);
   r.number("head_height_noise", s.head_height_noise, -kInf, kInf);
-  if (const json* o = r.object("facing")) {
-    ObjectReader f(*o, "facing");
-    f.number("min_forward", s.facing.min_forward, -kInf, kInf);
-    f.number("full_forward", s.facing.full_forward, -kInf, kInf);
-    f.number("min_separation", s.facing.min_separation, -kInf, kInf);
-    f.number("damping", s.facing.damping, -kInf, kInf);
-    f.number("max_error", s.facing.max_error, -kInf, kInf);
-    f.finish();
-  }
+  readFacing(r, s.facing);
   // Bounded here, not only by the solver: a crafted 2147483647 with tolerance 0 would spin.
   r.integer("steps", s.steps, 1, ik::kMaxPikSteps);
   r.integer("cold_start_steps", s.cold_start_steps, 1, ik::kMaxPikColdStartSteps);
@@ -357,14 +401,7 @@ ik::PikSettings pikSettingsFromJson(const std::string& text) {
   readTask(r, "wrist", s.wrist);
   r.boolean("wrist_within_reach", s.wrist_within_reach);
   readTask(r, "leg", s.leg);
-  if (const json* o = r.object("balance_target")) {
-    ObjectReader t(*o, "balance_target");
-    std::array<double, 2> cog_weight{s.balance_target.cog_weight.x(), s.balance_target.cog_weight.y()};
-    t.numbers("cog_weight", cog_weight);
-    s.balance_target.cog_weight = Eigen::Vector2d(cog_weight[0], cog_weight[1]);
-    t.number("margin", s.balance_target.margin, -kInf, kInf);
-    t.finish();
-  }
+  readBalanceTarget(r, s.balance_target);
   readPerDof(r, "pelvis_joint_weights", s.pelvis_joint_weights);
   readTask(r, "shoulder", s.shoulder);
   r.number("rest_gain", s.rest_gain, -kInf, kInf);
@@ -373,33 +410,12 @@ ik::PikSettings pikSettingsFromJson(const std::string& text) {
   r.number("rank_tolerance", s.rank_tolerance, -kInf, kInf);
   r.number("max_joint_step", s.max_joint_step, -kInf, kInf);
   r.number("backtrack_increase", s.backtrack_increase, -kInf, kInf);
-  if (const json* o = r.object("observer")) {
-    ObjectReader ob(*o, "observer");
-    ob.boolean("enabled", s.observer.enabled);
-    ob.number("extension_threshold", s.observer.extension_threshold, -kInf, kInf);
-    ob.number("direction_threshold", s.observer.direction_threshold, -kInf, kInf);
-    ob.number("flexion_increment", s.observer.flexion_increment, -kInf, kInf);
-    ob.finish();
-  }
+  readObserver(r, s.observer);
   r.boolean("elbow_goals", s.elbow_goals);
   r.integer("elbow_level", s.elbow_level, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
   readTask(r, "elbow", s.elbow);
   r.number("elbow_tolerance", s.elbow_tolerance, -kInf, kInf);
-  if (const json* list = r.object("extra_tasks")) {
-    if (!list->is_array())
-      ObjectReader::fail("extra_tasks", "expected an array, got " + detail::shortText(*list));
-    s.extra_tasks.clear();
-    for (std::size_t i = 0; i < list->size(); ++i) {
-      ObjectReader e((*list)[i], "extra_tasks[" + std::to_string(i) + "]");
-      ik::PikExtraTask task;
-      e.choice("joint", task.joint, jointNames());
-      e.integer("level", task.level, std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
-      readTask(e, "task", task.task);
-      e.boolean("counts_for_convergence", task.counts_for_convergence);
-      e.finish();
-      s.extra_tasks.push_back(task);
-    }
-  }
+  readExtraTasks(r, s.extra_tasks);
   if (const json* o = r.object("body")) readBodyModel(*o, s.body);
   r.finish();
   try {
