@@ -138,6 +138,11 @@ void addVision(const pipeline::VisionResult& vision, StereoSide side, ImageOverl
       out.markers.push_back({view.wrist_px[static_cast<std::size_t>(s)], 5.0, MarkerShape::Circle,
                              s == 0 ? colours::kLeft : colours::kRight});
   if (view.cog_found) out.markers.push_back({view.cog_px, 6.0, MarkerShape::Cross, colours::kCog});
+  // The foot cue's toe points: the lowest silhouette pixels it took for each foot.
+  for (std::size_t s = 0; s < 2; ++s)
+    if (view.toe_found[s])
+      out.markers.push_back(
+          {view.toe_px[s], 4.0, MarkerShape::Cross, s == 0 ? colours::kLeft : colours::kRight});
   // The 3D tracks back-projected: where the tracker believes each effector is.
   for (std::size_t e = 0; e < pipeline::kEffectorCount; ++e) {
     const pipeline::EffectorTrack& track = vision.effectors[e];
@@ -164,6 +169,9 @@ void buildOverlay(const pipeline::FrameResult& result, const pipeline::StereoCal
     addGoal(result.goals.wrist_left_W, *calib, side, colours::kLeft, out);
     addGoal(result.goals.wrist_right_W, *calib, side, colours::kRight, out);
     addGoal(result.goals.cog_W, *calib, side, colours::kCog, out);
+    for (int s = 0; s < 2; ++s)
+      if (const std::optional<ik::FootGoal>& foot = result.goals.foot(s))
+        addGoal(foot->ankle_W, *calib, side, s == 0 ? colours::kLeft : colours::kRight, out);
   }
   if (options.elbow_cue) {
     addElbowGoal(result.goals.elbow_left, *calib, side, colours::kLeft, out);

@@ -70,6 +70,15 @@ cv::Point2d projectRight(const StereoCalibration& calib, const Eigen::Vector3d& 
   return distortAndProject(calib.M2, calib.D2, calib.X_WCr().inverse() * p_W);
 }
 
+ViewingRay viewingRay(const StereoCalibration& calib, int view, const cv::Point2d& px) {
+  const Eigen::Isometry3d X_WC = view == 0 ? calib.X_WCl : calib.X_WCr();
+  ViewingRay ray;
+  ray.origin_W = X_WC.translation();
+  ray.direction_W =
+      X_WC.linear() * (view == 0 ? rayOf(calib.M1, calib.D1, px) : rayOf(calib.M2, calib.D2, px));
+  return ray;
+}
+
 Triangulation triangulate(const StereoCalibration& calib, const cv::Point2d& left_px,
                           const cv::Point2d& right_px) {
   Triangulation result;

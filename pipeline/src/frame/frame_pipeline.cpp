@@ -85,9 +85,12 @@ void FramePipeline::process(const StereoFrame& frame, FrameResult& result) {
   // The elbow cue's circles hang from these shoulders: PIK first, its shoulders were measured
   // 2-46 mm from the truth on elbow-sweep where the analytic trunk put them 50-160 mm off.
   const ik::Posture* shoulders = result.numeric.valid ? &result.numeric : elbows;
-  if (shoulders)
+  if (shoulders) {
     m_vision.setShoulders(
         {shoulders->position(ik::Joint::ShoulderLeft), shoulders->position(ik::Joint::ShoulderRight)});
+    m_vision.setAnkles(
+        {shoulders->position(ik::Joint::AnkleLeft), shoulders->position(ik::Joint::AnkleRight)});
+  }
 
   for (auto& stage : m_stages) {
     const Clock::time_point a = Clock::now();

@@ -99,6 +99,19 @@ void readTrackers(ObjectReader& root, PipelineSettings& s) {
     r.number("smoothing", s.elbows.smoothing, 0.01, 1.0);
     r.finish();
   }
+  if (const json* o = root.object("feet")) {
+    ObjectReader r(*o, "feet");
+    FootCueSettings& f = s.feet;
+    r.boolean("enabled", f.enabled);
+    r.number("search_half_width_m", f.search_half_width_m, 0.03, 0.5);
+    r.number("toe_to_ankle", f.toe_to_ankle, 0.0, 0.3);
+    r.number("planted_height_m", f.planted_height_m, 0.0, 0.3);
+    r.number("max_ray_gap_m", f.max_ray_gap_m, 0.001, 0.5);
+    r.number("smoothing", f.smoothing, 0.01, 1.0);
+    r.number("step_dead_band_m", f.step_dead_band_m, 0.0, 0.3);
+    r.integer("hold_frames", f.hold_frames, 0, 300);
+    r.finish();
+  }
 }
 
 // Reads every field of `s` from `j` (when present) and checks ranges; with j = the JSON of
@@ -175,6 +188,14 @@ json write(const PipelineSettings& s) {
                  {"probe_m", s.elbows.probe_m},
                  {"min_confidence", s.elbows.min_confidence},
                  {"smoothing", s.elbows.smoothing}};
+  j["feet"] = {{"enabled", s.feet.enabled},
+               {"search_half_width_m", s.feet.search_half_width_m},
+               {"toe_to_ankle", s.feet.toe_to_ankle},
+               {"planted_height_m", s.feet.planted_height_m},
+               {"max_ray_gap_m", s.feet.max_ray_gap_m},
+               {"smoothing", s.feet.smoothing},
+               {"step_dead_band_m", s.feet.step_dead_band_m},
+               {"hold_frames", s.feet.hold_frames}};
   j["cog"] = {{"enabled", s.cog.enabled}, {"area_correction", s.cog.area_correction}};
   j["solvers"] = {{"mode", kSolverModeNames[static_cast<std::size_t>(s.solvers.mode)]}};
   j["collision"] = {{"near_miss_distance", s.collision.near_miss_distance}};

@@ -28,6 +28,7 @@ void Vision::applySettings(const PipelineSettings& settings) {
   m_settings = settings;
   m_classifier.configure(settings.segmentation, settings.skin);
   m_elbow_cue.configure(settings.elbows);
+  m_foot_cue.configure(settings.feet);
   for (auto& s : m_segmenters) s.configure(settings);
   m_scene.configure(settings.segmentation);
   m_tracker->configure(settings.tracking2d, settings.tracking3d);
@@ -46,6 +47,8 @@ void Vision::reset() {
   m_tracker->reset();
   m_wrists->reset();
   m_elbow_cue.reset();
+  m_foot_cue.reset();
+  m_prior_ankles = {m_skeleton.rest(ik::Joint::AnkleLeft), m_skeleton.rest(ik::Joint::AnkleRight)};
   for (auto& s : m_segmenters) s.reset();
   m_scene.restore();
 }
@@ -104,6 +107,11 @@ void Vision::process(const StereoFrame& frame, VisionResult& out, ik::EffectorGo
   }
   cueElbows(m_elbow_cue, {&m_segmenters[0].silhouette(), &m_segmenters[1].silhouette()}, m_calib, m_skeleton,
             m_wrists->shoulders(), m_wrists->elbows(), out, goals);
+  out.foot_found = {false, false};
+  for (ViewOverlay& view : out.views) view.toe_found = {false, false};
+  if (m_settings.feet.enabled)
+    cueFeet(m_foot_cue, {&m_segmenters[0].silhouette(), &m_segmenters[1].silhouette()},
+            {&m_blobs[0], &m_blobs[1]}, m_calib, m_skeleton, m_prior_ankles, out, goals);
 
   out.cog_found = false;
   for (int v = 0; v < 2; ++v) {

@@ -74,6 +74,14 @@ struct Triangulation {
   bool valid = false;            // false when the rays are parallel or the point is behind
 };
 
+// The viewing ray of a pixel (distorted image) of view 0 (left) or 1 (right), world frame:
+// origin the camera centre, direction unit.
+struct ViewingRay {
+  Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d direction_W = Eigen::Vector3d::UnitZ();
+};
+ViewingRay viewingRay(const StereoCalibration& calib, int view, const cv::Point2d& px);
+
 // Midpoint triangulation of one correspondence (pixels in distorted images). The ray gap is
 // what calibration clicks are judged by (reject above 2 cm).
 Triangulation triangulate(const StereoCalibration& calib, const cv::Point2d& left_px,

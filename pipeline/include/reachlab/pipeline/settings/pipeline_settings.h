@@ -106,6 +106,22 @@ struct ElbowCueSettings {
   double smoothing = 0.6;
 };
 
+// The silhouette foot cue (foot_cue.h): foot goals for the legged PIK (the other bodies ignore
+// them).
+struct FootCueSettings {
+  bool enabled = true;
+  double search_half_width_m = 0.15;  // half the window about a foot's last place, metres
+  // The toe's front edge ahead of the ankle, share of the stature. Anthropometric, not fitted:
+  // foot length ~0.15 of stature (ANSUR II means: men 270 / 1756 mm, women 245 / 1629 mm), the
+  // ankle joint about a fifth of the foot's length in front of the heel.
+  double toe_to_ankle = 0.117;
+  double planted_height_m = 0.04;  // a toe edge lower than this stands on the floor
+  double max_ray_gap_m = 0.03;     // the two views' toe rays must pass this close
+  double smoothing = 0.6;          // weight of the new ankle in its exponential smoothing
+  double step_dead_band_m = 0.04;  // a planted foot seen closer than this to its place stays
+  int hold_frames = 5;             // a foot unseen this long keeps its last place
+};
+
 struct CogSettings {
   bool enabled = true;
   // Take off the measured CoG the area-weighting bias of the last posture's arms
@@ -133,6 +149,7 @@ struct PipelineSettings {
   Tracking3DSettings tracking3d;
   WristSettings wrists;
   ElbowCueSettings elbows;
+  FootCueSettings feet;
   CogSettings cog;
   SolverSettings solvers;
   ik::CollisionSettings collision;

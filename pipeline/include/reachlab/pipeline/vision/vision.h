@@ -13,6 +13,7 @@
 #include "reachlab/pipeline/sources/stereo_frame.h"
 #include "reachlab/pipeline/vision/camouflage.h"
 #include "reachlab/pipeline/vision/elbow_cue.h"
+#include "reachlab/pipeline/vision/foot_cue.h"
 #include "reachlab/pipeline/vision/segmentation.h"
 #include "reachlab/pipeline/vision/tracking.h"
 #include "reachlab/pipeline/vision/vision_result.h"
@@ -45,6 +46,9 @@ class Vision {
   // Shoulder positions (world, by ik::Side) of the last IK posture: the elbow cue's circles
   // are about the next frame's shoulder–wrist lines from them.
   void setShoulders(const std::array<Eigen::Vector3d, 2>& shoulder_W);
+  // Ankle positions (world, by ik::Side) of the last IK posture: where the foot cue looks for
+  // a foot it has not found yet (after that it follows the foot it measured).
+  void setAnkles(const std::array<Eigen::Vector3d, 2>& ankle_W) { m_prior_ankles = ankle_W; }
 
   // One stereo pair (BGR, both of the calibration's image size). Fills `out` and `goals`
   // (absent goals: effector lost, wrist not found, CoG off). Never throws for image content;
@@ -91,6 +95,8 @@ class Vision {
   std::unique_ptr<EffectorTracker> m_tracker;
   std::unique_ptr<WristLocator> m_wrists;
   ElbowCue m_elbow_cue;
+  FootCue m_foot_cue;
+  std::array<Eigen::Vector3d, 2> m_prior_ankles{};
 };
 
 }  // namespace reachlab::pipeline

@@ -76,6 +76,8 @@ struct ViewOverlay {
   std::array<cv::Point2d, 2> elbow_px{};      // the elbow hints used for the wrists [L, R]
   std::array<cv::Point2d, 2> elbow_cue_px{};  // the silhouette elbow cue (elbow_cue.h) [L, R]
   std::array<bool, 2> elbow_cue_found{};
+  std::array<cv::Point2d, 2> toe_px{};  // the foot cue's toe points (foot_cue.h) [L, R]
+  std::array<bool, 2> toe_found{};
   cv::Point2d cog_px;  // silhouette centroid (m10/m00, m01/m00)
   bool cog_found = false;
   double scene_gain = 1.0;  // empty-scene segmentation: the light relative to the learned scene
@@ -94,6 +96,10 @@ struct VisionResult {
   std::array<Eigen::Vector3d, 2> elbow_W{};
   std::array<bool, 2> elbow_found{};
   std::array<double, 2> elbow_confidence{};
+  // The silhouette foot cue per side (foot_cue.h): found = handed to the solvers as a foot goal.
+  std::array<Eigen::Vector3d, 2> ankle_W{};
+  std::array<bool, 2> foot_found{};
+  std::array<bool, 2> foot_planted{};
   Eigen::Vector3d cog_W = Eigen::Vector3d::Zero();
   bool cog_found = false;
   std::array<cv::Point2d, 2> cog_px_reprojected{};  // [view]

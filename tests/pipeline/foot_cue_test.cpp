@@ -1,0 +1,150 @@
+// The silhouette foot cue on drawn masks (shanks and shoes rasterised as capsules in both views of
+// the default rig): a planted foot keeps its clicked place, a step is followed, a hand on the
+// floor beside the foot is not a foot, and feet out of sight give no goal after the hold.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "reachlab/ik/skeleton.h"
+#include "reachlab/pipeline/performer/stereo_rig.h"
+#include "reachlab/pipeline/vision/foot_cue.h"
+
+namespace {
+
+using namespace reachlab;
+using Eigen::Vector3d;
+
+struct Capsule {
+  Vector3d a, b;
+  double radius;
+};
+
+cv::Mat drawMask(const pipeline::StereoCalibration& rig, int view, const std::vector<Capsule>& parts) {
+  cv::Mat mask(rig.image_size, CV_8UC1, cv::Scalar(0));
+  const auto project = [&](const Vector3d& p) {
+    return view == 0 ? pipeline::projectLeft(rig, p) : pipeline::projectRight(rig, p);
+  };
+  for (const Capsule& c : parts)
+    for (int i = 0; i <= 100; ++i) {
+      const Vector3d p = c.a + (c.b - c.a) * (i / 100.0);
+      const cv::Point2d q = project(p);
+      const double r = cv::norm(project(p + Vector3d(0, 0, c.radius)) - q);
+      cv::circle(mask, cv::Point(static_cast<int>(std::lround(q.x)), static_cast<int>(std::lround(q.y))),
+                 static_cast<int>(std::lround(r)), cv::Scalar(255), cv::FILLED);
+    }
+  return mask;
+}
+
+// A shank and a shoe pointing forward (+x) about an ankle (the performer's proportions).
+void addLeg(std::vector<Capsule>& parts, const Vector3d& ankle, double h) {
+  parts.push_back({ankle, ankle + Vector3d(0, 0, 0.45), 0.045});
+  parts.push_back(
+      {ankle + Vector3d(-0.015 * h, 0, -0.018 * h), ankle + Vector3d(0.095 * h, 0, -0.018 * h), 0.021 * h});
+}
+
+struct Scene {
+  cv::Mat left, right;
+  std::array<std::vector<pipeline::SkinBlob>, 2> blobs;
+};
+
+Scene draw(const pipeline::StereoCalibration& rig, const std::array<Vector3d, 2>& ankles, double h,
+           const std::vector<Capsule>& extra = {}) {
+  std::vector<Capsule> parts = extra;
+  for (const Vector3d& a : ankles) addLeg(parts, a, h);
+  return {drawMask(rig, 0, parts), drawMask(rig, 1, parts), {}};
+}
+
+struct Cue {
+  pipeline::FootCue cue;
+  explicit Cue(const pipeline::FootCueSettings& s = {}) {
+    cue.configure(s);
+    cue.reset();
+  }
+  void run(const pipeline::StereoCalibration& rig, const ik::Skeleton& skeleton, const Scene& scene) {
+    cue.process({&scene.left, &scene.right}, {&scene.blobs[0], &scene.blobs[1]}, rig, skeleton,
+                {skeleton.rest(ik::Joint::AnkleLeft), skeleton.rest(ik::Joint::AnkleRight)});
+  }
+};
+
+TEST(FootCue, PlantedFeetKeepTheirClickedPlaceAndAStepIsFollowed) {
+  const pipeline::StereoCalibration rig = pipeline::makeStereoRig();
+  const ik::Skeleton skeleton = ik::defaultSkeleton(1.75);
+  const std::array<Vector3d, 2> clicked = {skeleton.rest(ik::Joint::AnkleLeft),
+                                           skeleton.rest(ik::Joint::AnkleRight)};
+  Cue c;
+  for (int frame = 0; frame < 5; ++frame) {
+    c.run(rig, skeleton, draw(rig, clicked, 1.75));
+    for (int s = 0; s < 2; ++s) {
+      const pipeline::FootCueResult& r = c.cue.result(s);
+      ASSERT_TRUE(r.found) << s;
+      EXPECT_TRUE(r.planted) << s;
+      // Learned on the first frame from the clicked ankles: exactly where they were clicked.
+      EXPECT_LT((r.ankle_W - clicked[s]).norm(), 1e-9) << s << " frame " << frame;
+    }
+  }
+  // The left foot steps 0.25 m to the side over 10 frames, lifted 6 cm in the middle.
+  std::array<Vector3d, 2> ankles = clicked;
+  bool lifted_seen = false;
+  for (int frame = 1; frame <= 10; ++frame) {
+    const double f = frame / 10.0;
+    ankles[0] = clicked[0] + Vector3d(0, 0.25 * f, 0.06 * std::sin(M_PI * f));
+    c.run(rig, skeleton, draw(rig, ankles, 1.75));
+    lifted_seen |= c.cue.result(0).found && !c.cue.result(0).planted;
+    EXPECT_LT((c.cue.result(1).ankle_W - clicked[1]).norm(), 1e-9) << "the standing foot stays";
+  }
+  EXPECT_TRUE(lifted_seen);
+  for (int frame = 0; frame < 8; ++frame) c.run(rig, skeleton, draw(rig, ankles, 1.75));
+  const pipeline::FootCueResult& left = c.cue.result(0);
+  ASSERT_TRUE(left.found);
+  EXPECT_TRUE(left.planted);
+  EXPECT_LT((left.ankle_W - ankles[0]).head<2>().norm(), 0.03) << left.ankle_W.transpose();
+  EXPECT_NEAR(left.ankle_W.z(), clicked[0].z(), 1e-9);
+}
+
+TEST(FootCue, AHandOnTheFloorBesideTheFootIsNotTheFoot) {
+  const pipeline::StereoCalibration rig = pipeline::makeStereoRig();
+  const ik::Skeleton skeleton = ik::defaultSkeleton(1.75);
+  const std::array<Vector3d, 2> clicked = {skeleton.rest(ik::Joint::AnkleLeft),
+                                           skeleton.rest(ik::Joint::AnkleRight)};
+  Cue c;
+  c.run(rig, skeleton, draw(rig, clicked, 1.75));
+  // A hand 15 cm in front of the left shoe, on the floor: lower in the image than the toe.
+  const Capsule hand{clicked[0] + Vector3d(0.35, 0.0, -0.05), clicked[0] + Vector3d(0.42, 0.0, -0.05), 0.03};
+  Scene scene = draw(rig, clicked, 1.75, {hand});
+  for (int v = 0; v < 2; ++v) {
+    const cv::Mat only_hand = drawMask(rig, v, {hand});
+    pipeline::SkinBlob blob;
+    blob.bbox = cv::boundingRect(only_hand);
+    scene.blobs[v].push_back(blob);
+  }
+  c.run(rig, skeleton, scene);
+  EXPECT_LT((c.cue.result(0).ankle_W - clicked[0]).norm(), 1e-9);
+  // Without the skin blob the hand's outline is taken for the toe: the test can fail.
+  Cue blind;
+  blind.run(rig, skeleton, draw(rig, clicked, 1.75));
+  for (int frame = 0; frame < 3; ++frame) blind.run(rig, skeleton, draw(rig, clicked, 1.75, {hand}));
+  EXPECT_GT((blind.cue.result(0).ankle_W - clicked[0]).norm(), 0.05);
+}
+
+TEST(FootCue, FeetOutOfSightAreHeldBrieflyThenGiveNoGoal) {
+  const pipeline::StereoCalibration rig = pipeline::makeStereoRig();
+  const ik::Skeleton skeleton = ik::defaultSkeleton(1.75);
+  const std::array<Vector3d, 2> clicked = {skeleton.rest(ik::Joint::AnkleLeft),
+                                           skeleton.rest(ik::Joint::AnkleRight)};
+  pipeline::FootCueSettings settings;
+  Cue c(settings);
+  c.run(rig, skeleton, draw(rig, clicked, 1.75));
+  const Scene empty{
+      cv::Mat(rig.image_size, CV_8UC1, cv::Scalar(0)), cv::Mat(rig.image_size, CV_8UC1, cv::Scalar(0)), {}};
+  for (int frame = 1; frame <= settings.hold_frames; ++frame) {
+    c.run(rig, skeleton, empty);
+    EXPECT_TRUE(c.cue.result(0).found) << frame;
+  }
+  c.run(rig, skeleton, empty);
+  EXPECT_FALSE(c.cue.result(0).found);
+  EXPECT_FALSE(c.cue.result(1).found);
+}
+
+}  // namespace
