@@ -32,6 +32,12 @@ void putElbowGoal(Column& position, Column& confidence, const std::optional<ik::
   *static_cast<double*>(confidence.appendRow()) = goal ? goal->confidence : 0.0;
 }
 
+void putFootGoal(Column& ankle, Column& planted, const std::optional<ik::FootGoal>& goal) {
+  putGoal(ankle, goal ? std::optional<Eigen::Vector3d>(goal->ankle_W) : std::nullopt);
+  *static_cast<double*>(planted.appendRow()) =
+      goal ? (goal->planted ? 1.0 : 0.0) : std::numeric_limits<double>::quiet_NaN();
+}
+
 }  // namespace
 
 PostureColumnsWriter::PostureColumnsWriter(H5::Group& group, hsize_t chunk, int deflate)
@@ -107,6 +113,9 @@ FrameColumnsWriter::FrameColumnsWriter(H5::Group& frames, bool with_truth, hsize
     m_elbow_goals[s] = Column(goals, kElbowGoalNames[s], Element::F64, {3}, chunk, deflate);
     m_elbow_confidence[s] = Column(goals, kElbowConfidenceNames[s], Element::F64, {}, chunk, deflate);
     writeStringAttribute(m_elbow_confidence[s].dataset(), "absent", "0 (and NaN position)");
+    m_foot_goals[s] = Column(goals, kFootGoalNames[s], Element::F64, {3}, chunk, deflate);
+    m_foot_planted[s] = Column(goals, kFootPlantedNames[s], Element::F64, {}, chunk, deflate);
+    writeStringAttribute(m_foot_planted[s].dataset(), "absent", "NaN (and NaN ankle); 1 planted, 0 lifted");
   }
   if (with_postures) {
     H5::Group postures = detail::createGroup(frames, "postures");
@@ -168,6 +177,8 @@ void FrameColumnsWriter::append(const pipeline::FrameResult& r) {
   putGoal(m_goals[3], r.goals.cog_W);
   putElbowGoal(m_elbow_goals[0], m_elbow_confidence[0], r.goals.elbow_left);
   putElbowGoal(m_elbow_goals[1], m_elbow_confidence[1], r.goals.elbow_right);
+  putFootGoal(m_foot_goals[0], m_foot_planted[0], r.goals.foot_left);
+  putFootGoal(m_foot_goals[1], m_foot_planted[1], r.goals.foot_right);
   if (m_analytic) m_analytic->append(r.analytic);
   if (m_numeric) m_numeric->append(r.numeric);
   appendVisionAndContacts(r);
@@ -269,6 +280,8 @@ void FrameColumnsWriter::write() {
   for (Column& c : m_goals) c.write();
   for (Column& c : m_elbow_goals) c.write();
   for (Column& c : m_elbow_confidence) c.write();
+  for (Column& c : m_foot_goals) c.write();
+  for (Column& c : m_foot_planted) c.write();
   if (m_analytic) m_analytic->write();
   if (m_numeric) m_numeric->write();
   for (Column* c : {&m_vision_valid, &m_track_state, &m_track_confidence, &m_track_p, &m_track_px,
@@ -285,11 +298,11 @@ void FrameColumnsWriter::write() {
 
 // ---- reading ---------------------------------------------------------------------------
 
-namespace {
-
 std::string join(const std::string& path, const std::string& name) {
   return path.empty() || path.back() == '/' ? path + name : path + "/" + name;
 }
+
+namespace {
 
 std::string shapeText(const std::vector<hsize_t>& dims) {
   std::string s = "[";
@@ -433,53 +446,6 @@ std::vector<ik::Posture> readPostureColumns(const H5::Group& group, const std::s
     s.observer_fired = {observer[2 * i] != 0, observer[2 * i + 1] != 0};
     s.swivel_angle = {swivel[2 * i], swivel[2 * i + 1]};
     s.solve_time_us = time[i];
-  }
-  return out;
-}
-
-std::vector<ik::EffectorGoals> readGoalColumns(const H5::Group& frames, std::size_t rows,
-                                               const std::string& path) {
-  if (!frames.nameExists("goals")) throw FormatError("missing group " + path + "/goals");
-  const H5::Group goals = frames.openGroup("goals");
-  std::array<std::vector<double>, kGoalNames.size()> values;
-  for (std::size_t k = 0; k < kGoalNames.size(); ++k)
-    values[k] = readDoubles(goals, kGoalNames[k], path + "/goals", rows, {3});
-  const auto at = [&](std::size_t k, std::size_t i) -> std::optional<Eigen::Vector3d> {
-    const Eigen::Vector3d p(values[k][3 * i], values[k][3 * i + 1], values[k][3 * i + 2]);
-    if (p.array().isNaN().all()) return std::nullopt;  // absent: NaN in all three
-    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1000.0)
-      throw FormatError(path + "/goals/" + kGoalNames[k] + " row " + std::to_string(i) +
-                        " is not a position (an absent goal is NaN in all three components)");
-    return p;
-  };
-  std::vector<ik::EffectorGoals> out(rows);
-  for (std::size_t i = 0; i < rows; ++i) {
-    out[i].head_W = at(0, i);
-    out[i].wrist_left_W = at(1, i);
-    out[i].wrist_right_W = at(2, i);
-    out[i].cog_W = at(3, i);
-  }
-  const std::string goals_path = path + "/goals";
-  for (std::size_t s = 0; s < 2; ++s) {
-    const bool has_p = goals.nameExists(kElbowGoalNames[s]);
-    const bool has_c = goals.nameExists(kElbowConfidenceNames[s]);
-    if (!has_p && !has_c) continue;  // written before the elbow cue: absent
-    if (has_p != has_c)
-      throw FormatError(goals_path + " has " + (has_p ? kElbowGoalNames[s] : kElbowConfidenceNames[s]) +
-                        " without " + (has_p ? kElbowConfidenceNames[s] : kElbowGoalNames[s]));
-    const auto p = readDoubles(goals, kElbowGoalNames[s], goals_path, rows, {3});
-    const auto c = readDoubles(goals, kElbowConfidenceNames[s], goals_path, rows, {});
-    for (std::size_t i = 0; i < rows; ++i) {
-      const Eigen::Vector3d v(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
-      // Absent: confidence 0 or NaN (the writer stores 0 with a NaN position).
-      if (!(c[i] > 0.0)) continue;
-      if (!v.allFinite() || c[i] > 1.0)
-        throw FormatError(join(goals_path, c[i] > 1.0 ? kElbowConfidenceNames[s] : kElbowGoalNames[s]) +
-                          " row " + std::to_string(i) + " is not a valid elbow goal (position " +
-                          (v.allFinite() ? "finite" : "not finite") + ", confidence " + std::to_string(c[i]) +
-                          ", expected (0, 1])");
-      (s == 0 ? out[i].elbow_left : out[i].elbow_right) = ik::ElbowGoal{v, c[i]};
-    }
   }
   return out;
 }

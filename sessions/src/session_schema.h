@@ -31,6 +31,11 @@ inline constexpr std::array<const char*, 4> kGoalNames = {"head_W", "wrist_left_
 inline constexpr std::array<const char*, 2> kElbowGoalNames = {"elbow_left_W", "elbow_right_W"};
 inline constexpr std::array<const char*, 2> kElbowConfidenceNames = {"elbow_left_confidence",
                                                                      "elbow_right_confidence"};
+// The foot goals (ik::EffectorGoals::foot_*, the silhouette foot cue), by ik::Side: the ankle
+// [N,3] (NaN = absent) and planted [N] (1 planted, 0 lifted, NaN absent). Files written before
+// the foot cue have neither and read with the foot goals absent.
+inline constexpr std::array<const char*, 2> kFootGoalNames = {"foot_left_W", "foot_right_W"};
+inline constexpr std::array<const char*, 2> kFootPlantedNames = {"foot_left_planted", "foot_right_planted"};
 
 // Appends postures to the datasets of one posture group (frames/postures/analytic,
 // analyses/<name>/<track>), created in `group`.
@@ -62,6 +67,7 @@ class FrameColumnsWriter {
   std::array<Column, kStageNames.size()> m_timings;
   std::array<Column, kGoalNames.size()> m_goals;
   std::array<Column, 2> m_elbow_goals, m_elbow_confidence;  // by ik::Side
+  std::array<Column, 2> m_foot_goals, m_foot_planted;       // by ik::Side
   std::optional<PostureColumnsWriter> m_analytic, m_numeric;
   // Vision (2D detections, tracker states), collision and reach: additive to format v1.
   Column m_vision_valid, m_track_state, m_track_confidence, m_track_p, m_track_px, m_wrist_found, m_wrist_px,
@@ -100,6 +106,9 @@ std::vector<ik::Posture> readPostureColumns(const H5::Group& group, const std::s
 std::size_t jointColumns(const H5::Group& group, const std::string& name, const std::string& path);
 // Number of rows of a per-frame dataset (first dimension); FormatError when not a dataset.
 std::size_t rowCount(const H5::Group& group, const std::string& name, const std::string& path);
+
+// `path`/`name`, one slash between them.
+std::string join(const std::string& path, const std::string& name);
 
 // Reads a whole [rows, row_dims...] dataset into doubles/int64 (converted by HDF5).
 std::vector<double> readDoubles(const H5::Group& group, const std::string& name, const std::string& path,

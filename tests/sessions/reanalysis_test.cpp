@@ -161,6 +161,14 @@ std::string recordElbowSweep(const std::string& name, double seconds) {
     if (frame.index % 11 != 7)
       r->goals.elbow_right =
           ik::ElbowGoal{sweptElbow(truth, ik::Side::Right, -0.7 * std::cos(phase)), 1.2 - confidence};
+    // Foot goals at the true ankles: the left one absent on some frames, the right one lifted on
+    // others (the analytic solver stands on them, so a replay without them differs).
+    for (int s = 0; s < 2; ++s) {
+      if (s == 0 && frame.index % 7 == 3) continue;
+      (s == 0 ? r->goals.foot_left : r->goals.foot_right) =
+          ik::FootGoal{truth.p_W[ik::index(ik::ankleOf(static_cast<ik::Side>(s)))],
+                       !(s == 1 && frame.index % 5 == 1), std::nullopt};
+    }
     r->analytic = analytic.solve(r->goals);
     r->numeric = pik.solve(r->goals);
     while (!writer.push(r)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -198,6 +206,18 @@ TEST(Reanalysis, IkOnlyReproducesLivePosturesWithElbowGoals) {
   }
   EXPECT_EQ(left, f.size() - (f.size() + 4) / 9);  // absent rows read back absent
   EXPECT_EQ(right, f.size() - (f.size() + 3) / 11);
+  std::size_t left_feet = 0, lifted_right = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const ik::EffectorGoals& g = f.goals[i];
+    left_feet += g.foot_left.has_value();
+    ASSERT_TRUE(g.foot_right.has_value()) << i;
+    lifted_right += !g.foot_right->planted;
+    if (g.foot_left) {
+      EXPECT_TRUE(g.foot_left->planted);
+    }
+  }
+  EXPECT_EQ(left_feet, f.size() - (f.size() + 3) / 7);
+  EXPECT_EQ(lifted_right, (f.size() + 3) / 5);
   ReanalysisOptions options = recordedReanalysisOptions(reader);
   options.name = "replay";
   options.analytic = true;
@@ -241,14 +261,16 @@ void editWithH5py(const std::string& path, const std::string& edit) {
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
 }
 
-// A file of the layout before the elbow cue (no elbow datasets, format_version 1 as before)
-// still reads, with the elbow goals absent; half an elbow goal or a bad confidence is named.
+// A file of the layout before the elbow and foot cues (no elbow or foot datasets, the same format_version)
+// still reads, with those goals absent; half an elbow or foot goal, a bad confidence or planted flag is
+// named.
 TEST(SessionReader, OlderLayoutWithoutElbowGoalsReads) {
   const std::string path = recordElbowSweep("elbow_old_layout.h5", 0.5);
   const std::size_t rows = SessionReader(path).frameCount();
   editWithH5py(path,
                "g = f['frames/goals']; [g.__delitem__(n) for n in ('elbow_left_W', 'elbow_right_W', "
-               "'elbow_left_confidence', 'elbow_right_confidence')]");
+               "'elbow_left_confidence', 'elbow_right_confidence', 'foot_left_W', 'foot_right_W', "
+               "'foot_left_planted', 'foot_right_planted')]");
   {
     const SessionReader reader(path);
     EXPECT_EQ(reader.formatVersion(), kSessionFormatVersion);
@@ -256,6 +278,8 @@ TEST(SessionReader, OlderLayoutWithoutElbowGoalsReads) {
     for (const ik::EffectorGoals& g : reader.frames().goals) {
       EXPECT_FALSE(g.elbow_left.has_value());
       EXPECT_FALSE(g.elbow_right.has_value());
+      EXPECT_FALSE(g.foot_left.has_value());
+      EXPECT_FALSE(g.foot_right.has_value());
       EXPECT_TRUE(g.wrist_left_W.has_value());
     }
   }
@@ -276,6 +300,16 @@ TEST(SessionReader, OlderLayoutWithoutElbowGoalsReads) {
   editWithH5py(bad, "f['frames/goals/elbow_left_confidence'][2] = 1.5");
   message = formatError(bad);
   EXPECT_NE(message.find("/frames/goals/elbow_left_confidence row 2"), std::string::npos) << message;
+  const std::string half_foot = recordElbowSweep("foot_half.h5", 0.5);
+  editWithH5py(half_foot, "del f['frames/goals/foot_right_planted']");
+  message = formatError(half_foot);
+  EXPECT_NE(message.find("/frames/goals has foot_right_W without foot_right_planted"), std::string::npos)
+      << message;
+  const std::string bad_foot = recordElbowSweep("foot_bad.h5", 0.5);
+  editWithH5py(bad_foot, "f['frames/goals/foot_left_planted'][1] = 0.5");
+  message = formatError(bad_foot);
+  EXPECT_NE(message.find("/frames/goals/foot_left_W row 1 is not a valid foot goal"), std::string::npos)
+      << message;
 }
 
 TEST(Reanalysis, FewerPikStepsGiveLargerWristErrors) {
