@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "capsule_masks.h"
 #include "reachlab/ik/skeleton.h"
 #include "reachlab/pipeline/performer/stereo_rig.h"
 #include "reachlab/pipeline/vision/foot_cue.h"
@@ -16,26 +17,8 @@ namespace {
 using namespace reachlab;
 using Eigen::Vector3d;
 
-struct Capsule {
-  Vector3d a, b;
-  double radius;
-};
-
-cv::Mat drawMask(const pipeline::StereoCalibration& rig, int view, const std::vector<Capsule>& parts) {
-  cv::Mat mask(rig.image_size, CV_8UC1, cv::Scalar(0));
-  const auto project = [&](const Vector3d& p) {
-    return view == 0 ? pipeline::projectLeft(rig, p) : pipeline::projectRight(rig, p);
-  };
-  for (const Capsule& c : parts)
-    for (int i = 0; i <= 100; ++i) {
-      const Vector3d p = c.a + (c.b - c.a) * (i / 100.0);
-      const cv::Point2d q = project(p);
-      const double r = cv::norm(project(p + Vector3d(0, 0, c.radius)) - q);
-      cv::circle(mask, cv::Point(static_cast<int>(std::lround(q.x)), static_cast<int>(std::lround(q.y))),
-                 static_cast<int>(std::lround(r)), cv::Scalar(255), cv::FILLED);
-    }
-  return mask;
-}
+using reachlab::testing::Capsule;
+using reachlab::testing::drawMask;
 
 // A shank and a shoe pointing forward (+x) about an ankle (the performer's proportions).
 void addLeg(std::vector<Capsule>& parts, const Vector3d& ankle, double h) {
