@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "drawn_run.h"
 #include "drawn_scene.h"
 #include "reachlab/pipeline/vision/scene_background.h"
 #include "reachlab/pipeline/vision/vision.h"
@@ -49,36 +50,26 @@ cv::Mat noisy(const cv::Mat& image, std::mt19937& rng) {
   return out;
 }
 
-struct RoomRun {
-  StereoCalibration calib = test::drawnRig();
-  std::array<cv::Mat, 2> room = drawnRoom(calib);
-  PipelineSettings settings = [] {
-    PipelineSettings s;
-    s.segmentation.method = SegmentationMethod::EmptyScene;
-    return s;
-  }();
-  Vision vision{calib, test::drawnSkeleton(), settings};
-  VisionResult out;
-  ik::EffectorGoals goals;
-  std::mt19937 rng{5};
-  std::int64_t next = 0;
+PipelineSettings emptySceneSettings() {
+  PipelineSettings s;
+  s.segmentation.method = SegmentationMethod::EmptyScene;
+  return s;
+}
 
-  RoomRun() {
+// The drawn body before the room, segmented against the room learned from 15 noisy empty frames.
+struct RoomRun : test::DrawnRun {
+  std::array<cv::Mat, 2> room_images = drawnRoom(calib);
+
+  RoomRun() : DrawnRun(emptySceneSettings()) {
+    room = &room_images;
     BackgroundLearner learner;
     learner.start(calib.image_size);
     std::string error;
     for (int i = 0; i < 15; ++i)
-      EXPECT_TRUE(learner.add(noisy(room[0], rng), noisy(room[1], rng), error)) << error;
+      EXPECT_TRUE(learner.add(noisy(room_images[0], rng), noisy(room_images[1], rng), error)) << error;
     StereoBackground background;
     EXPECT_TRUE(learner.finish(background).ok);
     vision.setBackground(background);
-  }
-  void step(const DrawnBody& body) {
-    StereoFrame f = test::drawFrame(calib, body, next++, 1.0, rng, &room);
-    vision.process(f, out, goals);
-  }
-  double error(Effector e, const Eigen::Vector3d& truth) const {
-    return (out.effectors[pipeline::index(e)].p_W - truth).norm();
   }
 };
 

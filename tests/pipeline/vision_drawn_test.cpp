@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "drawn_run.h"
 #include "drawn_scene.h"
 #include "reachlab/pipeline/vision/vision.h"
 
@@ -11,22 +12,7 @@ namespace reachlab::pipeline {
 namespace {
 
 using test::DrawnBody;
-
-struct DrawnRun {
-  StereoCalibration calib = test::drawnRig();
-  Vision vision{calib, test::drawnSkeleton()};
-  VisionResult out;
-  ik::EffectorGoals goals;
-  std::mt19937 rng{5};
-  std::int64_t next = 0;
-  void step(const DrawnBody& body, double brightness = 1.0) {
-    StereoFrame f = test::drawFrame(calib, body, next++, brightness, rng);
-    vision.process(f, out, goals);
-  }
-  double error(Effector e, const Eigen::Vector3d& truth) const {
-    return (out.effectors[pipeline::index(e)].p_W - truth).norm();
-  }
-};
+using test::DrawnRun;
 
 TEST(VisionDrawn, StaticBodyTracksHeadAndHandsOnTheirSides) {
   DrawnRun run;
