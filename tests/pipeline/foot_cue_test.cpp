@@ -111,6 +111,23 @@ TEST(FootCue, AHandOnTheFloorBesideTheFootIsNotTheFoot) {
   EXPECT_GT((blind.cue.result(0).ankle_W - clicked[0]).norm(), 0.05);
 }
 
+// Ankles clicked closer than a heading needs (feet together): the search starts facing the
+// cameras instead of along a direction the clicks cannot give, and both feet are found.
+TEST(FootCue, FeetClickedTogetherAreStillFound) {
+  const pipeline::StereoCalibration rig = pipeline::makeStereoRig();
+  ik::Skeleton skeleton = ik::defaultSkeleton(1.75);
+  for (ik::Joint ankle : {ik::Joint::AnkleLeft, ik::Joint::AnkleRight})
+    skeleton.rest_W[ik::index(ankle)].y() *= 0.3;  // 2.7 cm apart
+  const std::array<Vector3d, 2> clicked = {skeleton.rest(ik::Joint::AnkleLeft),
+                                           skeleton.rest(ik::Joint::AnkleRight)};
+  Cue c;
+  c.run(rig, skeleton, draw(rig, clicked, 1.75));
+  for (int s = 0; s < 2; ++s) {
+    ASSERT_TRUE(c.cue.result(s).found) << s;
+    EXPECT_TRUE(c.cue.result(s).ankle_W.allFinite()) << s;
+  }
+}
+
 TEST(FootCue, FeetOutOfSightAreHeldBrieflyThenGiveNoGoal) {
   const pipeline::StereoCalibration rig = pipeline::makeStereoRig();
   const ik::Skeleton skeleton = ik::defaultSkeleton(1.75);

@@ -85,11 +85,9 @@ Triangulation triangulate(const StereoCalibration& calib, const cv::Point2d& lef
   if (!(std::isfinite(left_px.x) && std::isfinite(left_px.y) && std::isfinite(right_px.x) &&
         std::isfinite(right_px.y)))
     return result;
-  const Eigen::Isometry3d X_WCr = calib.X_WCr();
-  const Eigen::Vector3d o1 = calib.X_WCl.translation();
-  const Eigen::Vector3d o2 = X_WCr.translation();
-  const Eigen::Vector3d d1 = calib.X_WCl.linear() * rayOf(calib.M1, calib.D1, left_px);
-  const Eigen::Vector3d d2 = X_WCr.linear() * rayOf(calib.M2, calib.D2, right_px);
+  const ViewingRay left = viewingRay(calib, 0, left_px), right = viewingRay(calib, 1, right_px);
+  const Eigen::Vector3d &o1 = left.origin_W, &o2 = right.origin_W;
+  const Eigen::Vector3d &d1 = left.direction_W, &d2 = right.direction_W;
   // Closest points o1 + s d1 and o2 + t d2 of the two rays.
   const Eigen::Vector3d w = o1 - o2;
   const double b = d1.dot(d2);

@@ -29,6 +29,11 @@ Eigen::Vector3d forwardAcross(Eigen::Vector3d across) {
   return Eigen::Vector3d(across.y(), -across.x(), 0.0).normalized();
 }
 
+// The horizontal left of a subject facing `forward`.
+Eigen::Vector3d leftOf(const Eigen::Vector3d& forward) {
+  return {-forward.y(), forward.x(), 0.0};
+}
+
 // The skin blob whose box holds pixel (x, y), or nullptr.
 const SkinBlob* blobAt(const std::vector<SkinBlob>& blobs, int x, int y) {
   for (const SkinBlob& b : blobs)
@@ -86,8 +91,9 @@ void FootCue::reset() {
 
 bool FootCue::measureToe(int s, const std::array<const cv::Mat*, 2>& silhouettes,
                          const std::array<const std::vector<SkinBlob>*, 2>& blobs,
-                         const StereoCalibration& calibration, const std::array<Eigen::Vector3d, 2>& expected,
-                         const Eigen::Vector3d& lateral) {
+                         const StereoCalibration& calibration,
+                         const std::array<Eigen::Vector3d, 2>& expected) {
+  const Eigen::Vector3d lateral = leftOf(m_forward);
   FootCueResult& r = m_result[s];
   r.seen = {false, false};
   for (int v = 0; v < 2; ++v) {
@@ -137,13 +143,16 @@ void FootCue::process(const std::array<const cv::Mat*, 2>& silhouettes,
   // The feet's forward: across the line from the right toe to the left one (the shoulders turn
   // with the work while the feet stay: a 40 degree chest turn moved both ankle goals 10 cm
   // sideways), at first across the clicked ankles.
-  if (!m_have_forward)
-    m_forward = forwardAcross(skeleton.rest(ik::Joint::AnkleLeft) - skeleton.rest(ik::Joint::AnkleRight));
+  if (!m_have_forward) {
+    const Eigen::Vector3d clicked =
+        forwardAcross(skeleton.rest(ik::Joint::AnkleLeft) - skeleton.rest(ik::Joint::AnkleRight));
+    m_forward = clicked.allFinite() ? clicked : Eigen::Vector3d::UnitX();  // feet clicked together
+  }
   const double toe_ahead = m_settings.toe_to_ankle * skeleton.subject_height;
   const Eigen::Vector2d anthropometric(-toe_ahead, 0.0);
   auto ankleFromToe = [&](int s, const Eigen::Vector3d& forward) {
     const Eigen::Vector2d& o = m_offset_learned[s] ? m_ankle_from_toe[s] : anthropometric;
-    return Eigen::Vector3d(o.x() * forward + o.y() * Eigen::Vector3d(-forward.y(), forward.x(), 0.0));
+    return Eigen::Vector3d(o.x() * forward + o.y() * leftOf(forward));
   };
   // Where each toe is looked for: ahead of the ankle it had, on the floor.
   std::array<Eigen::Vector3d, 2> expected;
@@ -152,9 +161,8 @@ void FootCue::process(const std::array<const cv::Mat*, 2>& silhouettes,
     expected[s] = ankle - ankleFromToe(s, m_forward);
     expected[s].z() = m_tracking[s] ? std::max(0.0, m_result[s].toe_W.z()) : 0.0;
   }
-  const Eigen::Vector3d lateral(-m_forward.y(), m_forward.x(), 0.0);
   std::array<bool, 2> measured{};
-  for (int s = 0; s < 2; ++s) measured[s] = measureToe(s, silhouettes, blobs, calibration, expected, lateral);
+  for (int s = 0; s < 2; ++s) measured[s] = measureToe(s, silhouettes, blobs, calibration, expected);
   // The heading of this frame's toes: the offsets below turn with it, the same line they were
   // learned across (across the clicked ankles instead, the two toes' lines differed by 9 degrees
   // on forward-reach: 3 cm of ankle error from the start).
@@ -168,8 +176,7 @@ void FootCue::process(const std::array<const cv::Mat*, 2>& silhouettes,
     if (measured[s]) {
       if (!m_offset_learned[s] && m_have_forward && r.planted) {
         const Eigen::Vector3d d = clicked - r.toe_W;
-        const Eigen::Vector3d left(-m_forward.y(), m_forward.x(), 0.0);
-        const Eigen::Vector2d o(d.dot(m_forward), d.dot(left));
+        const Eigen::Vector2d o(d.dot(m_forward), d.dot(leftOf(m_forward)));
         // A toe far from where the clicks expect it: the subject has moved since; the
         // anthropometric offset is kept for good.
         m_ankle_from_toe[s] =
@@ -207,9 +214,6 @@ void cueFeet(FootCue& cue, const std::array<const cv::Mat*, 2>& silhouettes,
   cue.process(silhouettes, blobs, calibration, skeleton, prior_ankles_W);
   for (int s = 0; s < 2; ++s) {
     const FootCueResult& r = cue.result(s);
-    out.foot_found[s] = r.found;
-    out.foot_planted[s] = r.planted;
-    out.ankle_W[s] = r.ankle_W;
     for (int v = 0; v < 2; ++v) {
       out.views[v].toe_found[s] = r.seen[v];
       out.views[v].toe_px[s] = r.toe_px[v];

@@ -107,7 +107,6 @@ void Vision::process(const StereoFrame& frame, VisionResult& out, ik::EffectorGo
   }
   cueElbows(m_elbow_cue, {&m_segmenters[0].silhouette(), &m_segmenters[1].silhouette()}, m_calib, m_skeleton,
             m_wrists->shoulders(), m_wrists->elbows(), out, goals);
-  out.foot_found = {false, false};
   for (ViewOverlay& view : out.views) view.toe_found = {false, false};
   if (m_settings.feet.enabled)
     cueFeet(m_foot_cue, {&m_segmenters[0].silhouette(), &m_segmenters[1].silhouette()},

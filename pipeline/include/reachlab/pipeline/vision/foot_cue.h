@@ -66,12 +66,11 @@ class FootCue {
   // This frame's toe of side `s` searched about `expected` (both sides', world), into m_result.
   bool measureToe(int s, const std::array<const cv::Mat*, 2>& silhouettes,
                   const std::array<const std::vector<SkinBlob>*, 2>& blobs,
-                  const StereoCalibration& calibration, const std::array<Eigen::Vector3d, 2>& expected,
-                  const Eigen::Vector3d& lateral);
+                  const StereoCalibration& calibration, const std::array<Eigen::Vector3d, 2>& expected);
 };
 
-// The Vision stage's hook: fills out.ankle_W / foot_found / foot_planted and the views' toe
-// overlays, and the goals' foot_left / foot_right when found.
+// The Vision stage's hook: fills the views' toe overlays, and the goals' foot_left / foot_right
+// (the ankle and whether it is planted) when found.
 void cueFeet(FootCue& cue, const std::array<const cv::Mat*, 2>& silhouettes,
              const std::array<const std::vector<SkinBlob>*, 2>& blobs, const StereoCalibration& calibration,
              const ik::Skeleton& skeleton, const std::array<Eigen::Vector3d, 2>& prior_ankles_W,

@@ -96,10 +96,6 @@ struct VisionResult {
   std::array<Eigen::Vector3d, 2> elbow_W{};
   std::array<bool, 2> elbow_found{};
   std::array<double, 2> elbow_confidence{};
-  // The silhouette foot cue per side (foot_cue.h): found = handed to the solvers as a foot goal.
-  std::array<Eigen::Vector3d, 2> ankle_W{};
-  std::array<bool, 2> foot_found{};
-  std::array<bool, 2> foot_planted{};
   Eigen::Vector3d cog_W = Eigen::Vector3d::Zero();
   bool cog_found = false;
   std::array<cv::Point2d, 2> cog_px_reprojected{};  // [view]
