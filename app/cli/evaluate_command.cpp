@@ -354,9 +354,10 @@ void addSolverVariantOptions(CLI::App& cmd, EvaluateArgs& a) {
       ->capture_default_str();
   cmd.add_option(
          "--pik-body", a.pik_body,
-         "Body of the reachlab PIKs: virtual_foot (rigid lower body on a virtual foot, paper 6.1) or "
-         "pelvis (a floating pelvis on two-bone legs: knee bends, weight shifts; head height goal; "
-         "balance over the feet toward the measured CoG). The paper hierarchy always uses virtual_foot")
+         "Body of the reachlab PIKs: pelvis (the default: a floating pelvis on two-bone legs standing on "
+         "vision's foot goals: knee bends, weight shifts, steps; head height goal; balance over the feet "
+         "toward the measured CoG) or virtual_foot (rigid lower body on a virtual foot, paper 6.1). The "
+         "paper hierarchy always uses virtual_foot")
       ->check(namesOf(ik::kBodyLayoutNames))
       ->capture_default_str();
   cmd.add_option("--analytic-trunk", a.analytic_trunk,

@@ -347,8 +347,8 @@ const CommandRegistration registration(30, [](CLI::App& root, const GlobalOption
       ->capture_default_str();
   cmd->add_option(
          "--pik-body", o->pik_body,
-         "Body of the numeric IK: virtual_foot (the paper's rigid lower body) or pelvis (on legs: knee "
-         "bends, weight shifts, bows from the hips), recorded with the session")
+         "Body of the numeric IK: pelvis (the default, on legs: knee bends, weight shifts, steps, bows "
+         "from the hips) or virtual_foot (the paper's rigid lower body), recorded with the session")
       ->check(namesOf(ik::kBodyLayoutNames))
       ->capture_default_str();
   addCalibrationOptions(*cmd, o->calibration);

@@ -60,8 +60,8 @@ void addOptions(CLI::App& cli, StartupOptions& o) {
   cli.add_flag("--truth", o.truth, "Show the ground-truth skeleton (synthetic performer)");
   cli.add_option(
          "--pik-body", o.pik_body,
-         "Body of the numeric IK (the solver panel's PIK body): virtual_foot (the paper's rigid lower "
-         "body) or pelvis (on legs: knee bends, weight shifts, bows from the hips)")
+         "Body of the numeric IK (the solver panel's PIK body): pelvis (the default, on legs: knee "
+         "bends, weight shifts, steps, bows from the hips) or virtual_foot (the paper's rigid lower body)")
       ->check(
           CLI::IsMember(std::vector<std::string>(ik::kBodyLayoutNames.begin(), ik::kBodyLayoutNames.end())));
   cli.add_flag("--no-settings", o.no_settings, "Neither read nor write remembered window and settings state");

@@ -143,13 +143,14 @@ TEST(Workstation, ASettingChangedInThePanelReachesTheWorker) {
   window.controlPanel().trunkWeightBox()->setValue(0.8);
   EXPECT_EQ(before.first.hierarchy, ik::PikHierarchy::ReachLab);
   EXPECT_EQ(before.second.trunk_model, ik::AnalyticTrunkModel::Balanced);
-  EXPECT_EQ(before.first.body.layout, ik::BodyLayout::VirtualFoot);
+  EXPECT_EQ(before.first.body.layout, ik::BodyLayout::Pelvis);  // legs, the default
   QComboBox* body = window.controlPanel().pikBodyBox();
-  body->setCurrentIndex(body->findData(static_cast<int>(ik::BodyLayout::Pelvis)));
-  EXPECT_EQ(solverSettingsOnWorker(window).first.body.layout, ik::BodyLayout::Pelvis);
+  body->setCurrentIndex(body->findData(static_cast<int>(ik::BodyLayout::VirtualFoot)));
+  EXPECT_EQ(solverSettingsOnWorker(window).first.body.layout, ik::BodyLayout::VirtualFoot);
   // A recording started now stores the solvers as the panel has them, for its reanalysis.
   const sessions::SessionMetadata meta = window.recordingMetadata();
-  EXPECT_EQ(pipeline::pikSettingsFromJson(meta.settings_json.at("pik")).body.layout, ik::BodyLayout::Pelvis);
+  EXPECT_EQ(pipeline::pikSettingsFromJson(meta.settings_json.at("pik")).body.layout,
+            ik::BodyLayout::VirtualFoot);
   EXPECT_EQ(pipeline::pikSettingsFromJson(meta.settings_json.at("pik")).steps, 1);
   EXPECT_DOUBLE_EQ(pipeline::analyticSettingsFromJson(meta.settings_json.at("analytic")).trunk_hand_weight,
                    0.8);

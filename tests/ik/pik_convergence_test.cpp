@@ -125,8 +125,12 @@ std::ptrdiff_t converged(const std::vector<CaseRun>& runs) {
 // after the first iteration the CoM lags by that share of the first arm motion (measured max:
 // 4 mm tracking, 12.7 mm from the rest posture; the paper's stack 0.2 mm). These bounds guard
 // those costs.
+// The virtual-foot body's mechanics (--pik-body virtual_foot; the default legged body balances
+// toward the feet and the measured CoG, not onto the calibration CoM these cases are made for).
 TEST(PikConvergence, ReachLabHierarchyTrackingAndColdStart) {
-  PikSolver solver(defaultSkeleton(1.75), measurementSettings(PikHierarchy::ReachLab));
+  PikSettings settings = measurementSettings(PikHierarchy::ReachLab);
+  settings.body.layout = BodyLayout::VirtualFoot;
+  PikSolver solver(defaultSkeleton(1.75), settings);
   const std::vector<CaseRun> tracking = trackingRuns(solver);
   printDistribution("reachlab tracking", tracking, 5);
   EXPECT_GE(converged(tracking), 0.985 * kCases);

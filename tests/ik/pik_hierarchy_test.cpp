@@ -105,9 +105,13 @@ TEST(PikHierarchy, ReachLabTurnsTheThoraxTowardTwoHandedWork) {
 
 // The facing task only engages while both hands work in front: with one hand hanging at the
 // side the stack leaves the twist to the rest attraction, whatever the hands' line says.
+// On the virtual-foot body, whose twist nothing else moves (the legged body's pelvis turns with
+// the hands' reach, so its thorax twist is not the facing task's alone).
 TEST(PikHierarchy, FacingIsOffWithOneHandAtTheSide) {
   const Skeleton skeleton = defaultSkeleton();
-  PikSolver solver(skeleton, settingsFor(PikHierarchy::ReachLab));
+  PikSettings settings = settingsFor(PikHierarchy::ReachLab);
+  settings.body.layout = BodyLayout::VirtualFoot;
+  PikSolver solver(skeleton, settings);
   BodyVector q = holdingInFront(solver.model(), 0.0);
   q[dofIndex(BodyDof::ShoulderLeftFlexion)] = 0.0;
   q[dofIndex(BodyDof::ElbowLeftFlexion)] = solver.model().restAngles()[dofIndex(BodyDof::ElbowLeftFlexion)];
@@ -128,6 +132,7 @@ TEST(PikHierarchy, FacingIsOffWithOneHandAtTheSide) {
 TEST(PikHierarchy, FullBodyMassesMoveTheHipsBackOnAForwardReach) {
   const Skeleton skeleton = defaultSkeleton();
   PikSettings full = settingsFor(PikHierarchy::ReachLab);
+  full.body.layout = BodyLayout::VirtualFoot;  // balance onto the rest CoM (the legged body's target moves)
   PikSettings trunk_only = full;
   trunk_only.body.mass_model = BodyMassModel::Paper;
   PikSolver full_solver(skeleton, full), trunk_solver(skeleton, trunk_only);

@@ -196,7 +196,7 @@ TEST(PikPelvis, ThePaperHierarchyKeepsTheRigidVirtualFootBody) {
   settings.hierarchy = PikHierarchy::Paper;
   const PikSolver solver(defaultSkeleton(1.75), settings);
   EXPECT_EQ(solver.model().layout(), BodyLayout::VirtualFoot);
-  EXPECT_EQ(PikSolver(defaultSkeleton(1.75)).model().layout(), BodyLayout::VirtualFoot);  // the default
+  EXPECT_EQ(PikSolver(defaultSkeleton(1.75)).model().layout(), BodyLayout::Pelvis);  // the default
 }
 
 }  // namespace

@@ -169,9 +169,12 @@ TEST(PikLimits, GeneralStepLandsClampedJointsOnTheirLimits) {
   }
 }
 
+// On the virtual-foot body: the legged body reaches a goal toward the shoulder with a knee bend
+// even without the observer, so the stall it guards against is the rigid body's.
 TEST(PikObserver, FiresForAnExtendedArmWithAGoalTowardTheShoulderAndTheArmFlexes) {
   for (bool observer : {true, false}) {
     PikSettings settings;
+    settings.body.layout = BodyLayout::VirtualFoot;
     settings.observer.enabled = observer;
     settings.observer.direction_threshold = 0.1745;  // the paper's 10° cone is enough here
     settings.stall_threshold = 0.0;
@@ -212,8 +215,11 @@ TEST(PikObserver, FiresForAnExtendedArmWithAGoalTowardTheShoulderAndTheArmFlexes
 // per frame; the clavicle, which rises with the arm's elevation, turns it into ~1 mm of wrist
 // distance, 0.1 mm without it). The test bounds it so a growing oscillation fails. The first
 // frame gets the live budget (no 30-step cold start), so the settling over frames is seen.
+// On the virtual-foot body (balance onto the rest CoM); the legged body's far goal is
+// PikPelvis.AWristGoalOutOfReachIsReachedTowardAndTheBodySettles.
 TEST(PikUnreachable, FarGoalSettlesOnTheClosestPostureWithABoundedResidualCycle) {
   PikSettings settings;
+  settings.body.layout = BodyLayout::VirtualFoot;
   settings.cold_start_steps = settings.steps;
   PikSolver solver(defaultSkeleton(1.75), settings);
   const Eigen::Vector3d shoulder = solver.kinematics().position(Joint::ShoulderRight);
@@ -248,28 +254,60 @@ TEST(PikUnreachable, FarGoalSettlesOnTheClosestPostureWithABoundedResidualCycle)
   EXPECT_LT(largest_late_change, 0.1);
 }
 
-TEST(PikMissingWrist, ALostWristDropsItsRowsAndTheOtherStillConverges) {
-  PikSolver solver(defaultSkeleton(1.75));
+// One wrist goal from a random balanced posture, the other wrist lost: the lost wrist's rows
+// are dropped, the right arm stays near rest, the left wrist reaches its goal. `shrink` and
+// `with_head_and_cog` as randomBalancedAngles and the goals of the live pipeline with one hand
+// lost; `frames` solves of 30 steps from the rest posture.
+void expectALostWristDropsItsRows(BodyLayout layout, double shrink, bool with_head_and_cog, int frames,
+                                  int at_least) {
+  PikSettings settings;
+  settings.body.layout = layout;
+  PikSolver solver(defaultSkeleton(1.75), settings);
   const BodyModel& model = solver.model();
   std::mt19937 rng(31);
-  int converged = 0;
+  int converged = 0, on_goal = 0;
   for (int c = 0; c < 100; ++c) {
     BodyKinematics kin = testing::standingKinematics(model);
-    forwardKinematics(model, randomBalancedAngles(model, rng), kin);
+    forwardKinematics(model, randomBalancedAngles(model, rng, shrink), kin);
     EffectorGoals goals;
     goals.wrist_left_W = kin.position(Joint::WristLeft);
+    if (with_head_and_cog) {
+      goals.head_W = kin.position(Joint::Head);
+      goals.cog_W = kin.com_W;
+    }
     solver.reset();
     const BodyVector before = solver.jointAngles();
+    for (int f = 1; f < frames; ++f) solver.solve(goals, 30);
     const Posture& p = solver.solve(goals, 30);
     converged += p.stats.status == SolveStatus::Converged;
-    EXPECT_EQ(solver.lastStep().level_rows[1], 3);  // only the left wrist's rows
+    on_goal += (p.position(Joint::WristLeft) - *goals.wrist_left_W).norm() < 1e-3;
+    // Only the left wrist's rows (and, on legs, the head's: it shares the wrists' level).
+    EXPECT_EQ(solver.lastStep().level_rows[1], layout == BodyLayout::Pelvis && with_head_and_cog ? 6 : 3);
     // The right arm only feels the rest attraction and the shoulders: it stays near rest.
     EXPECT_LT((solver.jointAngles().segment<3>(dofIndex(BodyDof::ShoulderRightFlexion)) -
                before.segment<3>(dofIndex(BodyDof::ShoulderRightFlexion)))
                   .norm(),
               0.3);
   }
-  EXPECT_GE(converged, 95);
+  std::printf("[lost wrist, %s] converged %d, left wrist within 1 mm %d of 100\n",
+              std::string(layoutName(layout)).c_str(), converged, on_goal);
+  EXPECT_GE(converged, at_least);
+  EXPECT_GE(on_goal, at_least);
+}
+
+// The virtual foot: a wrist alone, from anywhere in the limits, in one 30-step solve.
+TEST(PikMissingWrist, ALostWristDropsItsRowsAndTheOtherStillConverges) {
+  expectALostWristDropsItsRows(BodyLayout::VirtualFoot, 1.0, false, 1, 95);
+}
+
+// The legged body (the default) needs what the live pipeline gives with one hand lost: the head
+// and the CoG. Its knee bend and lean are evidenced by the head, and a wrist beyond the arm is
+// asked of the shoulder slowly (wrist_within_reach), so it gets six 30-step solves and postures
+// in 60 % of the limits. Measured 2026-12-24: 96 of 100 within 1 mm (88 in 80 % of the limits;
+// with the wrist goal alone 75, and 56 in the full limits: from one wrist the legged body does
+// not find a deep knee bend or trunk flexion, the virtual foot does in one solve).
+TEST(PikMissingWrist, OnLegsALostWristDropsItsRowsAndTheOtherConvergesWithTheHead) {
+  expectALostWristDropsItsRows(BodyLayout::Pelvis, 0.6, true, 6, 92);
 }
 
 // The first solve after construction or reset() has no previous posture to track from and may

@@ -1,8 +1,9 @@
 // Shared by the PIK truth-goal tests: a built-in motion played through one PikSolver fed the
-// performer's true head and wrist centres (no rendering, no vision), scored against its joints.
+// performer's true head, wrists, CoM and ankles (no rendering, no vision), scored against its joints.
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -12,6 +13,7 @@
 #include "reachlab/ik/pik_solver.h"
 #include "reachlab/pipeline/performer/performer_model.h"
 #include "reachlab/pipeline/performer/performer_motion.h"
+#include "reachlab/pipeline/performer/simulated_operator.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
 
 namespace reachlab::testing {
@@ -26,26 +28,63 @@ struct MotionErrors {
   int invalid_postures = 0;                  // frames whose posture could not be scored
 };
 
+// The goals the live pipeline measures, taken from the truth: head and wrist centres, the
+// silhouette CoG (the true CoM) and the feet (the true ankles, planted while within a centimetre
+// of their first-frame height, as the foot cue's planted test does on the toe). No elbow goals:
+// the tests below say where an elbow observation would be needed. The virtual-foot and paper
+// bodies ignore the CoG and the feet; the legged body stands on them as it does live.
+inline ik::EffectorGoals truthGoals(const ik::ReferenceJoints& truth,
+                                    const std::array<double, 2>& first_ankle_z) {
+  ik::EffectorGoals goals;
+  goals.head_W = truth.p_W[ik::index(ik::Joint::Head)];
+  goals.wrist_left_W = truth.p_W[ik::index(ik::Joint::WristLeft)];
+  goals.wrist_right_W = truth.p_W[ik::index(ik::Joint::WristRight)];
+  goals.cog_W = truth.com_W;
+  const std::array<ik::Joint, 2> ankle = {ik::Joint::AnkleLeft, ik::Joint::AnkleRight};
+  for (int side = 0; side < 2; ++side) {
+    ik::FootGoal foot;
+    foot.ankle_W = truth.p_W[ik::index(ankle[side])];
+    foot.planted = std::abs(foot.ankle_W.z() - first_ankle_z[side]) < 0.01;
+    (side == 0 ? goals.foot_left : goals.foot_right) = foot;
+  }
+  return goals;
+}
+
+// The solvers' skeleton as each hierarchy's protocol has it. Paper: the performer's true
+// calibration stance resting as clicked (§6.3: the subject stands symmetric with the arms along
+// the body; the skeleton Table 2's reproduction was measured with). ReachLab: what the product's
+// calibration makes of exact clicks on the clip's first frame (SkeletonClicks: the back from
+// proportions, the lengths estimated, no height typed in, resting standing), as
+// `evaluate --truth-goals --click-noise 0` calibrates.
+inline ik::Skeleton calibratedSkeleton(const pipeline::SyntheticSource& source, ik::PikHierarchy hierarchy) {
+  if (hierarchy == ik::PikHierarchy::Paper) return pipeline::trueSkeleton(source.model());
+  pipeline::OperatorOptions clicks;
+  clicks.click_noise_px = 0.0;
+  return pipeline::clickCalibration(source, clicks).skeleton;
+}
+
 // Plays `motion` at 30 fps through one PikSolver (5 steps per frame, the live budget) fed
-// the true head and wrist centres, as `evaluate --truth-goals` does.
+// truthGoals, as `evaluate --truth-goals` feeds the head, wrists and CoG.
 inline MotionErrors runMotion(const std::string& motion, const ik::PikSettings& settings) {
   pipeline::SyntheticSourceOptions options;
   options.motion = motion;
-  const std::unique_ptr<pipeline::PerformerMotion> clip = pipeline::makeMotion(options);
-  const pipeline::PerformerModel model = pipeline::makePerformerModel(clip->subjectHeight());
-  ik::PikSolver solver(pipeline::trueSkeleton(model), settings);
+  const pipeline::SyntheticSource source(options);
+  const pipeline::PerformerMotion* clip = &source.motion();
+  const pipeline::PerformerModel& model = source.model();
+  ik::PikSolver solver(calibratedSkeleton(source, settings.hierarchy), settings);
   MotionErrors out;
   const auto frames = static_cast<int>(std::floor(clip->duration() * 30.0 + 1e-9)) + 1;
   pipeline::PerformerPose pose;
+  std::array<double, 2> first_ankle_z{};
   for (int f = 0; f < frames; ++f) {
     clip->evaluate(f / 30.0, pose);
     ik::ReferenceJoints truth;
     truth.p_W = pipeline::jointCentres(model, pose);
     truth.com_W = pipeline::centreOfMass(model, pose);
-    ik::EffectorGoals goals;
-    goals.head_W = truth.p_W[ik::index(ik::Joint::Head)];
-    goals.wrist_left_W = truth.p_W[ik::index(ik::Joint::WristLeft)];
-    goals.wrist_right_W = truth.p_W[ik::index(ik::Joint::WristRight)];
+    if (f == 0)
+      first_ankle_z = {truth.p_W[ik::index(ik::Joint::AnkleLeft)].z(),
+                       truth.p_W[ik::index(ik::Joint::AnkleRight)].z()};
+    const ik::EffectorGoals goals = truthGoals(truth, first_ankle_z);
     const ik::Posture& posture = solver.solve(goals);
     const std::optional<ik::PointErrors> errors = ik::pointErrors(posture, truth);
     if (!errors) {

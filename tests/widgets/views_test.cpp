@@ -292,15 +292,16 @@ TEST(ControlPanel, EmitsTheModelVariantsTheCliSelects) {
       panel.trunkModelBox()->findData(static_cast<int>(ik::AnalyticTrunkModel::Balanced)));
   ASSERT_EQ(emitted.size(), 2u);
   EXPECT_EQ(emitted[1].trunk_model, ik::AnalyticTrunkModel::Balanced);
-  // The PIK's body (--pik-body): the virtual foot by default, legs on request.
-  EXPECT_EQ(panel.tuning().pik_body, ik::BodyLayout::VirtualFoot);
-  panel.pikBodyBox()->setCurrentIndex(panel.pikBodyBox()->findData(static_cast<int>(ik::BodyLayout::Pelvis)));
+  // The PIK's body (--pik-body): legs by default, the paper's virtual foot on request.
+  EXPECT_EQ(panel.tuning().pik_body, ik::BodyLayout::Pelvis);
+  panel.pikBodyBox()->setCurrentIndex(
+      panel.pikBodyBox()->findData(static_cast<int>(ik::BodyLayout::VirtualFoot)));
   ASSERT_EQ(emitted.size(), 3u);
-  EXPECT_EQ(emitted[2].pik_body, ik::BodyLayout::Pelvis);
-  SolverTuning on_legs;
-  on_legs.pik_body = ik::BodyLayout::Pelvis;
-  panel.setTuning(on_legs);
-  EXPECT_EQ(panel.pikBodyBox()->currentData().toInt(), static_cast<int>(ik::BodyLayout::Pelvis));
+  EXPECT_EQ(emitted[2].pik_body, ik::BodyLayout::VirtualFoot);
+  SolverTuning on_virtual_foot;
+  on_virtual_foot.pik_body = ik::BodyLayout::VirtualFoot;
+  panel.setTuning(on_virtual_foot);
+  EXPECT_EQ(panel.pikBodyBox()->currentData().toInt(), static_cast<int>(ik::BodyLayout::VirtualFoot));
   // The elbow cue layer is a view option like the other overlays.
   EXPECT_TRUE(panel.viewOptions().overlay.elbow_cue);
   panel.elbowCueBox()->setChecked(false);

@@ -239,11 +239,11 @@ ControlPanel::ControlPanel(QWidget* parent)
   m_pik_body->addItem("Rigid lower body (virtual foot)", static_cast<int>(ik::BodyLayout::VirtualFoot));
   m_pik_body->addItem("On legs (pelvis, knees)", static_cast<int>(ik::BodyLayout::Pelvis));
   m_pik_body->setToolTip(
-      "Body of the ReachLab numeric IK. Virtual foot: the paper's rigid lower body leaning about a point on "
-      "the floor. On legs: a floating pelvis on two-bone legs, so knee bends, weight shifts and bows from "
-      "the "
-      "hips are followed (balance toward the measured CoG; the head's height is the knee bend's evidence). "
-      "The Paper hierarchy always uses the virtual foot.");
+      "Body of the ReachLab numeric IK. On legs (the default): a floating pelvis on two-bone legs standing "
+      "on the feet vision sees, so knee bends, weight shifts, steps and bows from the hips are followed "
+      "(balance toward the measured CoG; the head's height is the knee bend's evidence). Virtual foot: the "
+      "paper's rigid lower body leaning about a point on the floor. The Paper hierarchy always uses the "
+      "virtual foot.");
   m_trunk_model->addItem("Balanced (whole-body CoM)", static_cast<int>(ik::AnalyticTrunkModel::Balanced));
   m_trunk_model->addItem("Paper (rigid trunk, §5.1)", static_cast<int>(ik::AnalyticTrunkModel::Paper));
   m_trunk_model->setToolTip(

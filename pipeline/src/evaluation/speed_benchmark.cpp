@@ -287,7 +287,9 @@ SpeedBenchmarkResult runSpeedBenchmark(const SpeedBenchmarkOptions& options,
   }
   say("PIK iteration");
   {
-    ik::PikSolver solver(skeleton, forcedSteps(1));
+    ik::PikSettings virtual_foot = forcedSteps(1);
+    virtual_foot.body.layout = ik::BodyLayout::VirtualFoot;  // --pik-body virtual_foot: the paper's body
+    ik::PikSolver solver(skeleton, virtual_foot);
     r.pik_iteration_us =
         summarize(solverPass(options, goals, [&](const ik::EffectorGoals& g) { solver.solve(g, 1); }));
   }

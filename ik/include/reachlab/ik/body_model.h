@@ -173,6 +173,13 @@ struct BodyModelOptions {
   double clavicle_onset = 0.5235987755982988;  // 30 degrees: the setting phase
 };
 
+// The default options with another layout (PikSettings' default body is the Pelvis one).
+inline BodyModelOptions bodyOptions(BodyLayout layout) {
+  BodyModelOptions options;
+  options.layout = layout;
+  return options;
+}
+
 // Immutable once built; share one between threads, give each thread its own BodyKinematics.
 class BodyModel {
  public:

@@ -177,10 +177,11 @@ struct PikSettings {
   double elbow_tolerance = 0.02;  // metres
   // Joint limits and mass model (FollowHierarchy: the paper's trunk-only masses for the Paper
   // hierarchy, the whole body, arms and head included, for ReachLab). body.layout: the ReachLab
-  // hierarchy's body (VirtualFoot, the default, or Pelvis: a floating pelvis on two-bone legs, so
-  // knee bends, weight shifts and steps are postures; its balance aims at balance_target and its
-  // head task takes the head's height too). The Paper hierarchy always uses VirtualFoot.
-  BodyModelOptions body;
+  // hierarchy's body: Pelvis, the default (a floating pelvis on two-bone legs, so knee bends,
+  // weight shifts and steps are postures; its balance aims at balance_target, its head task takes
+  // the head's height too and it stands on the foot goals), or VirtualFoot (the paper's rigid
+  // lower body on a virtual foot, §6.1). The Paper hierarchy always uses VirtualFoot.
+  BodyModelOptions body = bodyOptions(BodyLayout::Pelvis);
 };
 
 class PikSolver final : public PostureSolver {

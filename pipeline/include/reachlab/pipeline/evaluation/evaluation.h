@@ -94,7 +94,7 @@ struct EvaluationResult {
   double upper_arm_error = 0.0, forearm_error = 0.0, shoulder_width_error = 0.0;
   bool analytic_use_cog = true;  // the solver variant evaluated
   ik::PikHierarchy pik_hierarchy = ik::PikHierarchy::ReachLab;
-  ik::BodyLayout pik_layout = ik::BodyLayout::VirtualFoot;  // as in EvaluationOptions
+  ik::BodyLayout pik_layout = ik::PikSettings{}.body.layout;  // as in EvaluationOptions
   int pik_cold_start_steps = 0;                             // as in EvaluationOptions
   ik::AnalyticTrunkModel analytic_trunk = ik::AnalyticTrunkModel::Balanced;
   bool goals_from_truth = false;
