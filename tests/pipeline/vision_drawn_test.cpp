@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "drawn_run.h"
 #include "drawn_scene.h"
@@ -141,6 +142,47 @@ TEST(VisionDrawn, HandLeavingTheViewForOneSecondIsLostThenReacquired) {
   EXPECT_EQ(run.out.effectors[1].state, TrackState::Tracked);
   EXPECT_LT(run.error(Effector::HandLeft, body.hand_left_W), 0.02);
   EXPECT_LT(run.error(Effector::HandRight, body.hand_right_W), 0.02);
+}
+
+// A hand that one view loses (before a poster of its colour, behind the head) while the other
+// sees it: it is measured across the seen view's ray, and its depth is held, not extrapolated
+// (overhead-tiptoe's left hand before the office's portrait drifted 0.1-0.29 m in ten frames
+// on the prediction alone). Here it came toward the cameras and stops in depth as the left view
+// loses it, while it goes on sideways: 18.5 mm off after nine frames, nearly all in depth (the
+// first hidden frame's prediction still takes one frame of the approach, 15 mm); 68 mm on the
+// prediction alone, 62 mm measured across the ray but with the depth extrapolated.
+TEST(VisionDrawn, AHandOneViewLosesIsMeasuredAcrossTheOtherViewsRay) {
+  DrawnRun run;
+  DrawnBody body;
+  for (int i = 0; i < 10; ++i) run.step(body);
+  const Eigen::Vector3d toward(0.015, 0.01, 0.0), sideways(0.0, 0.01, 0.0);  // metres a frame
+  for (int i = 0; i < 10; ++i) {
+    body.hand_left_W += toward;
+    run.step(body);
+  }
+  const EffectorTrack& hand = run.out.effectors[index(Effector::HandLeft)];
+  ASSERT_EQ(hand.state, TrackState::Tracked);
+  DrawnBody hidden = body;
+  for (int i = 0; i < 9; ++i) {
+    body.hand_left_W += sideways;
+    hidden.hand_left_W = body.hand_left_W;
+    hidden.draw_left_hand = false;  // in the left view only
+    StereoFrame f;
+    f.index = run.next++;
+    f.t_s = f.index / 30.0;
+    f.left = test::drawView(run.calib, 0, hidden, 1.0, run.rng);
+    f.right = test::drawView(run.calib, 1, body, 1.0, run.rng);
+    run.vision.process(f, run.out, run.goals);
+    ASSERT_EQ(hand.state, TrackState::Predicted) << i;
+  }
+  const double error = run.error(Effector::HandLeft, body.hand_left_W);
+  const Eigen::Vector3d off = hand.p_W - body.hand_left_W;
+  std::printf("hand seen by one view for 9 frames: %.1f mm off (x %.1f, y %.1f, z %.1f)\n", 1e3 * error,
+              1e3 * off.x(), 1e3 * off.y(), 1e3 * off.z());
+  EXPECT_LT(error, 0.025);
+  EXPECT_LT(std::abs(off.x()), 0.025);              // the depth held (x: toward the cameras)
+  EXPECT_LT(std::hypot(off.y(), off.z()), 0.006);   // across the right view's ray
+  ASSERT_TRUE(run.goals.wrist_left_W.has_value());  // still published
 }
 
 TEST(VisionDrawn, HandsCrossingKeepTheirLabels) {

@@ -174,8 +174,12 @@ void EffectorTracker::splitMerged(const std::array<Labelling2D, 2>& labels, cons
 // effector shows now when it is clear (both cameras see it from nearly the same angle, so a
 // turning head or a hand changing shape stays right). The head, which keeps its shape, falls
 // back on the reach remembered while this view's blob was clear, and without either its
-// disparity is not trusted; a hand is then measured as it is (the prediction drifts more than
-// its blob does).
+// disparity is not trusted. A hand's disparity is not trusted either way (its shape is not the
+// other view's: the side it loses as it goes in front of the skin-coloured room biased the
+// depth by decimetres just before it vanished, overhead-tiptoe's hand before the office's
+// portrait): it is measured across the rays, with the corrected centroid, its depth mostly the
+// prediction's (sharedCovariance). Chosen on the tuning subset: lateral-reach's right wrist in
+// the lab 12.0 -> 10.9 mm, imaginary-box's left in the workshop 19.8 -> 19.7, nothing worse.
 EffectorTracker::Item EffectorTracker::wholeBlobItem(int view, int blob,
                                                      const std::array<Labelling2D, 2>& labels,
                                                      const ImageSegmenter& segmenter) const {
@@ -205,7 +209,8 @@ EffectorTracker::Item EffectorTracker::wholeBlobItem(int view, int blob,
       now.remember(other_blobs[static_cast<std::size_t>(o)], depthInView(1 - view, p_W));
       if (now.known()) reach = now;
     }
-    item.unsure = !reach.correctedX(b, depthInView(view, p_W), item.px.x) && head;
+    const bool corrected = reach.correctedX(b, depthInView(view, p_W), item.px.x);
+    item.unsure = head ? !corrected : true;
   }
   return item;
 }
@@ -407,6 +412,7 @@ void EffectorTracker::update(const std::array<Labelling2D, 2>& labels,
       ++t.unmeasured;
       t.innovation_mahalanobis = 0.0;
       t.kalman.dampVelocity(kPredictedVelocityDamping);
+      measureInOneView(e, labels);
       const bool merged = labels[0].merged[e] || labels[1].merged[e];
       t.state = merged ? TrackState::Occluded : TrackState::Predicted;
       // Occluded effectors are still seen (inside another blob): they may wait longer.

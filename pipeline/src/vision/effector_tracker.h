@@ -118,6 +118,11 @@ class EffectorTracker {
   // A head whose skin no view shows, measured from the silhouette's outline (head_outline.h):
   // false when the outline does not give it inside the track's gate.
   bool measureHeadOutline(Track& head, const std::array<ImageSegmenter, 2>& segmenters);
+  // A track no stereo pairing measured that one view alone shows (the other hides it: a hand
+  // before skin-coloured room or behind the head), measured across that view's viewing ray and
+  // its depth held (one_view_measurement.cpp): false when no view, or both, offer a blob for it.
+  bool measureInOneView(std::size_t e, const std::array<Labelling2D, 2>& labels);
+  bool takenByAnotherTrack(std::size_t e, int view, int blob) const;
   void buildCandidates();
   void associate();
   std::optional<double> pairingCost(std::size_t e, const Candidate& cand, double cap) const;

@@ -58,6 +58,37 @@ void EffectorKalman::update(const Eigen::Vector3d& z_W, const Eigen::Matrix3d& R
   m_P = 0.5 * (m_P + m_P.transpose()).eval();
 }
 
+EffectorKalman::AcrossRay EffectorKalman::acrossRay(const Eigen::Vector3d& origin_W,
+                                                    const Eigen::Vector3d& direction_W) const {
+  AcrossRay a;
+  const Eigen::Vector3d e1 = direction_W.unitOrthogonal();
+  a.E.col(0) = e1;
+  a.E.col(1) = direction_W.cross(e1);
+  a.y = a.E.transpose() * (origin_W - m_x.head<3>());
+  a.S = a.E.transpose() * m_P.topLeftCorner<3, 3>() * a.E + m_r2 * Eigen::Matrix2d::Identity();
+  return a;
+}
+
+double EffectorKalman::mahalanobis2AcrossRay(const Eigen::Vector3d& origin_W,
+                                             const Eigen::Vector3d& direction_W) const {
+  const AcrossRay a = acrossRay(origin_W, direction_W);
+  return a.y.dot(a.S.ldlt().solve(a.y));
+}
+
+// The Kalman update with the 2 x 6 measurement matrix [E^T 0]: only what the view sees moves.
+void EffectorKalman::updateAcrossRay(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W) {
+  const AcrossRay a = acrossRay(origin_W, direction_W);
+  const Eigen::Matrix<double, 6, 2> PHt = m_P.leftCols<3>() * a.E;
+  const Eigen::Matrix<double, 6, 2> K = PHt * a.S.inverse();
+  m_x += K * a.y;
+  m_P -= K * PHt.transpose();
+  m_P = 0.5 * (m_P + m_P.transpose()).eval();
+}
+
+void EffectorKalman::stopAlong(const Eigen::Vector3d& direction_W) {
+  m_x.tail<3>() -= m_x.tail<3>().dot(direction_W) * direction_W;
+}
+
 Labelling2D labelBlobs(const std::array<Hypothesis2D, kEffectorCount>& hyp, std::vector<SkinBlob>& blobs,
                        const Tracking2DSettings& settings, int image_width) {
   Labelling2D best;

@@ -32,6 +32,16 @@ class EffectorKalman {
   // With the measurement covariance `R` (metres^2): a measurement sure across the viewing
   // ray and unsure along it.
   void update(const Eigen::Vector3d& z_W, const Eigen::Matrix3d& R);
+  // A measurement of one view only: the effector lies on the viewing ray through `origin_W`
+  // along the unit `direction_W`, which fixes the two position components across the ray (the
+  // configured noise each) and says nothing along it (the depth stays the prediction's). The
+  // squared Mahalanobis distance of the ray to the predicted position (2 degrees of freedom),
+  // and the update.
+  double mahalanobis2AcrossRay(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W) const;
+  void updateAcrossRay(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W);
+  // The velocity along the unit `direction_W` set to zero (the position is not extrapolated that
+  // way; the covariance is left as it is).
+  void stopAlong(const Eigen::Vector3d& direction_W);
   double measurementVariance() const { return m_r2; }
 
   bool initialised() const { return m_initialised; }
@@ -41,6 +51,14 @@ class EffectorKalman {
   void dampVelocity(double factor) { m_x.tail<3>() *= factor; }
 
  private:
+  // The across-ray measurement's innovation and its covariance (see updateAcrossRay).
+  struct AcrossRay {
+    Eigen::Matrix<double, 3, 2> E;  // unit directions across the ray
+    Eigen::Vector2d y;              // the ray's offset from the predicted position, along E
+    Eigen::Matrix2d S;
+  };
+  AcrossRay acrossRay(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W) const;
+
   Vector6 m_x = Vector6::Zero();
   Matrix6 m_P = Matrix6::Identity();
   double m_q = 30.0;

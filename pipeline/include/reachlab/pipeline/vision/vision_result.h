@@ -29,7 +29,8 @@ constexpr std::string_view effectorName(Effector e) {
 // hands together) in at least one view: measured from its part of the split union (depth
 // mostly from the prediction), or only predicted while the members lie on top of each other
 // (frames_unmeasured > 0). Predicted: no
-// acceptable measurement for a few frames, position extrapolated by the Kalman filter.
+// acceptable stereo measurement for a few frames, position extrapolated by the Kalman filter
+// (but across the viewing ray of a view that still shows it alone, where it is measured).
 // Lost: no measurement for longer than the lost limit; its goal is dropped.
 enum class TrackState : int { Tracked = 0, Occluded = 1, Predicted = 2, Lost = 3 };
 constexpr std::string_view trackStateName(TrackState s) {
