@@ -192,7 +192,17 @@ void WristLocator::measureWristOffset(int s, const EffectorMeasurement& hand, Vi
   // axis for good once they agreed with each other: after crossed forearms the IK elbow
   // follows the wrong wrist, and the last direction is the wrong one.
   const Eigen::Vector3d to_shoulder = m_shoulder_W[s] - hand_W;
-  if (to_shoulder.norm() > 1e-6 && dir.dot(to_shoulder) < 0.0) dir = -dir;
+  // An axis that close to perpendicular to it (0.35: the least the true one is) the shoulder
+  // cannot orient: the IK shoulder may be decimetres off (the PIK's, after goals that ran away)
+  // and flipped the wrist to the far end of the hand from one frame to the next (overhead-tiptoe,
+  // 0.18 m a frame); a hand does not turn over in a frame, so the end is the last direction's.
+  constexpr double kDecisiveCosine = 0.35;
+  const double toward_shoulder = to_shoulder.norm() > 1e-6 ? dir.dot(to_shoulder.normalized()) : 1.0;
+  if (m_wrist_offset_valid[s] && std::abs(toward_shoulder) < kDecisiveCosine) {
+    if (dir.dot(previous_dir) < 0.0) dir = -dir;
+  } else if (toward_shoulder < 0.0) {
+    dir = -dir;
+  }
   // Overlay: where the axis leaves each hand ellipse.
   for (int v = 0; v < 2; ++v) {
     const SkinBlob& blob = *hand.blob[v];
