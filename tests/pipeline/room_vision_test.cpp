@@ -122,24 +122,24 @@ struct RoomStandingWork : ::testing::TestWithParam<MotionInRoom> {};
 // in 39 of 211 frames until the outline took the shaded pixels for the hair); turn-side-table's
 // hand passes before the workshop's wooden crate (lost in 47 frames until the hysteresis kept
 // it). In the room the head meets the target and nothing swaps; each target the studio meets,
-// the room meets too (but overhead-tiptoe's wrists in the office, see below).
+// the room meets too (but overhead-tiptoe's left wrist in the office, see below).
 TEST_P(RoomStandingWork, HeadWithinTargetAndNoWorseThanTheStudio) {
   const std::string& motion = std::get<0>(GetParam());
   const EvaluationResult studio = evaluateIn(motion, -1);
   const EvaluationResult room = evaluateIn(motion, std::get<1>(GetParam()));
   EXPECT_LE(room.vision_head.rmse(), 0.020);
   EXPECT_EQ(room.swap_frames, 0u);
-  // A known miss of issue 21, pinned so that it cannot grow unseen: overhead-tiptoe's wrists in
-  // the office (63.4 / 39.1 mm RMS; the studio's 27.3 / 26.4 since the hands cut by the top
-  // border are measured from their wrist ends and a foreshortened hand's axis is only bounded by
-  // its image). On the way up and down the hands pass behind the head, the left one in front of
-  // the skin-coloured portrait, where the left view loses it for ten frames at a time and the
-  // prediction drifts up to 0.2-0.29 m.
+  // A known miss of issue 21, pinned so that it cannot grow unseen: overhead-tiptoe's left wrist
+  // in the office (37.5 mm RMS, the studio's 20.9). On the way up and down the left hand passes
+  // in front of the skin-coloured portrait, where the left view loses it for ten frames at a
+  // time; it is measured across the right view's ray then, but at the depth the prediction had
+  // reached when it lost it (8 cm off: before, merged with the head in the right view, it was
+  // not measured at all for three frames), and the wrist's direction when it comes back is the
+  // one from before.
   const bool pinned = motion == "overhead-tiptoe" && std::get<1>(GetParam()) == 0;
-  const std::array<double, 2> pinned_rms = {0.064, 0.040};
   for (int side = 0; side < 2; ++side) {
     if (studio.vision_wrist[side].rmse() <= 0.030) {
-      EXPECT_LE(room.vision_wrist[side].rmse(), pinned ? pinned_rms[side] : 0.030) << side;
+      EXPECT_LE(room.vision_wrist[side].rmse(), pinned && side == 0 ? 0.038 : 0.030) << side;
     }
   }
   if (studio.frames_with_a_lost_goal <= 0.02 * static_cast<double>(studio.frames)) {

@@ -101,32 +101,33 @@ TEST(WristLocator, PutsTheWristOnTheHandsAxisTowardTheShoulder) {
   EXPECT_FALSE(out.wrist_found[0]);
 }
 
+// The scene with a locator on its rig and skeleton, default settings.
+struct LocatedHand : HandScene {
+  WristLocator locator{rig, skeleton};
+  VisionResult out;
+  LocatedHand() { locator.configure(WristSettings{}); }
+};
+
 // The wrist is the hand's end toward the shoulder, but an IK shoulder beside the hand's axis
 // cannot say which end that is: the PIK's shoulder, decimetres off after goals that ran away,
 // flipped overhead-tiptoe's wrists to the fingers' end from one frame to the next (0.18 m).
 // Within 0.35 of perpendicular the end stays the last direction's; a shoulder clearly beyond
 // the other end still turns it over (a direction kept wrong after crossed forearms).
 TEST(WristLocator, AShoulderBesideTheHandsAxisDoesNotTurnTheWristOver) {
-  HandScene scene;
-  WristLocator locator(scene.rig, scene.skeleton);
-  locator.configure(WristSettings{});
-  VisionResult out;
-  locator.locate(scene.hands(true), out);
-  ASSERT_TRUE(out.wrist_found[0]);
-  ASSERT_GT(out.wrist_W[0].z(), scene.centre_W.z() + 0.05);  // above the hanging hand
-  const Vector3d right_shoulder = scene.skeleton.rest(ik::Joint::ShoulderRight);
+  LocatedHand h;
+  const auto wristHeight = [&h]() {
+    h.locator.locate(h.hands(true), h.out);
+    EXPECT_TRUE(h.out.wrist_found[0]);
+    return h.out.wrist_W[0].z() - h.centre_W.z();
+  };
+  ASSERT_GT(wristHeight(), 0.05);  // above the hanging hand
+  const Vector3d right_shoulder = h.skeleton.rest(ik::Joint::ShoulderRight);
   // Beside the hand, a little below its centre (cosine -0.2 to the axis toward the wrist).
-  locator.setShoulders({scene.centre_W + Vector3d(0, 0.3, -0.061), right_shoulder});
-  for (int i = 0; i < 3; ++i) {
-    locator.locate(scene.hands(true), out);
-    ASSERT_TRUE(out.wrist_found[0]);
-    EXPECT_GT(out.wrist_W[0].z(), scene.centre_W.z() + 0.05) << i;
-  }
+  h.locator.setShoulders({h.centre_W + Vector3d(0, 0.3, -0.061), right_shoulder});
+  for (int i = 0; i < 3; ++i) EXPECT_GT(wristHeight(), 0.05) << i;
   // Below the hand (cosine -1): the wrist is turned to the end toward it.
-  locator.setShoulders({scene.centre_W - Vector3d(0, 0, 0.3), right_shoulder});
-  locator.locate(scene.hands(true), out);
-  ASSERT_TRUE(out.wrist_found[0]);
-  EXPECT_LT(out.wrist_W[0].z(), scene.centre_W.z() - 0.05);
+  h.locator.setShoulders({h.centre_W - Vector3d(0, 0, 0.3), right_shoulder});
+  EXPECT_LT(wristHeight(), -0.05);
 }
 
 // A hand tipped toward the cameras until its axis is 45 degrees from the viewing rays: its
