@@ -130,7 +130,7 @@ TEST_P(RoomStandingWork, HeadWithinTargetAndNoWorseThanTheStudio) {
   EXPECT_LE(room.vision_head.rmse(), 0.020);
   EXPECT_EQ(room.swap_frames, 0u);
   // A known miss of issue 21, pinned so that it cannot grow unseen: overhead-tiptoe's left wrist
-  // in the office (37.5 mm RMS, the studio's 20.9). On the way up and down the left hand passes
+  // in the office (34.9 mm RMS, the studio's 28.3). On the way up and down the left hand passes
   // in front of the skin-coloured portrait, where the left view loses it for ten frames at a
   // time; it is measured across the right view's ray then, but at the depth the prediction had
   // reached when it lost it (8 cm off: before, merged with the head in the right view, it was
