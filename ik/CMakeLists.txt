@@ -2,6 +2,7 @@
 # geometry. Depends on Eigen (and FCL for collision queries) only: no OpenCV, Qt, VTK, HDF5.
 reachlab_add_library(reachlab_ik reachlab::ik)
 target_link_libraries(reachlab_ik PUBLIC Eigen3::Eigen PRIVATE fcl)
-# The analytic swivel search's candidate loop only vectorises when sqrt need not set errno and
-# selects may be if-converted (no FP trap semantics); neither changes any computed value.
-set_source_files_properties(src/analytic_solver.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+# Numeric code throughout: sqrt need not set errno and selects may be if-converted (no FP trap
+# semantics); neither changes any computed value. The analytic swivel search's candidate loop
+# only vectorises with them, and the PIK's normalisations and Cholesky keep sqrt inline.
+target_compile_options(reachlab_ik PRIVATE -fno-math-errno -fno-trapping-math)

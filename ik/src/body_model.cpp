@@ -39,15 +39,6 @@ constexpr std::array<std::string_view, kTrunkDofs> kPelvisTrunkNames = {
 
 namespace detail {
 
-Eigen::Matrix3d rotationAbout(const Eigen::Vector3d& u, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle), t = 1.0 - c;
-  Eigen::Matrix3d R;
-  R << t * u.x() * u.x() + c, t * u.x() * u.y() - s * u.z(), t * u.x() * u.z() + s * u.y(),
-      t * u.x() * u.y() + s * u.z(), t * u.y() * u.y() + c, t * u.y() * u.z() - s * u.x(),
-      t * u.x() * u.z() - s * u.y(), t * u.y() * u.z() + s * u.x(), t * u.z() * u.z() + c;
-  return R;
-}
-
 // A point x rigid on the head's frame moves with the neck (rigid on the thorax) and turns with
 // the head's own chain: column d = a_d x (neck - pivot_d) + f_d a'_d x (x - neck). The rigid
 // columns already hold a_d x (x - pivot_d); this adds weight x the difference.

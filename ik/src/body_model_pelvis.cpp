@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 
 #include "body_model_detail.h"
 #include "reachlab/ik/body_model.h"
@@ -23,7 +24,13 @@ void pelvisKinematics(const BodyModel& model, const BodyVector& q, BodyKinematic
   // The trunk's rotation stages in order (PelvisStage): pelvis pitch about the hips, lumbar
   // flexion and lateral bend at the back joint, thoracic flexion, lateral bend and twist at the
   // thorax joint. The head's own chain takes head_factor of each (eyes kept level).
-  const Eigen::Matrix3d yaw = rotationAbout(ez, kin.pelvis_yaw);
+  BodyKinematics::HeadingTurn& heading = kin.heading_turn;
+  if (std::memcmp(&heading.yaw, &kin.pelvis_yaw, sizeof heading.yaw) != 0) {
+    heading.R = rotationAbout(ez, kin.pelvis_yaw);
+    heading.forward = Eigen::Vector3d(std::cos(kin.pelvis_yaw), std::sin(kin.pelvis_yaw), 0.0);
+    heading.yaw = kin.pelvis_yaw;
+  }
+  const Eigen::Matrix3d& yaw = heading.R;
   Eigen::Matrix3d R = yaw;
   Eigen::Matrix3d R_head = R;
   // Each stage's own rotation, and the head chain's; a stage turning like an earlier one
@@ -61,7 +68,7 @@ void pelvisKinematics(const BodyModel& model, const BodyVector& q, BodyKinematic
   kin.R_W[index(Joint::Head)] = R_head;
   raiseClavicles(model, kin);
   // The legs: two-bone chains from the hips to the ankles, the knees forward of the pelvis.
-  const Eigen::Vector3d forward(std::cos(kin.pelvis_yaw), std::sin(kin.pelvis_yaw), 0.0);
+  const Eigen::Vector3d& forward = heading.forward;
   Eigen::Vector3d foot = Eigen::Vector3d::Zero();
   for (int s = 0; s < 2; ++s) {
     const Side side = static_cast<Side>(s);

@@ -210,6 +210,7 @@ PikSolver::PikSolver(const Skeleton& skeleton, const PikSettings& settings)
 
 void PikSolver::reset() {
   m_feet = FeetState::standing(m_model.skeleton());
+  m_support_valid = false;
   m_rest_ankles_xy = 0.5 * (m_feet.ankle_W[0] + m_feet.ankle_W[1]).head<2>();
   m_balance_target = m_model.restComXY();
   m_target_follows_cog = false;

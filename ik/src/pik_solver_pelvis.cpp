@@ -110,9 +110,18 @@ void PikSolver::standOnFeet(const EffectorGoals& goals) {
   if (!pelvisBody()) return;  // the paper's body balances over its calibration CoM (Table 1)
   m_feet.update(m_model.skeleton(), goals);
   const Skeleton& skeleton = m_model.skeleton();
-  const SupportPolygon support = supportPolygon(m_feet, skeleton.subject_height);
+  // The support polygon is a function of the feet alone: planted feet stand still for many frames.
+  const bool same_support =
+      m_support_valid && m_support_feet.planted == m_feet.planted &&
+      std::memcmp(m_support_feet.ankle_W.data(), m_feet.ankle_W.data(), sizeof m_feet.ankle_W) == 0 &&
+      std::memcmp(m_support_feet.yaw.data(), m_feet.yaw.data(), sizeof m_feet.yaw) == 0;
+  if (!same_support) {
+    m_support = supportPolygon(m_feet, skeleton.subject_height);
+    m_support_feet = m_feet;
+    m_support_valid = true;
+  }
   m_target_follows_cog = goals.cog_W.has_value() && m_settings.balance_target.cog_weight.y() > 0.0;
-  m_balance_target = ik::balanceTarget(m_feet, support, m_model.restComXY() - m_rest_ankles_xy, goals.cog_W,
+  m_balance_target = ik::balanceTarget(m_feet, m_support, m_model.restComXY() - m_rest_ankles_xy, goals.cog_W,
                                        m_settings.balance_target);
   // m_kin holds the kinematics of m_kin.q on the last feet (every solve, reset and
   // setJointAngles ends on a forward kinematics): unless the ankles or the heading changed (bit

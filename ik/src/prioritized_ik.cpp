@@ -107,8 +107,11 @@ void PrioritizedIk<Dofs, MaxLevelRows>::appendBasis(int rows) {
   for (int k = 0; k < rows && m_rank < m_dofs; ++k) {
     int best = -1;
     double best_norm2 = 0.0;
-    for (int i = 0; i < rows; ++i)
-      if (!used[i] && norm2[i] > best_norm2) best = i, best_norm2 = norm2[i];
+    for (int i = 0; i < rows; ++i) {  // selects, not branches: which row wins is data, unpredictable
+      const bool better = !used[i] && norm2[i] > best_norm2;
+      best = better ? i : best;
+      best_norm2 = better ? norm2[i] : best_norm2;
+    }
     if (best < 0) break;
     used[best] = true;
     // The tracked norm drifts by cancellation; decide the rank on the exact one.
@@ -247,7 +250,13 @@ void PrioritizedIk<Dofs, MaxLevelRows>::solveLevels(Vector& delta, int deepest_l
   m_scratch = m_z.cwiseProduct(m_mask).cwiseQuotient(m_weight);
   if (m_rank > 0) {
     m_y.head(m_rank).noalias() = m_Q.topRows(m_rank).lazyProduct(m_scratch);
-    m_scratch.noalias() -= m_Q.topRows(m_rank).transpose().lazyProduct(m_y.head(m_rank));
+    // Qᵀ y as a sum of basis rows, in the order the transposed product summed it (over r, from 0):
+    // on fixed-size rows in registers; the product's run-time inner size (the rank) was not unrolled.
+    Row local_span;
+    Row& span = Dofs == Eigen::Dynamic ? m_row_span : local_span;
+    span.setZero();
+    for (int r = 0; r < m_rank; ++r) span.noalias() += m_y[r] * m_Q.row(r);
+    m_scratch -= span.transpose();
   }
   delta += m_scratch.cwiseProduct(m_weight);
 }

@@ -306,6 +306,14 @@ struct BodyKinematics {
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   };
   std::array<DofTurn, kBodyDofs> dof_turn{};
+  // The same for the Pelvis layout's heading: the rotation about +z by pelvis_yaw and the
+  // pelvis' forward direction, recomputed only when pelvis_yaw changed (it changes with the feet).
+  struct HeadingTurn {
+    double yaw = std::numeric_limits<double>::quiet_NaN();
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d forward = Eigen::Vector3d::UnitX();
+  };
+  HeadingTurn heading_turn{};
 
   // Pelvis layout. Inputs the FK reads, set by the solver from the feet before solving: where
   // each leg's ankle goes (indexed by Side) and the pelvis heading about +z (radians).

@@ -277,6 +277,10 @@ class PikSolver final : public PostureSolver {
   std::array<int, 2> m_leg_task{-1, -1};    // ReachLab: leg extension range, per side
   std::array<int, 2> m_reach_task{-1, -1};  // Pelvis body, wrist_within_reach: the shoulder toward the goal
   FeetState m_feet;
+  // standOnFeet's support polygon and the feet it was built from (rebuilt when they change).
+  SupportPolygon m_support;
+  FeetState m_support_feet;
+  bool m_support_valid = false;
   Eigen::Vector2d m_balance_target = Eigen::Vector2d::Zero();
   bool m_target_follows_cog = false;  // this frame's target follows a measured CoG sideways
   Eigen::Vector2d m_rest_ankles_xy = Eigen::Vector2d::Zero();  // mid-point of the calibration ankles
