@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "basis_projection.h"
 #include "reachlab/ik/body_model.h"
 
 namespace reachlab::ik {
@@ -150,6 +151,10 @@ void PrioritizedIk<Dofs, MaxLevelRows>::appendBasis(int rows) {
 // unrolling them, and this is a third of their instructions.
 template <int Dofs, int MaxLevelRows>
 void PrioritizedIk<Dofs, MaxLevelRows>::projectOutBasis(int i) {
+  if constexpr (Dofs == detail::kBasisRowLength) {  // the body's 15 dofs: the same sums, maybe in AVX2
+    detail::removeBasisSpan(m_Q.data(), m_rank, m_Jh.row(i).data());
+    return;
+  }
   // Fixed Dofs: local rows the compiler keeps in registers; Dynamic: the members (no allocation).
   Row local_copy, local_span;
   Row& copy = Dofs == Eigen::Dynamic ? m_row_copy : local_copy;
