@@ -277,6 +277,14 @@ SolveStatus AnalyticSolver::solveTrunkBalanced(const EffectorGoals& goals) {
   const double sideways = offset.dot(m_flexion_axis);
   cog.head<2>() -= m_settings.support_weight * (offset - sideways * m_flexion_axis) +
                    m_settings.lateral_support_weight * sideways * m_flexion_axis;
+  // On the balls of the feet (a heel the foot cue raised) the support is the forefeet alone, out
+  // from under the standing support point: the CoM goes over them, as the numeric IK's balance
+  // target does (support.h). On flat feet this model is the support weights' alone.
+  if (with_cog && onTheBalls(m_feet)) {
+    const SupportPolygon support = supportPolygon(m_feet, m_skeleton.subject_height);
+    const double margin = BalanceTargetSettings{}.margin;
+    cog.head<2>() = support.clamp(overTheBalls(m_feet, cog.head<2>(), m_skeleton.subject_height), margin);
+  }
   Eigen::Vector4d x = m_balance_x;
   if (!with_cog) x.head<2>().setZero();  // no CoG: the lower body stands upright
   // Newton steps with the residual's Jacobian at this frame's warm start (a bow's head moves

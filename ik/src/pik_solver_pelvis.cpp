@@ -114,7 +114,8 @@ void PikSolver::standOnFeet(const EffectorGoals& goals) {
   const bool same_support =
       m_support_valid && m_support_feet.planted == m_feet.planted &&
       std::memcmp(m_support_feet.ankle_W.data(), m_feet.ankle_W.data(), sizeof m_feet.ankle_W) == 0 &&
-      std::memcmp(m_support_feet.yaw.data(), m_feet.yaw.data(), sizeof m_feet.yaw) == 0;
+      std::memcmp(m_support_feet.yaw.data(), m_feet.yaw.data(), sizeof m_feet.yaw) == 0 &&
+      std::memcmp(m_support_feet.heel_lift.data(), m_feet.heel_lift.data(), sizeof m_feet.heel_lift) == 0;
   if (!same_support) {
     m_support = supportPolygon(m_feet, skeleton.subject_height);
     m_support_feet = m_feet;
@@ -122,7 +123,7 @@ void PikSolver::standOnFeet(const EffectorGoals& goals) {
   }
   m_target_follows_cog = goals.cog_W.has_value() && m_settings.balance_target.cog_weight.y() > 0.0;
   m_balance_target = ik::balanceTarget(m_feet, m_support, m_model.restComXY() - m_rest_ankles_xy, goals.cog_W,
-                                       m_settings.balance_target);
+                                       m_settings.balance_target, skeleton.subject_height);
   // m_kin holds the kinematics of m_kin.q on the last feet (every solve, reset and
   // setJointAngles ends on a forward kinematics): unless the ankles or the heading changed (bit
   // for bit), it is this frame's already. Vision gives no feet yet, so they stand still.

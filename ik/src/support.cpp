@@ -32,6 +32,7 @@ void FeetState::update(const Skeleton& skeleton, const EffectorGoals& goals) {
     if (!goal) continue;
     ankle_W[s] = goal->ankle_W;
     planted[s] = goal->planted;
+    heel_lift[s] = goal->heel_lift;
     if (goal->yaw) {
       yaw[s] = *goal->yaw;
       has_yaw[s] = true;
@@ -84,6 +85,62 @@ Eigen::Vector2d SupportPolygon::clamp(const Eigen::Vector2d& p, double margin) c
   return c + inside * (p - c);
 }
 
+FootSupportSpan footSupportSpan(double heel_lift, const FootPrint& print) {
+  if (!(heel_lift > 0.0)) return {-print.heel, print.toe};
+  // The ankle turns about the ball: flat it stands `ball` behind and `ankle_height` above it;
+  // raised, its horizontal distance behind the ball shrinks to ball cos - height sin.
+  const double ankle_to_ball = print.ball * std::cos(heel_lift) - print.ankle_height * std::sin(heel_lift);
+  return {ankle_to_ball, ankle_to_ball + print.toe - print.ball};
+}
+
+double heelLiftForRise(double rise, double subject_height, double ankle_height, const FootPrint& print) {
+  if (!(rise > 0.0)) return 0.0;
+  // The ankle, `ball` behind and ankle_height above the ball, turns about it:
+  // height(θ) = ρ sin(θ + φ) with ρ the ankle's distance from the ball and φ its flat angle.
+  const double ball = print.ball * subject_height;
+  const double rho = std::hypot(ball, ankle_height), phi = std::atan2(ankle_height, ball);
+  const double s = std::min(1.0, (ankle_height + rise) / rho);
+  return std::clamp(std::asin(s) - phi, 0.0, kMaxHeelLift);
+}
+
+Eigen::Vector3d raisedAnkle(const Eigen::Vector3d& flat_ankle_W, const Eigen::Vector3d& forward,
+                            double heel_lift, double subject_height, double ankle_height,
+                            const FootPrint& print) {
+  const double ball = print.ball * subject_height;
+  const double c = std::cos(heel_lift), sn = std::sin(heel_lift);
+  // Ball-relative: flat (-ball, ankle_height) along (forward, up); turned heel-up by heel_lift.
+  const double along = ball - (ball * c - ankle_height * sn);
+  const double up = ball * sn + ankle_height * c - ankle_height;
+  return flat_ankle_W + along * forward + up * Eigen::Vector3d::UnitZ();
+}
+
+bool onTheBalls(const FeetState& feet) {
+  const bool any_planted = feet.planted[0] || feet.planted[1];
+  for (int s = 0; s < 2; ++s)
+    if ((feet.planted[s] || !any_planted) && feet.heel_lift[s] > 0.0) return true;
+  return false;
+}
+
+Eigen::Vector2d overTheBalls(const FeetState& feet, const Eigen::Vector2d& target, double subject_height,
+                             const FootPrint& print) {
+  if (!onTheBalls(feet)) return target;
+  const bool any_planted = feet.planted[0] || feet.planted[1];
+  const Eigen::Vector2d forward(std::cos(feet.pelvis_yaw), std::sin(feet.pelvis_yaw));
+  double middle = 0.0;
+  int n = 0;
+  for (int s = 0; s < 2; ++s) {
+    if (any_planted && !feet.planted[s]) continue;
+    const FootSupportSpan span = footSupportSpan(feet.heel_lift[s], print);
+    const Eigen::Vector2d foot_forward(std::cos(feet.yaw[s]), std::sin(feet.yaw[s]));
+    const Eigen::Vector2d centre =
+        feet.ankle_W[s].head<2>() + 0.5 * (span.from + span.to) * subject_height * foot_forward;
+    middle += centre.dot(forward);
+    ++n;
+  }
+  middle /= n;
+  return target + (middle - target.dot(forward)) * forward;
+}
+
 SupportPolygon supportPolygon(const FeetState& feet, double subject_height, const FootPrint& print) {
   // Four corners per supporting foot (both when none is planted: the body still stands on them).
   std::array<Eigen::Vector2d, 8> points;
@@ -94,8 +151,8 @@ SupportPolygon supportPolygon(const FeetState& feet, double subject_height, cons
     const double c = std::cos(feet.yaw[s]), sn = std::sin(feet.yaw[s]);
     const Eigen::Vector2d forward(c, sn), left(-sn, c);
     const Eigen::Vector2d ankle = feet.ankle_W[s].head<2>();
-    const std::array<double, 2> along = {-print.heel, print.toe},
-                                across = {-print.half_width, print.half_width};
+    const FootSupportSpan span = footSupportSpan(feet.heel_lift[s], print);
+    const std::array<double, 2> along = {span.from, span.to}, across = {-print.half_width, print.half_width};
     for (int corner = 0; corner < 4; ++corner)
       points[static_cast<std::size_t>(4 * (n / 4) + corner)] =
           ankle + subject_height * (along[corner / 2] * forward + across[corner % 2] * left);
@@ -128,7 +185,7 @@ SupportPolygon supportPolygon(const FeetState& feet, double subject_height, cons
 Eigen::Vector2d balanceTarget(const FeetState& feet, const SupportPolygon& support,
                               const Eigen::Vector2d& standing_offset_xy,
                               const std::optional<Eigen::Vector3d>& cog_W,
-                              const BalanceTargetSettings& settings) {
+                              const BalanceTargetSettings& settings, double subject_height) {
   Eigen::Vector2d base = Eigen::Vector2d::Zero();
   const bool any_planted = feet.planted[0] || feet.planted[1];
   int n = 0;
@@ -139,7 +196,7 @@ Eigen::Vector2d balanceTarget(const FeetState& feet, const SupportPolygon& suppo
   Eigen::Vector2d target = base + Eigen::Vector2d(c * standing_offset_xy.x() - sn * standing_offset_xy.y(),
                                                   sn * standing_offset_xy.x() + c * standing_offset_xy.y());
   if (cog_W) target += settings.cog_weight.cwiseProduct(cog_W->head<2>() - target);
-  return support.clamp(target, settings.margin);
+  return support.clamp(overTheBalls(feet, target, subject_height), settings.margin);
 }
 
 }  // namespace reachlab::ik

@@ -20,6 +20,11 @@ void readFootGoals(const H5::Group& goals, const std::string& goals_path, std::s
                         " without " + (has_p ? kFootPlantedNames[s] : kFootGoalNames[s]));
     const auto p = readDoubles(goals, kFootGoalNames[s], goals_path, rows, {3});
     const auto planted = readDoubles(goals, kFootPlantedNames[s], goals_path, rows, {});
+    // Written before the heel lift: the heels flat.
+    const std::vector<double> heel_lift =
+        goals.nameExists(kFootHeelLiftNames[s])
+            ? readDoubles(goals, kFootHeelLiftNames[s], goals_path, rows, {})
+            : std::vector<double>(rows, 0.0);
     for (std::size_t i = 0; i < rows; ++i) {
       const Eigen::Vector3d v(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
       if (std::isnan(planted[i]) && v.array().isNaN().all()) continue;  // absent
@@ -27,7 +32,12 @@ void readFootGoals(const H5::Group& goals, const std::string& goals_path, std::s
         throw FormatError(join(goals_path, kFootGoalNames[s]) + " row " + std::to_string(i) +
                           " is not a valid foot goal (ankle " + (v.allFinite() ? "finite" : "not finite") +
                           ", planted " + std::to_string(planted[i]) + ", expected 0 or 1)");
-      (s == 0 ? out[i].foot_left : out[i].foot_right) = ik::FootGoal{v, planted[i] == 1.0, std::nullopt};
+      if (!(heel_lift[i] >= 0.0 && heel_lift[i] <= ik::kMaxHeelLift))
+        throw FormatError(join(goals_path, kFootHeelLiftNames[s]) + " row " + std::to_string(i) + " is " +
+                          std::to_string(heel_lift[i]) + ", expected radians in [0, " +
+                          std::to_string(ik::kMaxHeelLift) + "] for a present foot goal");
+      (s == 0 ? out[i].foot_left : out[i].foot_right) =
+          ik::FootGoal{v, planted[i] == 1.0, std::nullopt, heel_lift[i]};
     }
   }
 }

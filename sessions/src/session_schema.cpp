@@ -32,10 +32,11 @@ void putElbowGoal(Column& position, Column& confidence, const std::optional<ik::
   *static_cast<double*>(confidence.appendRow()) = goal ? goal->confidence : 0.0;
 }
 
-void putFootGoal(Column& ankle, Column& planted, const std::optional<ik::FootGoal>& goal) {
+void putFootGoal(Column& ankle, Column& planted, Column& heel_lift, const std::optional<ik::FootGoal>& goal) {
   putGoal(ankle, goal ? std::optional<Eigen::Vector3d>(goal->ankle_W) : std::nullopt);
-  *static_cast<double*>(planted.appendRow()) =
-      goal ? (goal->planted ? 1.0 : 0.0) : std::numeric_limits<double>::quiet_NaN();
+  const double absent = std::numeric_limits<double>::quiet_NaN();
+  *static_cast<double*>(planted.appendRow()) = goal ? (goal->planted ? 1.0 : 0.0) : absent;
+  *static_cast<double*>(heel_lift.appendRow()) = goal ? goal->heel_lift : absent;
 }
 
 }  // namespace
@@ -116,6 +117,10 @@ FrameColumnsWriter::FrameColumnsWriter(H5::Group& frames, bool with_truth, hsize
     m_foot_goals[s] = Column(goals, kFootGoalNames[s], Element::F64, {3}, chunk, deflate);
     m_foot_planted[s] = Column(goals, kFootPlantedNames[s], Element::F64, {}, chunk, deflate);
     writeStringAttribute(m_foot_planted[s].dataset(), "absent", "NaN (and NaN ankle); 1 planted, 0 lifted");
+    m_foot_heel_lift[s] = Column(goals, kFootHeelLiftNames[s], Element::F64, {}, chunk, deflate);
+    writeStringAttribute(m_foot_heel_lift[s].dataset(), "units",
+                         "radians about the ball of the foot, 0 flat");
+    writeStringAttribute(m_foot_heel_lift[s].dataset(), "absent", "NaN (and NaN ankle)");
   }
   if (with_postures) {
     H5::Group postures = detail::createGroup(frames, "postures");
@@ -177,8 +182,8 @@ void FrameColumnsWriter::append(const pipeline::FrameResult& r) {
   putGoal(m_goals[3], r.goals.cog_W);
   putElbowGoal(m_elbow_goals[0], m_elbow_confidence[0], r.goals.elbow_left);
   putElbowGoal(m_elbow_goals[1], m_elbow_confidence[1], r.goals.elbow_right);
-  putFootGoal(m_foot_goals[0], m_foot_planted[0], r.goals.foot_left);
-  putFootGoal(m_foot_goals[1], m_foot_planted[1], r.goals.foot_right);
+  putFootGoal(m_foot_goals[0], m_foot_planted[0], m_foot_heel_lift[0], r.goals.foot_left);
+  putFootGoal(m_foot_goals[1], m_foot_planted[1], m_foot_heel_lift[1], r.goals.foot_right);
   if (m_analytic) m_analytic->append(r.analytic);
   if (m_numeric) m_numeric->append(r.numeric);
   appendVisionAndContacts(r);
@@ -282,6 +287,7 @@ void FrameColumnsWriter::write() {
   for (Column& c : m_elbow_confidence) c.write();
   for (Column& c : m_foot_goals) c.write();
   for (Column& c : m_foot_planted) c.write();
+  for (Column& c : m_foot_heel_lift) c.write();
   if (m_analytic) m_analytic->write();
   if (m_numeric) m_numeric->write();
   for (Column* c : {&m_vision_valid, &m_track_state, &m_track_confidence, &m_track_p, &m_track_px,

@@ -36,6 +36,10 @@ inline constexpr std::array<const char*, 2> kElbowConfidenceNames = {"elbow_left
 // the foot cue have neither and read with the foot goals absent.
 inline constexpr std::array<const char*, 2> kFootGoalNames = {"foot_left_W", "foot_right_W"};
 inline constexpr std::array<const char*, 2> kFootPlantedNames = {"foot_left_planted", "foot_right_planted"};
+// The foot goals' heel lift [N] (radians about the ball, 0 flat; NaN where the goal is absent).
+// Files written before the heel lift have none and read with the heels flat.
+inline constexpr std::array<const char*, 2> kFootHeelLiftNames = {"foot_left_heel_lift",
+                                                                  "foot_right_heel_lift"};
 
 // Appends postures to the datasets of one posture group (frames/postures/analytic,
 // analyses/<name>/<track>), created in `group`.
@@ -66,8 +70,8 @@ class FrameColumnsWriter {
   Column m_index, m_t, m_loop;
   std::array<Column, kStageNames.size()> m_timings;
   std::array<Column, kGoalNames.size()> m_goals;
-  std::array<Column, 2> m_elbow_goals, m_elbow_confidence;  // by ik::Side
-  std::array<Column, 2> m_foot_goals, m_foot_planted;       // by ik::Side
+  std::array<Column, 2> m_elbow_goals, m_elbow_confidence;               // by ik::Side
+  std::array<Column, 2> m_foot_goals, m_foot_planted, m_foot_heel_lift;  // by ik::Side
   std::optional<PostureColumnsWriter> m_analytic, m_numeric;
   // Vision (2D detections, tracker states), collision and reach: additive to format v1.
   Column m_vision_valid, m_track_state, m_track_confidence, m_track_p, m_track_px, m_wrist_found, m_wrist_px,

@@ -400,5 +400,52 @@ TEST(AnalyticBalancedTrunk, ALowerHeadBendsTheKneesOverTheFeetAndAStepMovesTheAn
   EXPECT_LT(lowered.z(), -0.1);
 }
 
+// Up on the balls of both feet (the foot goals' heels raised): the support is the forefeet, and
+// the balanced trunk puts the CoM over them, the pelvis coming forward with it; the legs stand
+// on the raised ankles. On flat feet the same goals leave the CoM where the support point has it.
+TEST(AnalyticBalanced, OnTheBallsOfTheFeetTheCentreOfMassGoesOverTheForefeet) {
+  const Skeleton sk = defaultSkeleton(1.75);
+  const FootPrint print;
+  const double h = sk.subject_height, lift = 0.35, ankle_height = print.ankle_height * h;
+  EffectorGoals flat;
+  AnalyticSolver standing(sk);
+  flat.head_W = sk.rest(Joint::Head);
+  flat.cog_W = standing.posture().com_W;
+  standing.solve(flat);
+  const double standing_com_x = standing.posture().com_W.x();
+  EffectorGoals tiptoe = flat;
+  double rise = 0.0;
+  for (int s = 0; s < 2; ++s) {
+    const Eigen::Vector3d ankle = sk.rest(ankleOf(static_cast<Side>(s)));
+    const Eigen::Vector3d raised = raisedAnkle(ankle, Eigen::Vector3d::UnitX(), lift, h, ankle_height);
+    rise = raised.z() - ankle.z();
+    (s == 0 ? tiptoe.foot_left : tiptoe.foot_right) = FootGoal{raised, true, std::nullopt, lift};
+  }
+  // The whole body goes up with the ankles and forward over the forefeet, the head with it.
+  const double ball_x = sk.rest(Joint::AnkleLeft).x() + print.ball * h;
+  const double forward = ball_x + 0.5 * (print.toe - print.ball) * h - standing_com_x;
+  *tiptoe.head_W += Eigen::Vector3d(forward, 0.0, rise);
+  AnalyticSolver solver(sk);
+  for (int frame = 0; frame < 5; ++frame) solver.solve(tiptoe);
+  const Posture& p = solver.posture();
+  EXPECT_GT(p.com_W.x(), ball_x + 0.02) << "the CoM over the forefeet";
+  EXPECT_LT(p.com_W.x(), sk.rest(Joint::AnkleLeft).x() + print.toe * h);
+  EXPECT_GT(p.com_W.x() - standing_com_x, 0.08);
+  const Eigen::Vector3d pelvis = 0.5 * (p.position(Joint::HipLeft) + p.position(Joint::HipRight));
+  const Eigen::Vector3d rest_pelvis = 0.5 * (sk.rest(Joint::HipLeft) + sk.rest(Joint::HipRight));
+  EXPECT_GT(pelvis.x() - rest_pelvis.x(), 0.05);
+  EXPECT_LT((p.position(Joint::Head) - *tiptoe.head_W).norm(), 1e-6);
+  // The legs stand on the raised ankles; straight and leaning forward over the balls, they end
+  // 1.7 cm short of ankles raised by the head's whole rise.
+  for (int s = 0; s < 2; ++s)
+    EXPECT_LT((p.position(ankleOf(static_cast<Side>(s))) - tiptoe.foot(s)->ankle_W).norm(), 0.02) << s;
+  // The same ankles with the heels down (no lift): the support point keeps the CoM back.
+  EffectorGoals heels_down = tiptoe;
+  heels_down.foot_left->heel_lift = heels_down.foot_right->heel_lift = 0.0;
+  AnalyticSolver down(sk);
+  for (int frame = 0; frame < 5; ++frame) down.solve(heels_down);
+  EXPECT_LT(down.posture().com_W.x(), ball_x);
+}
+
 }  // namespace
 }  // namespace reachlab::ik

@@ -97,6 +97,33 @@ TEST(PikPelvis, AStepMovesTheAnkleAndThePelvisGoesOverTheNewSupport) {
   EXPECT_GT(pelvisCentre(kin).y() - 0.5 * (sk.rest(Joint::HipLeft) + sk.rest(Joint::HipRight)).y(), 0.015);
 }
 
+// Up on the balls of both feet: the balance target moves onto the forefeet and the legged
+// body's CoM follows it, standing on the raised ankles.
+TEST(PikPelvis, OnTheBallsOfTheFeetTheBalanceTargetIsOverTheForefeet) {
+  const Skeleton sk = defaultSkeleton(1.75);
+  const FootPrint print;
+  const double h = sk.subject_height, lift = 0.35, ankle_height = print.ankle_height * h;
+  PikSolver solver(sk, pelvisSettings());
+  EffectorGoals goals = standingGoals(sk, solver);
+  solver.solve(goals, 30);
+  const double ball_x = sk.rest(Joint::AnkleLeft).x() + print.ball * h;
+  EXPECT_LT(solver.balanceTarget().x(), ball_x);
+  double rise = 0.0;
+  for (int s = 0; s < 2; ++s) {
+    const Eigen::Vector3d ankle = sk.rest(ankleOf(static_cast<Side>(s)));
+    const Eigen::Vector3d raised = raisedAnkle(ankle, Eigen::Vector3d::UnitX(), lift, h, ankle_height);
+    rise = raised.z() - ankle.z();
+    (s == 0 ? goals.foot_left : goals.foot_right) = FootGoal{raised, true, std::nullopt, lift};
+  }
+  *goals.head_W += Eigen::Vector3d(0.0, 0.0, rise);
+  for (int frame = 0; frame < 30; ++frame) solver.solve(goals);
+  const BodyKinematics& kin = solver.kinematics();
+  EXPECT_NEAR(solver.balanceTarget().x(), ball_x + 0.5 * (print.toe - print.ball) * h, 1e-6);
+  EXPECT_NEAR(kin.com_W.x(), solver.balanceTarget().x(), 0.01);
+  for (int s = 0; s < 2; ++s)
+    EXPECT_LT((kin.position(ankleOf(static_cast<Side>(s))) - goals.foot(s)->ankle_W).norm(), 1e-9) << s;
+}
+
 // A weight shift over one leg, seen as the silhouette CoG moving sideways: balance puts the model's
 // CoM on it. The stance tolerance (balance_lateral_tolerance, 4 cm) is for a fixed target; with it
 // the CoM stopped 4 cm short of a measured one (weight-shift-knee-bend, true goals: 40 mm in every

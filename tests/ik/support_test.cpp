@@ -71,17 +71,88 @@ TEST(Support, BalanceTargetFollowsTheFeetAndMovesTowardTheMeasuredCogSideways) {
   const Eigen::Vector2d offset(0.04, 0.0);  // the standing CoM a little ahead of the ankles
   BalanceTargetSettings settings;
   settings.cog_weight = Eigen::Vector2d(0.0, 0.5);
-  EXPECT_LT((balanceTarget(feet, support, offset, std::nullopt, settings) - (ankles + offset)).norm(), 1e-12);
+  EXPECT_LT(
+      (balanceTarget(feet, support, offset, std::nullopt, settings, sk.subject_height) - (ankles + offset))
+          .norm(),
+      1e-12);
   // A CoG 6 cm to the left and 5 cm ahead: half the lateral shift, none of the depth.
   const Eigen::Vector3d cog(ankles.x() + offset.x() + 0.05, ankles.y() + 0.06, 1.0);
-  const Eigen::Vector2d target = balanceTarget(feet, support, offset, cog, settings);
+  const Eigen::Vector2d target = balanceTarget(feet, support, offset, cog, settings, sk.subject_height);
   EXPECT_NEAR(target.x(), ankles.x() + offset.x(), 1e-12);
   EXPECT_NEAR(target.y(), ankles.y() + 0.03, 1e-12);
   // Standing on the right foot only: the target is kept inside its print.
   feet.planted[0] = false;
   const SupportPolygon right = supportPolygon(feet, sk.subject_height);
-  const Eigen::Vector2d on_right = balanceTarget(feet, right, offset, cog, settings);
+  const Eigen::Vector2d on_right = balanceTarget(feet, right, offset, cog, settings, sk.subject_height);
   EXPECT_GE(right.depth(on_right), settings.margin - 1e-6);
+}
+
+// Up on the balls of the feet (tiptoe): the ankle turns up about the ball, and the support is
+// the forefeet alone, so balance has to put the CoM over them.
+TEST(Support, ARaisedHeelTurnsTheAnkleAboutTheBallAndLeavesTheForefootToStandOn) {
+  const Skeleton sk = defaultSkeleton(1.75);
+  const FootPrint print;
+  const double h = sk.subject_height, ankle_height = print.ankle_height * h;
+  // The ankle keeps its distance from the ball (a rigid foot), rises by the asked amount, and
+  // moves toward the ball.
+  const Eigen::Vector3d flat = sk.rest(Joint::AnkleLeft);
+  const Eigen::Vector3d ball = flat + Eigen::Vector3d(print.ball * h, 0.0, -ankle_height);
+  for (double rise : {0.01, 0.04, 0.07}) {
+    const double lift = heelLiftForRise(rise, h, ankle_height);
+    EXPECT_GT(lift, 0.0);
+    const Eigen::Vector3d raised = raisedAnkle(flat, Eigen::Vector3d::UnitX(), lift, h, ankle_height);
+    EXPECT_NEAR(raised.z() - flat.z(), rise, 1e-9) << rise;
+    EXPECT_NEAR((raised - ball).norm(), (flat - ball).norm(), 1e-9) << rise;
+    EXPECT_GT(raised.x(), flat.x()) << rise;
+    EXPECT_NEAR(raised.y(), flat.y(), 1e-12);
+  }
+  EXPECT_EQ(heelLiftForRise(0.0, h, ankle_height), 0.0);
+  EXPECT_EQ(heelLiftForRise(-0.02, h, ankle_height), 0.0);
+  // No higher than the ankle straight above the ball.
+  const double highest = heelLiftForRise(1.0, h, ankle_height);
+  EXPECT_LE(highest, kMaxHeelLift);
+  EXPECT_NEAR(raisedAnkle(flat, Eigen::Vector3d::UnitX(), highest, h, ankle_height).x(), ball.x(), 1e-9);
+  // Flat: heel to toes; raised: the forefoot, from the ball to the toes (measured from the raised
+  // ankle, which came toward the ball).
+  const FootSupportSpan whole = footSupportSpan(0.0), fore = footSupportSpan(0.3);
+  EXPECT_DOUBLE_EQ(whole.from, -print.heel);
+  EXPECT_DOUBLE_EQ(whole.to, print.toe);
+  EXPECT_GT(fore.from, 0.0);
+  EXPECT_NEAR(fore.to - fore.from, print.toe - print.ball, 1e-12);
+  const Eigen::Vector3d raised = raisedAnkle(flat, Eigen::Vector3d::UnitX(), 0.3, h, ankle_height);
+  EXPECT_NEAR(raised.x() + fore.from * h, ball.x(), 1e-9);  // the forefoot starts at the ball
+  // Both heels up: the support polygon lies ahead of the balls, and the balance target (a CoM
+  // standing 4 cm in front of the ankles) goes to the forefeet's middle.
+  FeetState feet = FeetState::standing(sk);
+  const BalanceTargetSettings settings;
+  const Eigen::Vector2d offset(0.04, 0.0);
+  EXPECT_FALSE(onTheBalls(feet));
+  const Eigen::Vector2d somewhere(0.03, 0.02);
+  EXPECT_EQ(overTheBalls(feet, somewhere, h), somewhere);  // flat: unchanged
+  EffectorGoals goals;
+  for (int s = 0; s < 2; ++s) {
+    const Eigen::Vector3d ankle =
+        raisedAnkle(feet.ankle_W[s], Eigen::Vector3d::UnitX(), 0.3, h, ankle_height);
+    (s == 0 ? goals.foot_left : goals.foot_right) = FootGoal{ankle, true, std::nullopt, 0.3};
+  }
+  feet.update(sk, goals);
+  EXPECT_TRUE(onTheBalls(feet));
+  EXPECT_DOUBLE_EQ(feet.heel_lift[0], 0.3);
+  const SupportPolygon support = supportPolygon(feet, h);
+  for (int i = 0; i < support.count; ++i) EXPECT_GT(support.vertex[i].x(), ball.x() - 1e-9);
+  const Eigen::Vector2d target = balanceTarget(feet, support, offset, std::nullopt, settings, h);
+  EXPECT_NEAR(target.x(), ball.x() + 0.5 * (print.toe - print.ball) * h, 1e-6);
+  EXPECT_GT(support.depth(target), settings.margin);
+  // A CoG measured 5 cm to the left goes along sideways (cog_weight.y = 1), not in depth.
+  const Eigen::Vector3d cog(target.x() - 0.1, target.y() + 0.05, 1.0);
+  const Eigen::Vector2d shifted = balanceTarget(feet, support, offset, cog, settings, h);
+  EXPECT_NEAR(shifted.x(), target.x(), 1e-6);
+  EXPECT_NEAR(shifted.y(), target.y() + 0.05, 1e-6);
+  // One foot lifted off the floor (a step): only the planted one's heel decides.
+  goals.foot_left->planted = false;
+  goals.foot_right->heel_lift = 0.0;
+  feet.update(sk, goals);
+  EXPECT_FALSE(onTheBalls(feet));
 }
 
 }  // namespace

@@ -3,8 +3,10 @@
 // floor beside the foot is not a foot, and feet out of sight give no goal after the hold.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <vector>
 
 #include "capsule_masks.h"
@@ -27,6 +29,17 @@ void addLeg(std::vector<Capsule>& parts, const Vector3d& ankle, double h) {
       {ankle + Vector3d(-0.015 * h, 0, -0.018 * h), ankle + Vector3d(0.095 * h, 0, -0.018 * h), 0.021 * h});
 }
 
+// The same leg with its heel raised by `lift` radians about the ball of the shoe (tiptoe): the
+// shoe turns about the ball's centre, the shank stands on the raised ankle.
+void addRaisedLeg(std::vector<Capsule>& parts, const Vector3d& flat_ankle, double h, double lift) {
+  const Vector3d ball = flat_ankle + Vector3d(0.095 * h, 0, -0.018 * h);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(lift, Vector3d::UnitY()).toRotationMatrix();  // heel up
+  const auto turned = [&](const Vector3d& p) { return Vector3d(ball + R * (p - ball)); };
+  const Vector3d ankle = turned(flat_ankle);
+  parts.push_back({ankle, ankle + Vector3d(0, 0, 0.45), 0.045});
+  parts.push_back({turned(flat_ankle + Vector3d(-0.015 * h, 0, -0.018 * h)), ball, 0.021 * h});
+}
+
 struct Scene {
   cv::Mat left, right;
   std::array<std::vector<pipeline::SkinBlob>, 2> blobs;
@@ -45,9 +58,10 @@ struct Cue {
     cue.configure(s);
     cue.reset();
   }
-  void run(const pipeline::StereoCalibration& rig, const ik::Skeleton& skeleton, const Scene& scene) {
+  void run(const pipeline::StereoCalibration& rig, const ik::Skeleton& skeleton, const Scene& scene,
+           const std::optional<Vector3d>& head_W = std::nullopt) {
     cue.process({&scene.left, &scene.right}, {&scene.blobs[0], &scene.blobs[1]}, rig, skeleton,
-                {skeleton.rest(ik::Joint::AnkleLeft), skeleton.rest(ik::Joint::AnkleRight)});
+                {skeleton.rest(ik::Joint::AnkleLeft), skeleton.rest(ik::Joint::AnkleRight)}, head_W);
   }
 };
 
@@ -84,6 +98,65 @@ TEST(FootCue, PlantedFeetKeepTheirClickedPlaceAndAStepIsFollowed) {
   EXPECT_TRUE(left.planted);
   EXPECT_LT((left.ankle_W - ankles[0]).head<2>().norm(), 0.03) << left.ankle_W.transpose();
   EXPECT_NEAR(left.ankle_W.z(), clicked[0].z(), 1e-9);
+}
+
+// Up on the balls of the feet: the toes stay where they were on the floor, the body rises. A head
+// above what the straight legs reach on flat feet (by more than the threshold) raises both
+// planted ankles by the excess, turned about the ball; a head within it (standing tall) does not,
+// nor does a frame without a head goal.
+TEST(FootCue, AHeadAboveTheFlatFootedStanceRaisesThePlantedHeels) {
+  const pipeline::StereoCalibration rig = pipeline::makeStereoRig();
+  const ik::Skeleton skeleton = ik::defaultSkeleton(1.75);
+  const std::array<Vector3d, 2> clicked = {skeleton.rest(ik::Joint::AnkleLeft),
+                                           skeleton.rest(ik::Joint::AnkleRight)};
+  const pipeline::FootCueSettings settings;
+  // The highest a flat-footed stance puts the head: the rest head plus the legs' slack.
+  double slack = 1e9;
+  for (int s = 0; s < 2; ++s) {
+    const ik::Side side = static_cast<ik::Side>(s);
+    const Vector3d d = skeleton.rest(ik::hipOf(side)) - skeleton.rest(ik::ankleOf(side));
+    const double leg = skeleton.thigh_length[s] + skeleton.shank_length[s];
+    slack = std::min(slack, std::sqrt(leg * leg - d.head<2>().squaredNorm()) - d.z());
+  }
+  const Vector3d ceiling = skeleton.rest(ik::Joint::Head) + Vector3d(0, 0, slack);
+  Cue c(settings);
+  c.run(rig, skeleton, draw(rig, clicked, 1.75), skeleton.rest(ik::Joint::Head));
+  for (int s = 0; s < 2; ++s) EXPECT_EQ(c.cue.result(s).heel_lift, 0.0) << s;
+  const double lift = 22.0 * M_PI / 180.0;  // the shoe turned about its ball: the ankle 6 cm up
+  const double rise = 0.095 * 1.75 * std::sin(lift) + 0.0315 * std::cos(lift) - 0.0315;
+  Scene tiptoe;
+  {
+    std::vector<Capsule> parts;
+    for (const Vector3d& a : clicked) addRaisedLeg(parts, a, 1.75, lift);
+    tiptoe = {drawMask(rig, 0, parts), drawMask(rig, 1, parts), {}};
+  }
+  // Standing tall within the threshold, or no head: the heels stay down.
+  for (int frame = 0; frame < 3; ++frame) {
+    c.run(rig, skeleton, tiptoe, ceiling + Vector3d(0, 0, 0.9 * settings.heel_rise_threshold_m));
+    c.run(rig, skeleton, tiptoe);
+  }
+  for (int s = 0; s < 2; ++s) {
+    const pipeline::FootCueResult& r = c.cue.result(s);
+    ASSERT_TRUE(r.found && r.planted) << s << ": the raised foot's toe is still on the floor";
+    EXPECT_EQ(r.heel_lift, 0.0) << s;
+    EXPECT_LT((r.ankle_W - clicked[s]).norm(), 0.02) << s;
+  }
+  // The head as high as the rise puts it: both ankles go up by it, toward the toes.
+  c.run(rig, skeleton, tiptoe, ceiling + Vector3d(0, 0, rise));
+  for (int s = 0; s < 2; ++s) {
+    const pipeline::FootCueResult& r = c.cue.result(s);
+    EXPECT_GT(r.heel_lift, 0.1) << s;
+    EXPECT_NEAR(r.ankle_W.z() - clicked[s].z(), rise, 1e-6) << s;
+    EXPECT_GT(r.ankle_W.x() - clicked[s].x(), 0.01) << s;
+    EXPECT_LT(std::abs(r.ankle_W.y() - clicked[s].y()), 0.02) << s;
+  }
+  // Back down below half the threshold: flat again, at the clicked height.
+  c.run(rig, skeleton, draw(rig, clicked, 1.75),
+        ceiling + Vector3d(0, 0, 0.4 * settings.heel_rise_threshold_m));
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_EQ(c.cue.result(s).heel_lift, 0.0) << s;
+    EXPECT_NEAR(c.cue.result(s).ankle_W.z(), clicked[s].z(), 1e-9) << s;
+  }
 }
 
 TEST(FootCue, AHandOnTheFloorBesideTheFootIsNotTheFoot) {

@@ -162,12 +162,14 @@ std::string recordElbowSweep(const std::string& name, double seconds) {
       r->goals.elbow_right =
           ik::ElbowGoal{sweptElbow(truth, ik::Side::Right, -0.7 * std::cos(phase)), 1.2 - confidence};
     // Foot goals at the true ankles: the left one absent on some frames, the right one lifted on
-    // others (the analytic solver stands on them, so a replay without them differs).
+    // others and on its ball (heel raised) on others again (the analytic solver stands on them,
+    // so a replay without them differs).
     for (int s = 0; s < 2; ++s) {
       if (s == 0 && frame.index % 7 == 3) continue;
+      const bool planted = !(s == 1 && frame.index % 5 == 1);
       (s == 0 ? r->goals.foot_left : r->goals.foot_right) =
-          ik::FootGoal{truth.p_W[ik::index(ik::ankleOf(static_cast<ik::Side>(s)))],
-                       !(s == 1 && frame.index % 5 == 1), std::nullopt};
+          ik::FootGoal{truth.p_W[ik::index(ik::ankleOf(static_cast<ik::Side>(s)))], planted, std::nullopt,
+                       s == 1 && planted && frame.index % 4 == 2 ? 0.3 : 0.0};
     }
     r->analytic = analytic.solve(r->goals);
     r->numeric = pik.solve(r->goals);
@@ -206,18 +208,21 @@ TEST(Reanalysis, IkOnlyReproducesLivePosturesWithElbowGoals) {
   }
   EXPECT_EQ(left, f.size() - (f.size() + 4) / 9);  // absent rows read back absent
   EXPECT_EQ(right, f.size() - (f.size() + 3) / 11);
-  std::size_t left_feet = 0, lifted_right = 0;
+  std::size_t left_feet = 0, lifted_right = 0, raised_right = 0;
   for (std::size_t i = 0; i < f.size(); ++i) {
     const ik::EffectorGoals& g = f.goals[i];
     left_feet += g.foot_left.has_value();
     ASSERT_TRUE(g.foot_right.has_value()) << i;
     lifted_right += !g.foot_right->planted;
+    raised_right += g.foot_right->heel_lift == 0.3;
+    EXPECT_TRUE(g.foot_right->heel_lift == 0.0 || g.foot_right->heel_lift == 0.3) << i;
     if (g.foot_left) {
       EXPECT_TRUE(g.foot_left->planted);
     }
   }
   EXPECT_EQ(left_feet, f.size() - (f.size() + 3) / 7);
   EXPECT_EQ(lifted_right, (f.size() + 3) / 5);
+  EXPECT_GT(raised_right, f.size() / 8);  // every 4th frame, but not the lifted ones
   ReanalysisOptions options = recordedReanalysisOptions(reader);
   options.name = "replay";
   options.analytic = true;
@@ -262,15 +267,15 @@ void editWithH5py(const std::string& path, const std::string& edit) {
 }
 
 // A file of the layout before the elbow and foot cues (no elbow or foot datasets, the same format_version)
-// still reads, with those goals absent; half an elbow or foot goal, a bad confidence or planted flag is
-// named.
+// still reads, with those goals absent; half an elbow or foot goal, a bad confidence, planted flag or heel
+// lift is named; a file from before the heel lift reads with the heels flat.
 TEST(SessionReader, OlderLayoutWithoutElbowGoalsReads) {
   const std::string path = recordElbowSweep("elbow_old_layout.h5", 0.5);
   const std::size_t rows = SessionReader(path).frameCount();
   editWithH5py(path,
                "g = f['frames/goals']; [g.__delitem__(n) for n in ('elbow_left_W', 'elbow_right_W', "
                "'elbow_left_confidence', 'elbow_right_confidence', 'foot_left_W', 'foot_right_W', "
-               "'foot_left_planted', 'foot_right_planted')]");
+               "'foot_left_planted', 'foot_right_planted', 'foot_left_heel_lift', 'foot_right_heel_lift')]");
   {
     const SessionReader reader(path);
     EXPECT_EQ(reader.formatVersion(), kSessionFormatVersion);
@@ -310,6 +315,18 @@ TEST(SessionReader, OlderLayoutWithoutElbowGoalsReads) {
   message = formatError(bad_foot);
   EXPECT_NE(message.find("/frames/goals/foot_left_W row 1 is not a valid foot goal"), std::string::npos)
       << message;
+  const std::string bad_heel = recordElbowSweep("heel_bad.h5", 0.5);
+  editWithH5py(bad_heel, "f['frames/goals/foot_right_heel_lift'][2] = 2.0");
+  message = formatError(bad_heel);
+  EXPECT_NE(message.find("/frames/goals/foot_right_heel_lift row 2 is 2.0"), std::string::npos) << message;
+  // Written before the heel lift (the feet, no heel datasets): the heels read flat.
+  const std::string no_heels = recordElbowSweep("heel_old_layout.h5", 0.5);
+  editWithH5py(no_heels,
+               "del f['frames/goals/foot_left_heel_lift']; del f['frames/goals/foot_right_heel_lift']");
+  for (const ik::EffectorGoals& g : SessionReader(no_heels).frames().goals) {
+    ASSERT_TRUE(g.foot_right.has_value());
+    EXPECT_EQ(g.foot_right->heel_lift, 0.0);
+  }
 }
 
 TEST(Reanalysis, FewerPikStepsGiveLargerWristErrors) {

@@ -88,6 +88,24 @@ TEST(OverlayBuilder, DrawsTheElbowCueWithItsConfidenceWhenAsked) {
   EXPECT_TRUE(overlay.empty());
 }
 
+TEST(OverlayBuilder, AFootGoalOnARaisedHeelSaysSo) {
+  const auto calib = test::testRig();
+  auto r = resultWithPostures();
+  const ik::Skeleton skeleton = ik::defaultSkeleton();
+  r.goals.head_W.reset();
+  r.goals.wrist_left_W.reset();
+  r.goals.foot_left = ik::FootGoal{skeleton.rest(ik::Joint::AnkleLeft), true, std::nullopt};
+  r.goals.foot_right = ik::FootGoal{skeleton.rest(ik::Joint::AnkleRight), true, std::nullopt, 0.35};
+  OverlayOptions options;
+  options.analytic_skeleton = options.numeric_skeleton = false;
+  ImageOverlay overlay;
+  buildOverlay(r, &calib, StereoSide::Left, options, overlay);
+  ASSERT_EQ(overlay.markers.size(), 2u);  // both ankles' diamonds
+  ASSERT_EQ(overlay.labels.size(), 1u);   // only the raised heel is labelled
+  EXPECT_EQ(overlay.labels[0].text, "heel up 20 deg");
+  EXPECT_GT(overlay.labels[0].p_px.y, pipeline::projectLeft(calib, r.goals.foot_right->ankle_W).y);
+}
+
 TEST(StereoView, HoldsTheImageTheOverlayAndTheEpipolarCurve) {
   StereoView view("Left");
   view.resize(640, 480);

@@ -56,6 +56,20 @@ void addElbowGoal(const std::optional<ik::ElbowGoal>& goal, const pipeline::Ster
   out.labels.push_back({{p.x - 2.0 * r, p.y + r + 26.0}, text, colour});
 }
 
+// A foot goal: a diamond at the ankle the solvers stand on; a heel the foot cue raised (tiptoe)
+// says so, with its angle, under the marker (the ankle drawn higher than the toe's cross is then
+// the cue's inference, not a mis-detection).
+void addFootGoal(const ik::FootGoal& goal, const pipeline::StereoCalibration& calib, StereoSide side,
+                 Rgb colour, ImageOverlay& out) {
+  addGoal(goal.ankle_W, calib, side, colour, out);
+  if (!(goal.heel_lift > 0.0)) return;
+  const cv::Point2d p = project(calib, side, goal.ankle_W);
+  if (!finite(p)) return;
+  char text[24];
+  std::snprintf(text, sizeof text, "heel up %.0f deg", goal.heel_lift * 180.0 / M_PI);
+  out.labels.push_back({{p.x - 20.0, p.y + 22.0}, text, colour});
+}
+
 Rgb effectorColour(int effector) {
   switch (effector) {
     case 0:
@@ -171,7 +185,7 @@ void buildOverlay(const pipeline::FrameResult& result, const pipeline::StereoCal
     addGoal(result.goals.cog_W, *calib, side, colours::kCog, out);
     for (int s = 0; s < 2; ++s)
       if (const std::optional<ik::FootGoal>& foot = result.goals.foot(s))
-        addGoal(foot->ankle_W, *calib, side, s == 0 ? colours::kLeft : colours::kRight, out);
+        addFootGoal(*foot, *calib, side, s == 0 ? colours::kLeft : colours::kRight, out);
   }
   if (options.elbow_cue) {
     addElbowGoal(result.goals.elbow_left, *calib, side, colours::kLeft, out);

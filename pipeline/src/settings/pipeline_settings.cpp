@@ -110,6 +110,7 @@ void readTrackers(ObjectReader& root, PipelineSettings& s) {
     r.number("smoothing", f.smoothing, 0.01, 1.0);
     r.number("step_dead_band_m", f.step_dead_band_m, 0.0, 0.3);
     r.integer("hold_frames", f.hold_frames, 0, 300);
+    r.number("heel_rise_threshold_m", f.heel_rise_threshold_m, 0.0, 0.3);
     r.finish();
   }
 }
@@ -195,7 +196,8 @@ json write(const PipelineSettings& s) {
                {"max_ray_gap_m", s.feet.max_ray_gap_m},
                {"smoothing", s.feet.smoothing},
                {"step_dead_band_m", s.feet.step_dead_band_m},
-               {"hold_frames", s.feet.hold_frames}};
+               {"hold_frames", s.feet.hold_frames},
+               {"heel_rise_threshold_m", s.feet.heel_rise_threshold_m}};
   j["cog"] = {{"enabled", s.cog.enabled}, {"area_correction", s.cog.area_correction}};
   j["solvers"] = {{"mode", kSolverModeNames[static_cast<std::size_t>(s.solvers.mode)]}};
   j["collision"] = {{"near_miss_distance", s.collision.near_miss_distance}};

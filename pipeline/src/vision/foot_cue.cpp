@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "reachlab/ik/support.h"
 #include "vision_internal.h"
 
 namespace reachlab::pipeline {
@@ -87,6 +88,23 @@ void FootCue::reset() {
   m_offset_learned = {false, false};
   m_have_forward = false;
   m_was_planted = {false, false};
+  m_heels_up = false;
+}
+
+double FootCue::headAboveFlatStance(const ik::Skeleton& skeleton,
+                                    const std::optional<Eigen::Vector3d>& head_W) const {
+  if (!head_W) return 0.0;
+  // The legs' slack: how much higher each hip would stand with its leg straight over the
+  // clicked ankle; the stance can rise by the smaller (both legs carry it).
+  double slack = std::numeric_limits<double>::infinity();
+  for (int s = 0; s < 2; ++s) {
+    const ik::Side side = static_cast<ik::Side>(s);
+    const Eigen::Vector3d d = skeleton.rest(ik::hipOf(side)) - skeleton.rest(ik::ankleOf(side));
+    const double leg = skeleton.thigh_length[s] + skeleton.shank_length[s];
+    const double across = d.head<2>().squaredNorm();
+    slack = std::min(slack, leg * leg > across ? std::sqrt(leg * leg - across) - d.z() : 0.0);
+  }
+  return head_W->z() - (skeleton.rest(ik::Joint::Head).z() + std::max(0.0, slack));
 }
 
 bool FootCue::measureToe(int s, const std::array<const cv::Mat*, 2>& silhouettes,
@@ -139,7 +157,8 @@ bool FootCue::measureToe(int s, const std::array<const cv::Mat*, 2>& silhouettes
 void FootCue::process(const std::array<const cv::Mat*, 2>& silhouettes,
                       const std::array<const std::vector<SkinBlob>*, 2>& blobs,
                       const StereoCalibration& calibration, const ik::Skeleton& skeleton,
-                      const std::array<Eigen::Vector3d, 2>& prior_ankles_W) {
+                      const std::array<Eigen::Vector3d, 2>& prior_ankles_W,
+                      const std::optional<Eigen::Vector3d>& head_W) {
   // The feet's forward: across the line from the right toe to the left one (the shoulders turn
   // with the work while the feet stay: a 40 degree chest turn moved both ankle goals 10 cm
   // sideways), at first across the clicked ankles.
@@ -157,7 +176,7 @@ void FootCue::process(const std::array<const cv::Mat*, 2>& silhouettes,
   // Where each toe is looked for: ahead of the ankle it had, on the floor.
   std::array<Eigen::Vector3d, 2> expected;
   for (int s = 0; s < 2; ++s) {
-    const Eigen::Vector3d ankle = m_tracking[s] ? m_result[s].ankle_W : prior_ankles_W[s];
+    const Eigen::Vector3d ankle = m_tracking[s] ? m_flat_ankle_W[s] : prior_ankles_W[s];
     expected[s] = ankle - ankleFromToe(s, m_forward);
     expected[s].z() = m_tracking[s] ? std::max(0.0, m_result[s].toe_W.z()) : 0.0;
   }
@@ -188,12 +207,12 @@ void FootCue::process(const std::array<const cv::Mat*, 2>& silhouettes,
       // A planted foot stays where it was put until the cue sees it elsewhere by more than the
       // step dead band: the legged body's legs are near full extension, and millimetres of
       // toe jitter turned into centimetres of pelvis (squat-pick: pelvis 42 -> 65 mm).
+      Eigen::Vector3d& flat = m_flat_ankle_W[s];
       const bool stays = m_tracking[s] && r.planted && m_was_planted[s] &&
-                         (ankle - r.ankle_W).head<2>().norm() < m_settings.step_dead_band_m;
+                         (ankle - flat).head<2>().norm() < m_settings.step_dead_band_m;
       if (!stays)
-        r.ankle_W =
-            m_tracking[s] ? Eigen::Vector3d(r.ankle_W + m_settings.smoothing * (ankle - r.ankle_W)) : ankle;
-      if (r.planted) r.ankle_W.z() = ankle.z();  // on the floor: no smoothed height left from a lift
+        flat = m_tracking[s] ? Eigen::Vector3d(flat + m_settings.smoothing * (ankle - flat)) : ankle;
+      if (r.planted) flat.z() = ankle.z();  // on the floor: no smoothed height left from a lift
       m_was_planted[s] = r.planted;
       m_tracking[s] = true;
       m_frames_unseen[s] = 0;
@@ -205,13 +224,34 @@ void FootCue::process(const std::array<const cv::Mat*, 2>& silhouettes,
       r.found = false;
     }
   }
+  raiseHeels(skeleton, head_W);
+}
+
+void FootCue::raiseHeels(const ik::Skeleton& skeleton, const std::optional<Eigen::Vector3d>& head_W) {
+  // Up while the head stands the threshold above the flat-footed ceiling, down again below half
+  // of it (head noise of a few millimetres must not flicker the support between the whole feet
+  // and the forefeet).
+  const double above = headAboveFlatStance(skeleton, head_W);
+  const double threshold = m_settings.heel_rise_threshold_m;
+  m_heels_up = threshold > 0.0 && above > (m_heels_up ? 0.5 * threshold : threshold);
+  for (int s = 0; s < 2; ++s) {
+    FootCueResult& r = m_result[s];
+    r.ankle_W = m_flat_ankle_W[s];
+    r.heel_lift = 0.0;
+    // Only a foot on the floor stands on its ball; the excess is the ankle's rise.
+    if (!(r.found && r.planted && m_heels_up)) continue;
+    const double ankle_height = skeleton.rest(ik::ankleOf(static_cast<ik::Side>(s))).z();
+    r.heel_lift = ik::heelLiftForRise(above, skeleton.subject_height, ankle_height);
+    r.ankle_W =
+        ik::raisedAnkle(m_flat_ankle_W[s], m_forward, r.heel_lift, skeleton.subject_height, ankle_height);
+  }
 }
 
 void cueFeet(FootCue& cue, const std::array<const cv::Mat*, 2>& silhouettes,
              const std::array<const std::vector<SkinBlob>*, 2>& blobs, const StereoCalibration& calibration,
              const ik::Skeleton& skeleton, const std::array<Eigen::Vector3d, 2>& prior_ankles_W,
              VisionResult& out, ik::EffectorGoals& goals) {
-  cue.process(silhouettes, blobs, calibration, skeleton, prior_ankles_W);
+  cue.process(silhouettes, blobs, calibration, skeleton, prior_ankles_W, goals.head_W);
   for (int s = 0; s < 2; ++s) {
     const FootCueResult& r = cue.result(s);
     for (int v = 0; v < 2; ++v) {
@@ -219,7 +259,8 @@ void cueFeet(FootCue& cue, const std::array<const cv::Mat*, 2>& silhouettes,
       out.views[v].toe_px[s] = r.toe_px[v];
     }
     if (r.found)
-      (s == 0 ? goals.foot_left : goals.foot_right) = ik::FootGoal{r.ankle_W, r.planted, std::nullopt};
+      (s == 0 ? goals.foot_left : goals.foot_right) =
+          ik::FootGoal{r.ankle_W, r.planted, std::nullopt, r.heel_lift};
   }
 }
 

@@ -27,6 +27,11 @@ struct FootGoal {
   // The foot's heading about the vertical (radians, 0 = +x, the calibration forward of a
   // subject facing the cameras); absent: the solver's own estimate (its pelvis heading).
   std::optional<double> yaw;
+  // The heel raised about the ball of the foot (tiptoe), radians; 0 = the sole flat on the
+  // floor. ankle_W is then the raised ankle. A raised heel leaves only the forefoot, from the
+  // ball to the toes, to stand on: the support polygon shrinks to it, and balance has to put the
+  // CoM over the balls of the feet.
+  double heel_lift = 0.0;
 };
 
 struct EffectorGoals {
@@ -42,9 +47,13 @@ struct EffectorGoals {
   const std::optional<FootGoal>& foot(int side) const { return side == 0 ? foot_left : foot_right; }
 };
 
-// A finite foot goal (absent counts as valid).
+// The largest heel lift a foot goal may carry, radians: the toes' joints extend ~70 degrees at most.
+inline constexpr double kMaxHeelLift = 1.2;
+
+// A finite foot goal with a heel lift in [0, kMaxHeelLift] (absent counts as valid).
 inline bool validFootGoal(const std::optional<FootGoal>& g) {
-  return !g || (g->ankle_W.allFinite() && (!g->yaw || std::isfinite(*g->yaw)));
+  return !g || (g->ankle_W.allFinite() && (!g->yaw || std::isfinite(*g->yaw)) && g->heel_lift >= 0.0 &&
+                g->heel_lift <= kMaxHeelLift);
 }
 
 // A finite elbow goal with confidence in (0, 1] (absent counts as valid).

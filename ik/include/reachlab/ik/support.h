@@ -17,7 +17,8 @@ namespace reachlab::ik {
 struct FeetState {
   std::array<Eigen::Vector3d, 2> ankle_W{};
   std::array<bool, 2> planted{true, true};
-  std::array<double, 2> yaw{};  // radians about +z, 0 = the calibration forward
+  std::array<double, 2> yaw{};        // radians about +z, 0 = the calibration forward
+  std::array<double, 2> heel_lift{};  // radians, the heel raised about the ball (FootGoal)
   // The pelvis heading the feet imply (radians about +z, relative to the calibration): the
   // mean of the feet's yaws when the goals give them, else the turn of the line between the
   // ankles from its calibration direction, within ±kMaxPelvisYaw.
@@ -30,12 +31,36 @@ struct FeetState {
 inline constexpr double kMaxPelvisYaw = 1.05;  // 60 degrees
 
 // A foot on the floor, seen from above: heel 0.036 H behind the ankle, toes 0.116 H ahead of it
-// (foot length 0.152 H), 0.055 H wide (Drillis & Contini's foot length and breadth).
+// (foot length 0.152 H), 0.055 H wide (Drillis & Contini's foot length and breadth). The ball of
+// the foot (the metatarsal heads, what a raised heel stands on) lies 0.73 of the foot's length
+// from the heel (ANSUR II ball-of-foot length / foot length), 0.075 H ahead of the ankle, which
+// stands 0.039 H above the floor (Drillis & Contini).
 struct FootPrint {
   double heel = 0.036;
   double toe = 0.116;
   double half_width = 0.0275;
+  double ball = 0.075;
+  double ankle_height = 0.039;
 };
+
+// How far ahead of a foot's ankle its support begins and ends (along the foot's heading, share of
+// the stature): heel to toes when flat; with the heel raised by `heel_lift` radians about the
+// ball, the forefoot alone, measured from the raised ankle (which moved toward the ball).
+struct FootSupportSpan {
+  double from = 0.0, to = 0.0;
+};
+FootSupportSpan footSupportSpan(double heel_lift, const FootPrint& print = {});
+
+// The heel lift (radians about the ball, in [0, kMaxHeelLift]) that raises the ankle by `rise`
+// metres for a subject of `subject_height` whose flat ankle stands `ankle_height` m above the
+// floor; 0 for rise <= 0.
+double heelLiftForRise(double rise, double subject_height, double ankle_height, const FootPrint& print = {});
+// The ankle of a foot whose heel is raised by `heel_lift` about its ball, from the flat foot's
+// ankle `flat_ankle_W` (standing ankle_height above the floor) and the foot's horizontal unit
+// heading `forward`: the ball stays on the floor, the ankle turns up and toward it.
+Eigen::Vector3d raisedAnkle(const Eigen::Vector3d& flat_ankle_W, const Eigen::Vector3d& forward,
+                            double heel_lift, double subject_height, double ankle_height,
+                            const FootPrint& print = {});
 
 // The convex hull of the planted feet's footprints (floor plane, world x, y), counter-clockwise.
 struct SupportPolygon {
@@ -60,10 +85,19 @@ struct BalanceTargetSettings {
   Eigen::Vector2d cog_weight = Eigen::Vector2d(0.0, 1.0);
   double margin = 0.02;  // metres inside the support polygon's edge
 };
+// A supporting foot (planted, or any when none is) stands on its ball: its heel is raised.
+bool onTheBalls(const FeetState& feet);
+// Where balance puts the CoM on the balls of the feet: `target` moved along the feet's heading
+// to the middle of the forefeet, across them left where it was (clamp it into the support after).
+// On so short a base (7 cm) a person balances over its middle: the margin inside its edge would
+// leave the CoM just in front of the balls, where the least sway tips the body back onto the
+// heels. Unchanged off the balls.
+Eigen::Vector2d overTheBalls(const FeetState& feet, const Eigen::Vector2d& target, double subject_height,
+                             const FootPrint& print = {});
 // standing_offset_xy: calibration CoM minus the mid-point of the calibration ankles, (x, y).
 Eigen::Vector2d balanceTarget(const FeetState& feet, const SupportPolygon& support,
                               const Eigen::Vector2d& standing_offset_xy,
                               const std::optional<Eigen::Vector3d>& cog_W,
-                              const BalanceTargetSettings& settings);
+                              const BalanceTargetSettings& settings, double subject_height);
 
 }  // namespace reachlab::ik

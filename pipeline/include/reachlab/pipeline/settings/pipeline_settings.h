@@ -120,6 +120,10 @@ struct FootCueSettings {
   double smoothing = 0.6;          // weight of the new ankle in its exponential smoothing
   double step_dead_band_m = 0.04;  // a planted foot seen closer than this to its place stays
   int hold_frames = 5;             // a foot unseen this long keeps its last place
+  // The heels are up (tiptoe on the planted toes) when the head goal stands this far above the
+  // highest the skeleton reaches on flat feet with straight legs; 0 = never. Chosen on the
+  // tuning subset: see docs/results.md "Heel lift".
+  double heel_rise_threshold_m = 0.03;
 };
 
 struct CogSettings {
