@@ -7,6 +7,7 @@
 #include <random>
 
 #include "ik/analytic_test_support.h"
+#include "ik/tiptoe_goals.h"
 #include "reachlab/ik/analytic_solver.h"
 #include "reachlab/ik/legs.h"
 
@@ -406,7 +407,7 @@ TEST(AnalyticBalancedTrunk, ALowerHeadBendsTheKneesOverTheFeetAndAStepMovesTheAn
 TEST(AnalyticBalanced, OnTheBallsOfTheFeetTheCentreOfMassGoesOverTheForefeet) {
   const Skeleton sk = defaultSkeleton(1.75);
   const FootPrint print;
-  const double h = sk.subject_height, lift = 0.35, ankle_height = print.ankle_height * h;
+  const double h = sk.subject_height;
   EffectorGoals flat;
   AnalyticSolver standing(sk);
   flat.head_W = sk.rest(Joint::Head);
@@ -414,13 +415,7 @@ TEST(AnalyticBalanced, OnTheBallsOfTheFeetTheCentreOfMassGoesOverTheForefeet) {
   standing.solve(flat);
   const double standing_com_x = standing.posture().com_W.x();
   EffectorGoals tiptoe = flat;
-  double rise = 0.0;
-  for (int s = 0; s < 2; ++s) {
-    const Eigen::Vector3d ankle = sk.rest(ankleOf(static_cast<Side>(s)));
-    const Eigen::Vector3d raised = raisedAnkle(ankle, Eigen::Vector3d::UnitX(), lift, h, ankle_height);
-    rise = raised.z() - ankle.z();
-    (s == 0 ? tiptoe.foot_left : tiptoe.foot_right) = FootGoal{raised, true, std::nullopt, lift};
-  }
+  const double rise = testing::raiseBothHeels(sk, 0.35, tiptoe);
   // The whole body goes up with the ankles and forward over the forefeet, the head with it.
   const double ball_x = sk.rest(Joint::AnkleLeft).x() + print.ball * h;
   const double forward = ball_x + 0.5 * (print.toe - print.ball) * h - standing_com_x;

@@ -9,6 +9,7 @@
 
 #include "pik_test_support.h"
 #include "reachlab/ik/pik_solver.h"
+#include "tiptoe_goals.h"
 
 namespace reachlab::ik {
 namespace {
@@ -102,19 +103,13 @@ TEST(PikPelvis, AStepMovesTheAnkleAndThePelvisGoesOverTheNewSupport) {
 TEST(PikPelvis, OnTheBallsOfTheFeetTheBalanceTargetIsOverTheForefeet) {
   const Skeleton sk = defaultSkeleton(1.75);
   const FootPrint print;
-  const double h = sk.subject_height, lift = 0.35, ankle_height = print.ankle_height * h;
+  const double h = sk.subject_height;
   PikSolver solver(sk, pelvisSettings());
   EffectorGoals goals = standingGoals(sk, solver);
   solver.solve(goals, 30);
   const double ball_x = sk.rest(Joint::AnkleLeft).x() + print.ball * h;
   EXPECT_LT(solver.balanceTarget().x(), ball_x);
-  double rise = 0.0;
-  for (int s = 0; s < 2; ++s) {
-    const Eigen::Vector3d ankle = sk.rest(ankleOf(static_cast<Side>(s)));
-    const Eigen::Vector3d raised = raisedAnkle(ankle, Eigen::Vector3d::UnitX(), lift, h, ankle_height);
-    rise = raised.z() - ankle.z();
-    (s == 0 ? goals.foot_left : goals.foot_right) = FootGoal{raised, true, std::nullopt, lift};
-  }
+  const double rise = testing::raiseBothHeels(sk, 0.35, goals);
   *goals.head_W += Eigen::Vector3d(0.0, 0.0, rise);
   for (int frame = 0; frame < 30; ++frame) solver.solve(goals);
   const BodyKinematics& kin = solver.kinematics();
