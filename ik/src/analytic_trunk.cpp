@@ -47,6 +47,27 @@ TrunkTilts trunkTilts(const Eigen::Vector2d& theta, const Eigen::Vector2d& flexi
           tilt(settings.neck_lean * theta)};
 }
 
+// Where the balanced trunk puts the whole-body CoM for a measured CoG.
+Eigen::Vector3d comGoal(Eigen::Vector3d cog, const Eigen::Vector2d& standing_com_xy,
+                        const Eigen::Vector2d& flexion_axis, const AnalyticSettings& settings,
+                        const FeetState& feet, double subject_height) {
+  // In the horizontal plane, forward and sideways each by its own weight (the centroid's depth
+  // is poorly measured), see support_weight.
+  const Eigen::Vector2d offset = cog.head<2>() - standing_com_xy;
+  const double sideways = offset.dot(flexion_axis);
+  cog.head<2>() -= settings.support_weight * (offset - sideways * flexion_axis) +
+                   settings.lateral_support_weight * sideways * flexion_axis;
+  // On the balls of the feet (a heel the foot cue raised) the support is the forefeet alone, out
+  // from under the standing support point: the CoM goes over them, as the numeric IK's balance
+  // target does (support.h). On flat feet this model is the support weights' alone.
+  if (onTheBalls(feet)) {
+    const SupportPolygon support = supportPolygon(feet, subject_height);
+    cog.head<2>() =
+        support.clamp(overTheBalls(feet, cog.head<2>(), subject_height), BalanceTargetSettings{}.margin);
+  }
+  return cog;
+}
+
 }  // namespace
 
 void AnalyticSolver::placeTrunk() {
@@ -270,21 +291,9 @@ SolveStatus AnalyticSolver::solveTrunkBalanced(const EffectorGoals& goals) {
   if (!goals.head_W) return SolveStatus::Converged;  // the trunk stays where it was
   const bool with_cog = m_settings.use_cog && goals.cog_W.has_value();
   const ArmMassInput arms = armMassInput(goals);
-  Eigen::Vector3d cog = with_cog ? *goals.cog_W : Eigen::Vector3d::Zero();
-  // In the horizontal plane, forward and sideways each by its own weight (the centroid's depth
-  // is poorly measured), see support_weight.
-  const Eigen::Vector2d offset = cog.head<2>() - m_standing_com_xy;
-  const double sideways = offset.dot(m_flexion_axis);
-  cog.head<2>() -= m_settings.support_weight * (offset - sideways * m_flexion_axis) +
-                   m_settings.lateral_support_weight * sideways * m_flexion_axis;
-  // On the balls of the feet (a heel the foot cue raised) the support is the forefeet alone, out
-  // from under the standing support point: the CoM goes over them, as the numeric IK's balance
-  // target does (support.h). On flat feet this model is the support weights' alone.
-  if (with_cog && onTheBalls(m_feet)) {
-    const SupportPolygon support = supportPolygon(m_feet, m_skeleton.subject_height);
-    const double margin = BalanceTargetSettings{}.margin;
-    cog.head<2>() = support.clamp(overTheBalls(m_feet, cog.head<2>(), m_skeleton.subject_height), margin);
-  }
+  const Eigen::Vector3d cog = with_cog ? comGoal(*goals.cog_W, m_standing_com_xy, m_flexion_axis, m_settings,
+                                                 m_feet, m_skeleton.subject_height)
+                                       : Eigen::Vector3d::Zero();
   Eigen::Vector4d x = m_balance_x;
   if (!with_cog) x.head<2>().setZero();  // no CoG: the lower body stands upright
   // Newton steps with the residual's Jacobian at this frame's warm start (a bow's head moves
