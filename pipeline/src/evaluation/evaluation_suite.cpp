@@ -55,7 +55,10 @@ std::vector<SuiteRow> runSuite(const std::vector<SuiteEntry>& entries, const Eva
         if (progress) progress(p);
       });
     };
-    SuiteRow row{entries[i], {}, {}, std::nullopt};
+    // Default-constructed, then the entry: GCC 12 with -fsanitize=thread took the aggregate's
+    // value-initialised result for "maybe uninitialized" (a false -Werror in the TSan build).
+    SuiteRow row;
+    row.entry = entries[i];
     try {
       row.result = run(options);
       if (room) {
