@@ -95,7 +95,7 @@ struct EvaluationResult {
   bool analytic_use_cog = true;  // the solver variant evaluated
   ik::PikHierarchy pik_hierarchy = ik::PikHierarchy::ReachLab;
   ik::BodyLayout pik_layout = ik::PikSettings{}.body.layout;  // as in EvaluationOptions
-  int pik_cold_start_steps = 0;                             // as in EvaluationOptions
+  int pik_cold_start_steps = 0;                               // as in EvaluationOptions
   ik::AnalyticTrunkModel analytic_trunk = ik::AnalyticTrunkModel::Balanced;
   bool goals_from_truth = false;
   // Vision goals against the true head centre and wrist joint centres, metres.
