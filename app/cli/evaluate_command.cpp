@@ -428,7 +428,8 @@ const CommandRegistration registration(61, [](CLI::App& root, const GlobalOption
                 "beside the studio's (issue 21's targets judged on it)")
       ->needs(suite);
   cmd->add_flag("--truth-goals", a->truth_goals,
-                "Diagnosis: solvers get the true head, wrists and CoM instead of the vision goals");
+                "Diagnosis: solvers get the true head, wrists, CoM (as the CoG) and ankles (as planted foot "
+                "goals) instead of the vision goals");
   cmd->callback([a, &options] { runEvaluate(*a, options); });
 });
 

@@ -12,6 +12,7 @@
 
 #include "reachlab/pipeline/evaluation/evaluation.h"
 #include "reachlab/pipeline/evaluation/speed_benchmark.h"
+#include "reachlab/pipeline/evaluation/truth_goals.h"
 
 namespace {
 
@@ -96,6 +97,30 @@ TEST(Evaluation, TruthGoalsMakeGoalAndTruthWristErrorsAgree) {
                  return bad;
                }()),
                std::invalid_argument);
+}
+
+// The true goals include the feet: the legged PIK steps with the true ankles. Without them
+// (before goalsFromTruth) it stood on the calibration feet through side-step-reach's step,
+// PIK5 pelvis 89.9 mm RMS against the truth; with them 16.7 mm was measured.
+TEST(Evaluation, TruthGoalsCarryTheTrueAnklesAsFootGoals) {
+  pipeline::EvaluationOptions o;
+  o.source.motion = "side-step-reach";
+  o.goals_from_truth = true;
+  const pipeline::EvaluationResult r = pipeline::runEvaluation(o);
+  const double pelvis = r.solver("pik5")->truth.of(ik::ComparedPoint::Pelvis).rmse();
+  RecordProperty("pik5_pelvis_mm", std::to_string(1000 * pelvis));
+  EXPECT_LT(pelvis, 0.040) << "PIK5 pelvis RMS " << 1000 * pelvis << " mm";
+  // The feet as the foot cue has them: planted while on the floor.
+  ik::ReferenceJoints standing;
+  standing.p_W[ik::index(ik::Joint::AnkleLeft)] = {0.0, 0.1, 0.08};
+  standing.p_W[ik::index(ik::Joint::AnkleRight)] = {0.0, -0.1, 0.08};
+  const std::array<double, 2> first = pipeline::ankleHeights(standing);
+  standing.p_W[ik::index(ik::Joint::AnkleRight)].z() += 0.05;  // the right foot lifted
+  const ik::EffectorGoals goals = pipeline::goalsFromTruth(standing, first);
+  ASSERT_TRUE(goals.foot_left && goals.foot_right);
+  EXPECT_TRUE(goals.foot_left->planted);
+  EXPECT_FALSE(goals.foot_right->planted);
+  EXPECT_EQ(goals.foot_right->ankle_W, standing.p_W[ik::index(ik::Joint::AnkleRight)]);
 }
 
 // The paper's protocol (--pik-cold-start 0): every PIK budget starts from the calibration

@@ -11,6 +11,7 @@
 
 #include "reachlab/ik/comparison_metrics.h"
 #include "reachlab/ik/pik_solver.h"
+#include "reachlab/pipeline/evaluation/truth_goals.h"
 #include "reachlab/pipeline/performer/performer_model.h"
 #include "reachlab/pipeline/performer/performer_motion.h"
 #include "reachlab/pipeline/performer/simulated_operator.h"
@@ -28,27 +29,9 @@ struct MotionErrors {
   int invalid_postures = 0;                  // frames whose posture could not be scored
 };
 
-// The goals the live pipeline measures, taken from the truth: head and wrist centres, the
-// silhouette CoG (the true CoM) and the feet (the true ankles, planted while within a centimetre
-// of their first-frame height, as the foot cue's planted test does on the toe). No elbow goals:
-// the tests below say where an elbow observation would be needed. The virtual-foot and paper
-// bodies ignore the CoG and the feet; the legged body stands on them as it does live.
-inline ik::EffectorGoals truthGoals(const ik::ReferenceJoints& truth,
-                                    const std::array<double, 2>& first_ankle_z) {
-  ik::EffectorGoals goals;
-  goals.head_W = truth.p_W[ik::index(ik::Joint::Head)];
-  goals.wrist_left_W = truth.p_W[ik::index(ik::Joint::WristLeft)];
-  goals.wrist_right_W = truth.p_W[ik::index(ik::Joint::WristRight)];
-  goals.cog_W = truth.com_W;
-  const std::array<ik::Joint, 2> ankle = {ik::Joint::AnkleLeft, ik::Joint::AnkleRight};
-  for (int side = 0; side < 2; ++side) {
-    ik::FootGoal foot;
-    foot.ankle_W = truth.p_W[ik::index(ankle[side])];
-    foot.planted = std::abs(foot.ankle_W.z() - first_ankle_z[side]) < 0.01;
-    (side == 0 ? goals.foot_left : goals.foot_right) = foot;
-  }
-  return goals;
-}
+// The goals the live pipeline measures, taken from the truth (pipeline::goalsFromTruth, as
+// `evaluate --truth-goals` has them): no elbow goals; the tests below say where an elbow
+// observation would be needed.
 
 // The solvers' skeleton as each hierarchy's protocol has it. Paper: the performer's true
 // calibration stance resting as clicked (§6.3: the subject stands symmetric with the arms along
@@ -64,7 +47,7 @@ inline ik::Skeleton calibratedSkeleton(const pipeline::SyntheticSource& source, 
 }
 
 // Plays `motion` at 30 fps through one PikSolver (5 steps per frame, the live budget) fed
-// truthGoals, as `evaluate --truth-goals` feeds the head, wrists and CoG.
+// pipeline::goalsFromTruth, as `evaluate --truth-goals` feeds the solvers.
 inline MotionErrors runMotion(const std::string& motion, const ik::PikSettings& settings) {
   pipeline::SyntheticSourceOptions options;
   options.motion = motion;
@@ -81,10 +64,8 @@ inline MotionErrors runMotion(const std::string& motion, const ik::PikSettings& 
     ik::ReferenceJoints truth;
     truth.p_W = pipeline::jointCentres(model, pose);
     truth.com_W = pipeline::centreOfMass(model, pose);
-    if (f == 0)
-      first_ankle_z = {truth.p_W[ik::index(ik::Joint::AnkleLeft)].z(),
-                       truth.p_W[ik::index(ik::Joint::AnkleRight)].z()};
-    const ik::EffectorGoals goals = truthGoals(truth, first_ankle_z);
+    if (f == 0) first_ankle_z = pipeline::ankleHeights(truth);
+    const ik::EffectorGoals goals = pipeline::goalsFromTruth(truth, first_ankle_z);
     const ik::Posture& posture = solver.solve(goals);
     const std::optional<ik::PointErrors> errors = ik::pointErrors(posture, truth);
     if (!errors) {

@@ -10,6 +10,7 @@
 #include "reachlab/ik/pik_solver.h"
 #include "reachlab/pipeline/evaluation/statistics.h"
 #include "reachlab/pipeline/evaluation/tracking_evaluation.h"
+#include "reachlab/pipeline/evaluation/truth_goals.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
 #include "reachlab/pipeline/frame/pipeline_builder.h"
 #include "reachlab/pipeline/vision/scene_background.h"
@@ -182,6 +183,7 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
   FrameResult result;
   ik::CollisionReport truth_report, solver_report;
   std::vector<double> vision_us, analytic_us, numeric_us;
+  std::array<double, 2> first_ankle_z{};  // goalsFromTruth's planted reference (the first frame's)
   pipeline.reset();
   for (;;) {
     const SourceStatus status = source.next(frame);
@@ -207,18 +209,14 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
     ++r.frames;
 
     const GroundTruth& truth = *frame.truth;
-    ik::EffectorGoals truth_goals;
-    if (options.goals_from_truth) {
-      truth_goals.head_W = truth.p_W[ik::index(ik::Joint::Head)];
-      truth_goals.wrist_left_W = truth.p_W[ik::index(ik::Joint::WristLeft)];
-      truth_goals.wrist_right_W = truth.p_W[ik::index(ik::Joint::WristRight)];
-      truth_goals.cog_W = truth.com_W;
-    }
-    const ik::EffectorGoals& vision_goals = result.goals;
-    const ik::EffectorGoals& goals = options.goals_from_truth ? truth_goals : result.goals;
     ik::ReferenceJoints reference;
     reference.p_W = truth.p_W;
     reference.com_W = truth.com_W;
+    if (r.frames == 1) first_ankle_z = ankleHeights(reference);
+    ik::EffectorGoals truth_goals;
+    if (options.goals_from_truth) truth_goals = goalsFromTruth(reference, first_ankle_z);
+    const ik::EffectorGoals& vision_goals = result.goals;
+    const ik::EffectorGoals& goals = options.goals_from_truth ? truth_goals : result.goals;
 
     // Vision against the truth.
     const std::array<ik::Joint, 2> wrist_joint = {ik::Joint::WristLeft, ik::Joint::WristRight};

@@ -38,9 +38,9 @@ struct EvaluationOptions {
   // Steps every PIK may take on the first frame (PikSettings::cold_start_steps, default 30);
   // 0 = each PIK's own budget, the paper's protocol (every budget from the calibration posture).
   int pik_cold_start_steps = ik::PikSettings{}.cold_start_steps;
-  // Diagnosis: the evaluated solvers get the true head, wrists and CoM (as the CoG) instead of
-  // the vision goals, separating IK error from vision error. Vision still runs (with its own
-  // analytic elbow feedback) and is scored as usual.
+  // Diagnosis: the evaluated solvers get the true head, wrists, CoM (as the CoG) and ankles (as
+  // foot goals) instead of the vision goals (goalsFromTruth), separating IK error from vision
+  // error. Vision still runs (with its own elbow feedback) and is scored as usual.
   bool goals_from_truth = false;
   // How the solvers' skeleton is calibrated: a simulated operator clicking a frame of the clip
   // (simulated_operator.h). Its seed is the rendering seed unless set apart.
