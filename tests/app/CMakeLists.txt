@@ -11,9 +11,11 @@ set_tests_properties(app.cli_bad_usage_exit_2 PROPERTIES LABELS app)
 add_test(NAME app.cli_track_bad_source_named
          COMMAND sh -c "out=$($<TARGET_FILE:reachlab-cli> track --source bogus:thing 2>&1); rc=$?; echo \"$out\"; test $rc -eq 3 && echo \"$out\" | grep -q \"unknown source kind 'bogus'\" && ! echo \"$out\" | grep -q -- --calib")
 set_tests_properties(app.cli_track_bad_source_named PROPERTIES LABELS app)
-# OpenCV's own WARN/ERROR lines stay out of our output: one message, ours.
+# OpenCV's own WARN/ERROR lines stay out of our output: one message, ours. The images are the
+# opencv-doc stereo pairs (a setup package): /tmp, used before, held whatever other programs were
+# writing there at the time (it failed once here while other programs wrote into /tmp).
 add_test(NAME app.cli_no_opencv_log_lines
-         COMMAND sh -c "out=$($<TARGET_FILE:reachlab-cli> track --source images:/tmp,/tmp --calib /nonexistent/rig.yml 2>&1); echo \"$out\"; echo \"$out\" | grep -q 'rig.yml' && ! echo \"$out\" | grep -q -E '\\[ *(WARN|ERROR|INFO)'")
+         COMMAND sh -c "out=$($<TARGET_FILE:reachlab-cli> track --source 'images:/usr/share/doc/opencv-doc/examples/data/left*.jpg,/usr/share/doc/opencv-doc/examples/data/right*.jpg' --calib /nonexistent/rig.yml 2>&1); echo \"$out\"; echo \"$out\" | grep -q 'rig.yml' && ! echo \"$out\" | grep -q -E '\\[ *(WARN|ERROR|INFO)'")
 set_tests_properties(app.cli_no_opencv_log_lines PROPERTIES LABELS app)
 add_test(NAME app.cli_skeleton_json COMMAND reachlab-cli skeleton --height 1.8 --json)
 set_tests_properties(app.cli_skeleton_json PROPERTIES LABELS app PASS_REGULAR_EXPRESSION "\"subject_height_m\":1.8")

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "evaluation/truth_goals.h"
 #include "reachlab/pipeline/evaluation/evaluation.h"
 #include "reachlab/pipeline/evaluation/speed_benchmark.h"
-#include "reachlab/pipeline/evaluation/truth_goals.h"
 
 namespace {
 

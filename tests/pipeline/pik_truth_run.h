@@ -9,9 +9,9 @@
 #include <memory>
 #include <string>
 
+#include "evaluation/truth_goals.h"
 #include "reachlab/ik/comparison_metrics.h"
 #include "reachlab/ik/pik_solver.h"
-#include "reachlab/pipeline/evaluation/truth_goals.h"
 #include "reachlab/pipeline/performer/performer_model.h"
 #include "reachlab/pipeline/performer/performer_motion.h"
 #include "reachlab/pipeline/performer/simulated_operator.h"

@@ -10,10 +10,10 @@
 #include "reachlab/ik/pik_solver.h"
 #include "reachlab/pipeline/evaluation/statistics.h"
 #include "reachlab/pipeline/evaluation/tracking_evaluation.h"
-#include "reachlab/pipeline/evaluation/truth_goals.h"
 #include "reachlab/pipeline/frame/frame_pipeline.h"
 #include "reachlab/pipeline/frame/pipeline_builder.h"
 #include "reachlab/pipeline/vision/scene_background.h"
+#include "truth_goals.h"
 
 namespace reachlab::pipeline {
 namespace {

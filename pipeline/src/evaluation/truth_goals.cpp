@@ -1,4 +1,4 @@
-#include "reachlab/pipeline/evaluation/truth_goals.h"
+#include "truth_goals.h"
 
 #include <cmath>
 
