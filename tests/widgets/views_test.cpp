@@ -355,6 +355,22 @@ TEST(PipelineStatusBar, TellsDisplayThrottlingFromRealLosses) {
   EXPECT_EQ(bar.lossText(), "LOST: 2 source frames missing · recording dropped 3 frames, 7 images");
 }
 
+// The legged PIK reports five priority levels, "0.0 · 0.5 · 0.9 · 831.8 · 0.0" in a deep squat:
+// unwrapped the cell set the comparison dock's minimum width and the 1600 px window cut the dock's
+// right edge (its charts and the disagreement's Right column). The panel fits the dock's 380 px.
+TEST(SolverStatsText, FivePriorityResidualsFitTheComparisonDock) {
+  SolverStatsPanel panel;
+  ik::Posture numeric;
+  numeric.solver = ik::SolverKind::Numeric;
+  numeric.valid = true;
+  numeric.stats.status = ik::SolveStatus::MaxSteps;
+  numeric.stats.level_count = 5;
+  numeric.stats.level_residual = {0.0, 0.0005, 0.0009, 0.8318, 0.0, 0.0};
+  panel.showPostures(ik::Posture{}, numeric, std::nullopt, std::nullopt);
+  EXPECT_EQ(panel.cellText("residual / level (mm)", 1), "0.0 · 0.5 · 0.9 · 831.8 · 0.0");
+  EXPECT_LE(panel.minimumSizeHint().width(), 370);
+}
+
 }  // namespace
 }  // namespace reachlab::widgets
 

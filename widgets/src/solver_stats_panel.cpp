@@ -57,7 +57,10 @@ SolverStatsPanel::SolverStatsPanel(QWidget* parent) : QWidget(parent) {
       {"iterations", "iterations", "Solver iterations this frame (the analytic IK solves in one)"},
       {"residual / level (mm)", "residual per priority (mm)",
        "How far each priority level's tasks stayed from their goals after the solve, highest priority "
-       "first (numeric IK: centre of mass, then the wrists, then head and facing; 0 = met exactly)"},
+       "first; 0 = met exactly. Numeric IK (ReachLab hierarchy): balance, and on legs the legs' range; "
+       "the wrists, and on legs the head; the head on the virtual foot, the thorax facing and the reach "
+       "beyond the arm; the shoulders' calibration places; the elbow goals. The shoulders' places are a "
+       "preference for the upright trunk: in a bow or a squat they stay far off by design"},
       {"clamped joints", "joints at a limit", "Joints the solver stopped at their range limit this frame"},
       {"observer L / R", "stretched-arm observer L / R",
        "Numeric IK: 'fired' when that arm was almost fully stretched toward a goal nearer than the arm's "
@@ -79,6 +82,10 @@ SolverStatsPanel::SolverStatsPanel(QWidget* parent) : QWidget(parent) {
     grid->addWidget(label, r, 0);
     for (int c = 0; c < 2; ++c) {
       row.cells[c]->setTextInteractionFlags(Qt::TextSelectableByMouse);
+      // One residual per priority level ("0.0 · 0.5 · 0.9 · 24.4" on legs) is wider than the
+      // comparison dock's 380 px column: unwrapped it set the dock's minimum and the window
+      // cut the dock's right edge (charts and the Right column) at 1600 px.
+      row.cells[c]->setWordWrap(true);
       grid->addWidget(row.cells[c], r, c + 1);
     }
     m_rows.push_back(row);
