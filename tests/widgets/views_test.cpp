@@ -355,22 +355,6 @@ TEST(PipelineStatusBar, TellsDisplayThrottlingFromRealLosses) {
   EXPECT_EQ(bar.lossText(), "LOST: 2 source frames missing · recording dropped 3 frames, 7 images");
 }
 
-// The legged PIK reports five priority levels, "0.0 · 0.5 · 0.9 · 831.8 · 0.0" in a deep squat:
-// unwrapped the cell set the comparison dock's minimum width and the 1600 px window cut the dock's
-// right edge (its charts and the disagreement's Right column). The panel fits the dock's 380 px.
-TEST(SolverStatsText, FivePriorityResidualsFitTheComparisonDock) {
-  SolverStatsPanel panel;
-  ik::Posture numeric;
-  numeric.solver = ik::SolverKind::Numeric;
-  numeric.valid = true;
-  numeric.stats.status = ik::SolveStatus::MaxSteps;
-  numeric.stats.level_count = 5;
-  numeric.stats.level_residual = {0.0, 0.0005, 0.0009, 0.8318, 0.0, 0.0};
-  panel.showPostures(ik::Posture{}, numeric, std::nullopt, std::nullopt);
-  EXPECT_EQ(panel.cellText("residual / level (mm)", 1), "0.0 · 0.5 · 0.9 · 831.8 · 0.0");
-  EXPECT_LE(panel.minimumSizeHint().width(), 370);
-}
-
 }  // namespace
 }  // namespace reachlab::widgets
 
@@ -426,16 +410,34 @@ TEST(ReachPanelText, TheCountsSayWhatTheyCount) {
   EXPECT_EQ(panel.targetStatus(0), "not reached");
 }
 
+ik::Posture solvedPosture(ik::SolverKind solver, ik::SolveStatus status) {
+  ik::Posture posture;
+  posture.solver = solver;
+  posture.valid = true;
+  posture.stats.status = status;
+  return posture;
+}
+
 // "swivel L/R 29.8 / 324.9" read as a wild pose: 324.9° is 35.1° the other way.
 TEST(SolverStatsText, TheSwivelIsShownBetweenMinusAndPlus180) {
   SolverStatsPanel panel;
-  ik::Posture analytic;
-  analytic.solver = ik::SolverKind::Analytic;
-  analytic.valid = true;
-  analytic.stats.status = ik::SolveStatus::Converged;
+  ik::Posture analytic = solvedPosture(ik::SolverKind::Analytic, ik::SolveStatus::Converged);
   analytic.stats.swivel_angle = {29.8 * M_PI / 180.0, 324.9 * M_PI / 180.0};
   panel.showPostures(analytic, ik::Posture{}, std::nullopt, std::nullopt);
   EXPECT_EQ(panel.cellText("swivel L / R (°)", 0), "29.8 / -35.1");
+}
+
+// The legged PIK reports five priority levels, "0.0 · 0.5 · 0.9 · 831.8 · 0.0" in a deep squat:
+// unwrapped the cell set the comparison dock's minimum width and the 1600 px window cut the dock's
+// right edge (its charts and the disagreement's Right column). The panel fits the dock's 380 px.
+TEST(SolverStatsText, FivePriorityResidualsFitTheComparisonDock) {
+  SolverStatsPanel panel;
+  ik::Posture numeric = solvedPosture(ik::SolverKind::Numeric, ik::SolveStatus::MaxSteps);
+  numeric.stats.level_count = 5;
+  numeric.stats.level_residual = {0.0, 0.0005, 0.0009, 0.8318, 0.0, 0.0};
+  panel.showPostures(ik::Posture{}, numeric, std::nullopt, std::nullopt);
+  EXPECT_EQ(panel.cellText("residual / level (mm)", 1), "0.0 · 0.5 · 0.9 · 831.8 · 0.0");
+  EXPECT_LE(panel.minimumSizeHint().width(), 370);
 }
 
 }  // namespace
