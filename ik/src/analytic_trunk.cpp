@@ -287,12 +287,31 @@ void AnalyticSolver::updateTwist(const EffectorGoals& goals, const Eigen::Matrix
   m_twist += m_settings.trunk_hand_weight * (target - m_twist);
 }
 
+Eigen::Vector2d AnalyticSolver::standingComOverFeet() const {
+  // The standing support point goes with the feet (a step, a turn): the calibration CoM's place
+  // relative to the ankles, carried to where the planted ones stand now (both when neither is)
+  // and turned with the heading they imply, as the numeric IK's pelvis is over them.
+  Eigen::Vector2d now = Eigen::Vector2d::Zero(), rest = Eigen::Vector2d::Zero();
+  int n = 0;
+  const bool any_planted = m_feet.planted[0] || m_feet.planted[1];
+  for (int s = 0; s < 2; ++s)
+    if (m_feet.planted[s] || !any_planted) {
+      now += m_feet.ankle_W[s].head<2>();
+      rest += m_skeleton.rest(ankleOf(static_cast<Side>(s))).head<2>();
+      ++n;
+    }
+  now /= n, rest /= n;
+  const double c = std::cos(m_feet.pelvis_yaw), sn = std::sin(m_feet.pelvis_yaw);
+  const Eigen::Vector2d offset = m_standing_com_xy - rest;
+  return now + Eigen::Vector2d(c * offset.x() - sn * offset.y(), sn * offset.x() + c * offset.y());
+}
+
 SolveStatus AnalyticSolver::solveTrunkBalanced(const EffectorGoals& goals) {
   if (!goals.head_W) return SolveStatus::Converged;  // the trunk stays where it was
   const bool with_cog = m_settings.use_cog && goals.cog_W.has_value();
   const ArmMassInput arms = armMassInput(goals);
-  const Eigen::Vector3d cog = with_cog ? comGoal(*goals.cog_W, m_standing_com_xy, m_flexion_axis, m_settings,
-                                                 m_feet, m_skeleton.subject_height)
+  const Eigen::Vector3d cog = with_cog ? comGoal(*goals.cog_W, standingComOverFeet(), m_flexion_axis,
+                                                 m_settings, m_feet, m_skeleton.subject_height)
                                        : Eigen::Vector3d::Zero();
   Eigen::Vector4d x = m_balance_x;
   if (!with_cog) x.head<2>().setZero();  // no CoG: the lower body stands upright

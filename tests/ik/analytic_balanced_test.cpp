@@ -401,6 +401,27 @@ TEST(AnalyticBalancedTrunk, ALowerHeadBendsTheKneesOverTheFeetAndAStepMovesTheAn
   EXPECT_LT(lowered.z(), -0.1);
 }
 
+// A step forward with both feet, the person over them again: the standing support point goes
+// with the feet, so the CoM is where the CoG says. Held at the calibration feet, the support
+// weight (0.9 of the measured forward offset discounted) kept it 0.18 m behind the CoG.
+TEST(AnalyticBalancedTrunk, TheStandingSupportPointGoesWithTheFeet) {
+  const Skeleton sk = defaultSkeleton(1.75);
+  AnalyticSolver solver(sk);
+  const Eigen::Vector3d step(0.2, 0.0, 0.0);
+  EffectorGoals g;
+  g.head_W = sk.rest(Joint::Head) + step;
+  g.cog_W = solver.posture().com_W + step;
+  g.foot_left = FootGoal{sk.rest(Joint::AnkleLeft) + step, true, std::nullopt};
+  g.foot_right = FootGoal{sk.rest(Joint::AnkleRight) + step, true, std::nullopt};
+  for (int frame = 0; frame < 3; ++frame) solver.solve(g);
+  const Posture& p = solver.posture();
+  EXPECT_NEAR(p.com_W.x(), g.cog_W->x(), 0.01);
+  EXPECT_NEAR(p.com_W.y(), g.cog_W->y(), 0.01);
+  const Eigen::Vector3d pelvis = 0.5 * (p.position(Joint::HipLeft) + p.position(Joint::HipRight));
+  const Eigen::Vector3d rest_pelvis = 0.5 * (sk.rest(Joint::HipLeft) + sk.rest(Joint::HipRight));
+  EXPECT_NEAR(pelvis.x() - rest_pelvis.x(), step.x(), 0.02);
+}
+
 // Up on the balls of both feet (the foot goals' heels raised): the support is the forefeet, and
 // the balanced trunk puts the CoM over them, the pelvis coming forward with it; the legs stand
 // on the raised ankles. On flat feet the same goals leave the CoM where the support point has it.

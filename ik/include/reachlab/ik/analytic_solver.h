@@ -208,6 +208,8 @@ class AnalyticSolver final : public PostureSolver {
   // Converged or Singular (degenerate input: previous trunk kept).
   SolveStatus solveTrunkPaper(const EffectorGoals& goals);
   SolveStatus solveTrunkBalanced(const EffectorGoals& goals);
+  // The standing support point (the calibration CoM, x y) where the feet stand now.
+  Eigen::Vector2d standingComOverFeet() const;
   // Balanced: where the arms' mass sits during the trunk fit. Each elbow is held relative to
   // its shoulder; each wrist is either fixed in the world (its goal) or held relative to the
   // shoulder (no goal: the arm keeps its posture relative to the trunk).
