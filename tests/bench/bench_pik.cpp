@@ -53,10 +53,13 @@ void runSteps(benchmark::State& state, PikSettings settings) {
   state.SetItemsProcessed(state.iterations() * steps);  // items = PIK iterations
 }
 
-// Second argument: the PikHierarchy (0 paper, 1 ReachLab).
+// Second argument: the PikHierarchy (0 paper, 1 ReachLab), both on the virtual foot (the paper's
+// body, which the paper hierarchy always uses): since the legs became the default (869c46f) the
+// ReachLab rows measured the legged body, the same as BM_PikStepsOnLegs below.
 void BM_PikSteps(benchmark::State& state) {
   PikSettings settings;
   settings.hierarchy = static_cast<PikHierarchy>(state.range(1));
+  settings.body.layout = BodyLayout::VirtualFoot;
   runSteps(state, settings);
 }
 BENCHMARK(BM_PikSteps)
