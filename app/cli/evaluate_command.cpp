@@ -252,12 +252,15 @@ void printText(const pipeline::EvaluationResult& r) {
       "  lost goals (frames): head %zu, left wrist %zu, right wrist %zu; frames with a lost goal %zu; "
       "left/right swapped %zu\n",
       r.lost_frames[0], r.lost_frames[1], r.lost_frames[2], r.frames_with_a_lost_goal, r.swap_frames);
-  std::printf(
-      "  vision over the %zu merged frames (hands crossing / at the face), RMS mm: head %.1f, left wrist "
-      "%.1f, "
-      "right wrist %.1f\n",
-      r.merged_frames, 1e3 * r.vision_head_merged.rmse(), 1e3 * r.vision_wrist_merged[0].rmse(),
-      1e3 * r.vision_wrist_merged[1].rmse());
+  // An RMS over no frames is not 0 mm: say there were none.
+  if (r.merged_frames == 0)
+    std::printf("  vision over merged frames (hands crossing / at the face): none in this clip\n");
+  else
+    std::printf(
+        "  vision over the %zu merged frames (hands crossing / at the face), RMS mm: head %.1f, left wrist "
+        "%.1f, right wrist %.1f\n",
+        r.merged_frames, 1e3 * r.vision_head_merged.rmse(), 1e3 * r.vision_wrist_merged[0].rmse(),
+        1e3 * r.vision_wrist_merged[1].rmse());
   if (r.has_scene) printCollisionTable(r);
   std::printf("\nper-frame medians: vision %.0f us, analytic %.1f us, PIK5 %.1f us\n", r.vision_median_us,
               r.analytic_median_us, r.numeric_median_us);

@@ -80,6 +80,11 @@ set_tests_properties(app.cli_bench_json_keys PROPERTIES LABELS app)
 add_test(NAME app.cli_evaluate_json_keys
          COMMAND sh -c "$<TARGET_FILE:reachlab-cli> evaluate --motion arm-flex --seconds 0.5 --json | /usr/bin/python3 -c 'import json,sys; j=json.load(sys.stdin); num=lambda o: isinstance(o[\"rmse\"],(int,float)) and isinstance(o[\"std\"],(int,float)); v=j[\"vision\"]; ok=j[\"frames\"]>=15 and all(num(v[k]) for k in (\"head_mm\",\"wrist_left_mm\",\"wrist_right_mm\")); t=[\"wrist_left_mm\",\"wrist_right_mm\",\"elbow_left_mm\",\"elbow_right_mm\",\"shoulder_left_mm\",\"shoulder_right_mm\",\"head_mm\",\"com_mm\"]; ok=ok and all(num(j[\"solvers\"][s][\"goal\"][w]) for s in (\"analytic\",\"pik1\",\"pik5\",\"pik10\",\"pik20\") for w in t[:2]) and all(num(j[\"solvers\"][s][\"truth\"][k]) for s in (\"analytic\",\"pik1\",\"pik5\",\"pik10\",\"pik20\") for k in t); sys.exit(0 if ok else 1)'")
 set_tests_properties(app.cli_evaluate_json_keys PROPERTIES LABELS app)
+# A clip with no merged frames (hands crossing, a hand at the face) says so, not "RMS 0.0 mm".
+add_test(NAME app.cli_evaluate_no_merged_frames_said
+         COMMAND reachlab-cli evaluate --motion squat-pick --seconds 0.2 --resolution 320x240)
+set_tests_properties(app.cli_evaluate_no_merged_frames_said PROPERTIES LABELS app PASS_REGULAR_EXPRESSION
+                     "merged frames \\(hands crossing / at the face\\): none in this clip")
 # An unknown motion exits with status 3 and lists the built-in motions.
 add_test(NAME app.cli_evaluate_bad_motion_exit_3
          COMMAND sh -c "$<TARGET_FILE:reachlab-cli> evaluate --motion no-such-motion 2>&1 | grep -q 'built-in motions: .*imaginary-box' && $<TARGET_FILE:reachlab-cli> evaluate --motion no-such-motion; test $? -eq 3")
