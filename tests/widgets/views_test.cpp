@@ -6,6 +6,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDir>
+#include <QLabel>
 #include <QSpinBox>
 #include <QTest>
 #include <QWheelEvent>
@@ -438,6 +439,20 @@ TEST(SolverStatsText, FivePriorityResidualsFitTheComparisonDock) {
   panel.showPostures(ik::Posture{}, numeric, std::nullopt, std::nullopt);
   EXPECT_EQ(panel.cellText("residual / level (mm)", 1), "0.0 · 0.5 · 0.9 · 831.8 · 0.0");
   EXPECT_LE(panel.minimumSizeHint().width(), 370);
+  // Shown at the dock's width, every line of the wrapped cell is inside it (the dock's layout
+  // had given the row one line: the rest was cut off).
+  panel.resize(370, panel.sizeHint().height());
+  panel.show();
+  QApplication::processEvents();
+  panel.showPostures(ik::Posture{}, numeric, std::nullopt, std::nullopt);
+  QApplication::processEvents();
+  QLabel* residuals = nullptr;
+  for (QLabel* label : panel.findChildren<QLabel*>())
+    if (label->text() == "0.0 · 0.5 · 0.9 · 831.8 · 0.0") residuals = label;
+  ASSERT_NE(residuals, nullptr);
+  EXPECT_GT(residuals->heightForWidth(residuals->width()),
+            residuals->fontMetrics().height() * 3 / 2);  // wraps
+  EXPECT_GE(residuals->height(), residuals->heightForWidth(residuals->width()));
 }
 
 }  // namespace

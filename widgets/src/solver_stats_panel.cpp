@@ -4,6 +4,7 @@
 #include <QGroupBox>
 #include <QLabel>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 #include "reachlab/widgets/palette.h"
@@ -160,6 +161,14 @@ void SolverStatsPanel::showPostures(const ik::Posture& analytic, const ik::Postu
   m_disagreement[4].cells[0]->setText(d.valid ? deg(d.shoulder_line_angle) : "–");
   m_disagreement[3].cells[1]->clear();
   m_disagreement[4].cells[1]->clear();
+  // A wrapped cell needs the height of its lines at the width it has: the dock's layout asks the
+  // panel for its size hint without the width, and a second line was cut off (the residuals of
+  // five levels, "37.2 / -35.1" in a narrow column). Set as each cell's minimum height.
+  for (const Row& row : m_rows)
+    for (QLabel* cell : row.cells) {
+      const int height = cell->width() > 0 ? cell->heightForWidth(cell->width()) : -1;
+      cell->setMinimumHeight(std::max(0, height));
+    }
 }
 
 QLabel* SolverStatsPanel::cell(const QString& row, int column) const {
