@@ -293,9 +293,8 @@ Eigen::Vector2d AnalyticSolver::standingComOverFeet() const {
   // and turned with the heading they imply, as the numeric IK's pelvis is over them.
   Eigen::Vector2d now = Eigen::Vector2d::Zero(), rest = Eigen::Vector2d::Zero();
   int n = 0;
-  const bool any_planted = m_feet.planted[0] || m_feet.planted[1];
   for (int s = 0; s < 2; ++s)
-    if (m_feet.planted[s] || !any_planted) {
+    if (m_feet.supports(s)) {
       now += m_feet.ankle_W[s].head<2>();
       rest += m_skeleton.rest(ankleOf(static_cast<Side>(s))).head<2>();
       ++n;

@@ -79,8 +79,7 @@ void PikSolver::attractPelvisOverFeet() {
   Eigen::Vector2d base = Eigen::Vector2d::Zero();
   int n = 0;
   for (int s = 0; s < 2; ++s)
-    if (m_feet.planted[s] || !(m_feet.planted[0] || m_feet.planted[1]))
-      base += m_feet.ankle_W[s].head<2>(), ++n;
+    if (m_feet.supports(s)) base += m_feet.ankle_W[s].head<2>(), ++n;
   const Eigen::Vector2d over_feet = base / n - m_rest_ankles_xy;
   z[dofIndex(BodyDof::PelvisForward)] =
       -m_settings.rest_gain * (m_kin.q[dofIndex(BodyDof::PelvisForward)] - over_feet.x());

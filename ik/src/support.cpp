@@ -115,21 +115,19 @@ Eigen::Vector3d raisedAnkle(const Eigen::Vector3d& flat_ankle_W, const Eigen::Ve
 }
 
 bool onTheBalls(const FeetState& feet) {
-  const bool any_planted = feet.planted[0] || feet.planted[1];
   for (int s = 0; s < 2; ++s)
-    if ((feet.planted[s] || !any_planted) && feet.heel_lift[s] > 0.0) return true;
+    if (feet.supports(s) && feet.heel_lift[s] > 0.0) return true;
   return false;
 }
 
 Eigen::Vector2d overTheBalls(const FeetState& feet, const Eigen::Vector2d& target, double subject_height,
                              const FootPrint& print) {
   if (!onTheBalls(feet)) return target;
-  const bool any_planted = feet.planted[0] || feet.planted[1];
   const Eigen::Vector2d forward(std::cos(feet.pelvis_yaw), std::sin(feet.pelvis_yaw));
   double middle = 0.0;
   int n = 0;
   for (int s = 0; s < 2; ++s) {
-    if (any_planted && !feet.planted[s]) continue;
+    if (!feet.supports(s)) continue;
     const FootSupportSpan span = footSupportSpan(feet.heel_lift[s], print);
     const Eigen::Vector2d foot_forward(std::cos(feet.yaw[s]), std::sin(feet.yaw[s]));
     const Eigen::Vector2d centre =
@@ -144,10 +142,9 @@ Eigen::Vector2d overTheBalls(const FeetState& feet, const Eigen::Vector2d& targe
 SupportPolygon supportPolygon(const FeetState& feet, double subject_height, const FootPrint& print) {
   // Four corners per supporting foot (both when none is planted: the body still stands on them).
   std::array<Eigen::Vector2d, 8> points;
-  const bool any_planted = feet.planted[0] || feet.planted[1];
   int n = 0;
   for (int s = 0; s < 2; ++s) {
-    if (any_planted && !feet.planted[s]) continue;
+    if (!feet.supports(s)) continue;
     const double c = std::cos(feet.yaw[s]), sn = std::sin(feet.yaw[s]);
     const Eigen::Vector2d forward(c, sn), left(-sn, c);
     const Eigen::Vector2d ankle = feet.ankle_W[s].head<2>();
@@ -187,10 +184,9 @@ Eigen::Vector2d balanceTarget(const FeetState& feet, const SupportPolygon& suppo
                               const std::optional<Eigen::Vector3d>& cog_W,
                               const BalanceTargetSettings& settings, double subject_height) {
   Eigen::Vector2d base = Eigen::Vector2d::Zero();
-  const bool any_planted = feet.planted[0] || feet.planted[1];
   int n = 0;
   for (int s = 0; s < 2; ++s)
-    if (!any_planted || feet.planted[s]) base += feet.ankle_W[s].head<2>(), ++n;
+    if (feet.supports(s)) base += feet.ankle_W[s].head<2>(), ++n;
   base /= n;
   const double c = std::cos(feet.pelvis_yaw), sn = std::sin(feet.pelvis_yaw);
   Eigen::Vector2d target = base + Eigen::Vector2d(c * standing_offset_xy.x() - sn * standing_offset_xy.y(),

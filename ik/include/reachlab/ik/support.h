@@ -25,6 +25,8 @@ struct FeetState {
   double pelvis_yaw = 0.0;
 
   static FeetState standing(const Skeleton& skeleton);
+  // Whether foot `side` (by Side) carries the body: planted, or either when neither is.
+  bool supports(int side) const { return planted[side] || !(planted[0] || planted[1]); }
   // Takes the present foot goals (absent ones keep their foot where it was).
   void update(const Skeleton& skeleton, const EffectorGoals& goals);
 };
