@@ -72,6 +72,12 @@ inline void addCalibrationOptions(CLI::App& cmd, pipeline::OperatorOptions& o) {
   cmd.add_flag("--clicked-lengths", o.clicked_lengths,
                "Diagnosis: the skeleton's segment lengths straight from the clicked points (no click-noise "
                "model, anthropometric prior or left/right pooling)");
+  cmd.add_option_function<double>(
+         "--typed-height", [&o](double sd_mm) { o.typed_height_sd_m = sd_mm / 1000.0; },
+         "The operator types the subject's measured stature into the skeleton step: the performer's true "
+         "height with a Gaussian error of this SD, mm (0 = exact; drawn from --seed). Default: none typed, "
+         "the height comes from the head click")
+      ->check(CLI::Range(0.0, 100.0));
   cmd.add_flag(
       "--calibration-posture", o.on_calibration_posture,
       "Click the skeleton on the performer standing symmetric with straight arms before the clip (the "

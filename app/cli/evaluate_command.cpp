@@ -114,20 +114,28 @@ json evaluationJson(const pipeline::EvaluationResult& r) {
   j["head_below_shoulders"] = {{"frames", r.head_below_shoulders_frames},
                                {"head_lost_frames", r.head_lost_below_shoulders_frames}};
   const ik::Skeleton& k = r.calibration.skeleton;
-  j["calibration"] = {{"frame", r.calibration.options.frame},
-                      {"click_noise_px", r.calibration.click_noise_px},
-                      {"seed", r.calibration.options.seed},
-                      {"clicks", r.calibration.clicks_made},
-                      {"clicks_refused", r.calibration.clicks_refused},
-                      {"skeletons_clicked_again", r.calibration.sessions_redone},
-                      {"click_error_rms_px", r.calibration.click_error_rms_px},
-                      {"subject_height_m", k.subject_height},
-                      {"upper_arm_m", k.upper_arm_length[0]},
-                      {"forearm_m", k.forearm_length[0]},
-                      {"shoulder_width_m", k.shoulder_width},
-                      {"upper_arm_error_mm", 1e3 * r.upper_arm_error},
-                      {"forearm_error_mm", 1e3 * r.forearm_error},
-                      {"shoulder_width_error_mm", 1e3 * r.shoulder_width_error}};
+  j["calibration"] = {
+      {"frame", r.calibration.options.frame},
+      {"click_noise_px", r.calibration.click_noise_px},
+      {"seed", r.calibration.options.seed},
+      {"clicks", r.calibration.clicks_made},
+      {"clicks_refused", r.calibration.clicks_refused},
+      {"skeletons_clicked_again", r.calibration.sessions_redone},
+      {"click_error_rms_px", r.calibration.click_error_rms_px},
+      {"subject_height_m", k.subject_height},
+      {"upper_arm_m", k.upper_arm_length[0]},
+      {"forearm_m", k.forearm_length[0]},
+      {"shoulder_width_m", k.shoulder_width},
+      {"upper_arm_error_mm", 1e3 * r.upper_arm_error},
+      {"forearm_error_mm", 1e3 * r.forearm_error},
+      {"shoulder_width_error_mm", 1e3 * r.shoulder_width_error},
+      {"thigh_m", k.thigh_length[0]},
+      {"shank_m", k.shank_length[0]},
+      {"thigh_error_mm", 1e3 * r.thigh_error},
+      {"shank_error_mm", 1e3 * r.shank_error},
+      {"subject_height_error_mm", 1e3 * r.height_error},
+      {"typed_height_m",
+       r.calibration.options.typed_height_m ? json(*r.calibration.options.typed_height_m) : json(nullptr)}};
   j["variant"] = {
       {"analytic_use_cog", r.analytic_use_cog},
       {"analytic_trunk", ik::kAnalyticTrunkModelNames[static_cast<std::size_t>(r.analytic_trunk)]},
@@ -210,10 +218,10 @@ void printText(const pipeline::EvaluationResult& r) {
                 r.room_style, static_cast<long long>(r.empty_frames));
   std::printf("solvers' skeleton: %s\n", r.skeleton_source.c_str());
   std::printf(
-      "  clicked - true lengths: upper arm %+.1f mm, forearm %+.1f mm, shoulder width %+.1f mm; height %.3f "
-      "m\n",
-      1e3 * r.upper_arm_error, 1e3 * r.forearm_error, 1e3 * r.shoulder_width_error,
-      r.calibration.skeleton.subject_height);
+      "  clicked - true lengths: upper arm %+.1f mm, forearm %+.1f mm, shoulder width %+.1f mm, "
+      "thigh %+.1f mm, shank %+.1f mm; height %.3f m (%+.1f mm)\n",
+      1e3 * r.upper_arm_error, 1e3 * r.forearm_error, 1e3 * r.shoulder_width_error, 1e3 * r.thigh_error,
+      1e3 * r.shank_error, r.calibration.skeleton.subject_height, 1e3 * r.height_error);
   const std::string cold_start = r.pik_cold_start_steps == 0
                                      ? std::string("its own budget (the paper's protocol)")
                                      : std::to_string(r.pik_cold_start_steps) + " steps";

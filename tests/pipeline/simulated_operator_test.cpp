@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "reachlab/pipeline/performer/simulated_operator.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
@@ -155,6 +156,39 @@ TEST(SimulatedOperator, RefusedClicksAreClickedAgainAndBadFramesAreNamed) {
   }
   o.frame = 0;
   o.click_noise_px = std::nan("");
+  EXPECT_THROW(clickCalibration(source, o), std::invalid_argument);
+}
+
+TEST(SimulatedOperator, ATypedHeightIsTheSkeletonsStatureAndScalesItsPriors) {
+  const SyntheticSource source = sourceOf("squat-pick");
+  OperatorOptions o;  // default click noise: the lengths lean on the stature's priors
+  const OperatorCalibration from_head = clickCalibration(source, o);
+  EXPECT_FALSE(from_head.clicks.subject_height.has_value());
+  EXPECT_LT(from_head.skeleton.subject_height, source.model().height - 0.01)
+      << "a person standing at ease holds the head lower than at the measured stature";
+
+  o.typed_height_sd_m = 0.0;  // typed exactly
+  const OperatorCalibration exact = clickCalibration(source, o);
+  ASSERT_TRUE(exact.options.typed_height_m.has_value());
+  EXPECT_DOUBLE_EQ(*exact.options.typed_height_m, source.model().height);
+  EXPECT_DOUBLE_EQ(exact.skeleton.subject_height, source.model().height);
+  EXPECT_NE(describe(exact).find("height typed in: 1.7500 m"), std::string::npos) << describe(exact);
+  // The same clicks (the seed's), only the stature differs: the taller prior lengthens the arm
+  // segments the clicks measure poorly (the legs' thigh also hangs its hip lower: not asserted).
+  EXPECT_GT(exact.skeleton.upper_arm_length[0], from_head.skeleton.upper_arm_length[0]);
+  EXPECT_GT(exact.skeleton.forearm_length[0], from_head.skeleton.forearm_length[0]);
+
+  o.typed_height_sd_m = 0.005;  // a measurement's error, drawn from the seed
+  const OperatorCalibration a = clickCalibration(source, o), b = clickCalibration(source, o);
+  ASSERT_TRUE(a.options.typed_height_m && b.options.typed_height_m);
+  EXPECT_DOUBLE_EQ(*a.options.typed_height_m, *b.options.typed_height_m);
+  EXPECT_NE(*a.options.typed_height_m, source.model().height);
+  EXPECT_LT(std::abs(*a.options.typed_height_m - source.model().height), 0.025);  // within 5 SD
+  EXPECT_DOUBLE_EQ(a.skeleton.subject_height, *a.options.typed_height_m);
+  EXPECT_EQ(a.click_error_rms_px, from_head.click_error_rms_px)
+      << "typing a height leaves the clicks as they were";
+
+  o.typed_height_sd_m = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(clickCalibration(source, o), std::invalid_argument);
 }
 

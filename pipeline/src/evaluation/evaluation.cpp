@@ -97,6 +97,9 @@ EvaluationResult runEvaluation(const EvaluationOptions& options,
     const PerformerModel& m = source.model();
     r.upper_arm_error = skeleton.upper_arm_length[0] - m.length(Bone::UpperArmLeft);
     r.forearm_error = skeleton.forearm_length[0] - m.length(Bone::ForearmLeft);
+    r.thigh_error = skeleton.thigh_length[0] - m.length(Bone::ThighLeft);
+    r.shank_error = skeleton.shank_length[0] - m.length(Bone::ShankLeft);
+    r.height_error = skeleton.subject_height - m.height;
     r.shoulder_width_error =
         skeleton.shoulder_width -
         (m.rest_origin_W[index(Bone::UpperArmLeft)] - m.rest_origin_W[index(Bone::UpperArmRight)]).norm();

@@ -92,6 +92,7 @@ OperatorCalibration clickCalibration(const StereoCalibration& rig, const GroundT
     out.clicks.estimation.enabled = !options.clicked_lengths;
     out.clicks.estimation.click_sigma_px = out.click_noise_px;
     clickJoints(truth, out.click_noise_px, error, out);
+    out.clicks.subject_height = options.typed_height_m;
     const ik::SkeletonResult built = out.clicks.buildSkeleton({}, rest);
     if (built.skeleton) {
       out.skeleton = *built.skeleton;
@@ -106,11 +107,18 @@ OperatorCalibration clickCalibration(const StereoCalibration& rig, const GroundT
 }
 
 OperatorCalibration clickCalibration(const SyntheticSource& source, const OperatorOptions& options) {
-  if (options.on_calibration_posture)
+  OperatorOptions typed = options;
+  if (!typed.typed_height_m && !(typed.typed_height_sd_m < 0.0)) {  // NaN: refused below
+    if (!std::isfinite(typed.typed_height_sd_m))
+      throw std::invalid_argument("the typed height's error must be a number of metres");
+    // Its own stream of the seed (the clicks keep theirs): the same seed, the same typed value.
+    ClickError measurement(options.seed ^ 0x5354415455524531ULL);
+    typed.typed_height_m = source.model().height + measurement.next(typed.typed_height_sd_m).x;
+  }
+  if (typed.on_calibration_posture)
     return clickCalibration(
-        source.rig(), groundTruthOf(source.model(), calibrationPose(source.model()), source.rig()), options);
-  return clickCalibration(source.rig(), source.truthAtFrame(source.emptyFrameCount() + options.frame),
-                          options);
+        source.rig(), groundTruthOf(source.model(), calibrationPose(source.model()), source.rig()), typed);
+  return clickCalibration(source.rig(), source.truthAtFrame(source.emptyFrameCount() + typed.frame), typed);
 }
 
 std::string describe(const OperatorCalibration& c) {
@@ -124,13 +132,19 @@ std::string describe(const OperatorCalibration& c) {
           ? "lengths straight from the clicked points"
           : "lengths estimated (click noise through the triangulation, left/right pooled when they "
             "agree, fused with the stature's anthropometric prior)";
-  char text[900];
+  char height[128] = "no height typed in";
+  if (c.options.typed_height_m && c.options.typed_height_sd_m >= 0.0)
+    std::snprintf(height, sizeof height, "height typed in: %.4f m (the true one with an error of SD %.1f mm)",
+                  *c.options.typed_height_m, 1e3 * c.options.typed_height_sd_m);
+  else if (c.options.typed_height_m)
+    std::snprintf(height, sizeof height, "height typed in: %.4f m", *c.options.typed_height_m);
+  char text[1000];
   std::snprintf(
       text, sizeof text,
-      "clicked on %s (shoulders, elbows, wrists, head, knees and ankles in both views, back skipped, no "
-      "height typed in; click noise %.2f px per axis, seed %llu: %d clicks, %d refused, %d skeletons "
+      "clicked on %s (shoulders, elbows, wrists, head, knees and ankles in both views, back skipped, %s; "
+      "click noise %.2f px per axis, seed %llu: %d clicks, %d refused, %d skeletons "
       "refused and clicked again, %.2f px RMS) through SkeletonClicks, %s, resting %s",
-      where, c.click_noise_px, static_cast<unsigned long long>(c.options.seed), c.clicks_made,
+      where, height, c.click_noise_px, static_cast<unsigned long long>(c.options.seed), c.clicks_made,
       c.clicks_refused, c.sessions_redone, c.click_error_rms_px, lengths,
       c.options.on_calibration_posture ? "as clicked" : "standing (arms hanging at the skeleton's lengths)");
   return text;

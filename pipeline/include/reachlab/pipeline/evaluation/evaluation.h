@@ -93,8 +93,11 @@ struct EvaluationResult {
   std::string skeleton_source;      // how the solvers' skeleton was obtained
   OperatorCalibration calibration;  // the clicks, the joints and the skeleton both solvers got
   // The clicked skeleton against the performer's own segment lengths (clicked - true, metres):
-  // upper arm, forearm (each the left/right mean the solvers use) and shoulder width.
+  // upper arm, forearm (each the left/right mean the solvers use) and shoulder width; thigh and
+  // shank (left, a side the skeleton may keep apart from the right), and the height the priors
+  // scale with.
   double upper_arm_error = 0.0, forearm_error = 0.0, shoulder_width_error = 0.0;
+  double thigh_error = 0.0, shank_error = 0.0, height_error = 0.0;
   bool analytic_use_cog = true;  // the solver variant evaluated
   ik::PikHierarchy pik_hierarchy = ik::PikHierarchy::ReachLab;
   ik::BodyLayout pik_layout = ik::PikSettings{}.body.layout;  // as in EvaluationOptions

@@ -5,6 +5,8 @@
 // the only place the evaluation's solvers learn anything from the ground truth.
 #pragma once
 
+#include <optional>
+
 #include <cstdint>
 #include <string>
 
@@ -31,6 +33,15 @@ struct OperatorOptions {
   // prior or left/right pooling; the behaviour before segment_estimate.h). Otherwise the
   // estimator is told the click noise used here, as an operator's tool knows its precision.
   bool clicked_lengths = false;
+  // The operator types the subject's measured stature into the step's "Subject height" field
+  // (as an engineer who measured the person does): the value typed, metres. Absent: no height is
+  // typed and the head click's height gives it. The priors of the segment lengths then scale with
+  // the typed stature instead of the head's height in the clicked stance, which a person standing
+  // at ease (soft knees) holds ~1 % lower than at the measured stature.
+  std::optional<double> typed_height_m;
+  // On a synthetic source: type the performer's true height plus a Gaussian error of this SD
+  // (metres, drawn from `seed`), as typed_height_m; negative: none typed.
+  double typed_height_sd_m = -1.0;
 };
 
 struct OperatorCalibration {
@@ -50,9 +61,9 @@ struct OperatorCalibration {
 // Gaussian error of `click_noise_px` per axis. A refused second click is clicked again with a
 // new error, as the window asks; a skeleton the step refuses (buildSkeleton: implausible or
 // unequal arm segments) is clicked again from the start, as an operator who reads the reason
-// would. No height is typed in: it comes from the head click. The skeleton rests standing
-// (standingSkeleton), or as clicked on the calibration posture (the paper's protocol). Throws
-// std::runtime_error with buildSkeleton's reason when 200 sessions give no skeleton,
+// would. No height is typed in unless options.typed_height_m says so: it comes from the head click. The
+// skeleton rests standing (standingSkeleton), or as clicked on the calibration posture (the paper's
+// protocol). Throws std::runtime_error with buildSkeleton's reason when 200 sessions give no skeleton,
 // std::invalid_argument when the noise is not a number.
 OperatorCalibration clickCalibration(const StereoCalibration& rig, const GroundTruth& truth,
                                      const OperatorOptions& options);
