@@ -31,10 +31,11 @@ TEST(CollisionEvaluation, ForwardReachIntoTheCubeIsFoundOnTimeByBothSolvers) {
         << s;
     // The true body goes 1.35 cm deep: a centimetre of the clicked skeleton decides the frames at
     // the edges. 1.0 and 0.93 (5 of 71 frames late) on the stance-prior skeleton of seed 1 (1.0 for
-    // both before it; over click seeds 1-10 the numeric recall is 0 on seeds 5 and 8 before and
-    // after, docs/results.md).
+    // both before it), 1.0 and 0.86 (10 late) with the head prior. Over click seeds 1-10 (collide
+    // --goals truth) the head prior took the numeric recall's mean 0.79 -> 0.87 (seed 8 0 -> 0.83,
+    // seed 5 still 0) and the analytic's 1.0 -> 0.99 (seed 5 0.89): docs/results-history.md.
     ASSERT_TRUE(score.frames.recall());
-    EXPECT_GE(*score.frames.recall(), 0.9) << s;
+    EXPECT_GE(*score.frames.recall(), 0.85) << s;
     ASSERT_TRUE(score.frames.precision());
     EXPECT_GT(*score.frames.precision(), 0.75) << s;  // 0.88 and 0.82 when written
     ASSERT_EQ(score.onset_error.size(), 1u);

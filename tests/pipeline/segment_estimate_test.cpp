@@ -4,7 +4,8 @@
 // distances, even for a person whose proportions are a population SD off the prior; exact clicks
 // give the exact lengths back; a clearly asymmetric person keeps two lengths; an ankle on the
 // floor is pulled onto it, a lifted one is not; a clicked trunk is pulled over the feet, a clear
-// lean is not; a clicked shoulder line is turned to face the cameras, a clear turn is not.
+// lean is not; a clicked shoulder line is turned to face the cameras, a clear turn is not; a
+// clicked head is pulled over the shoulders, a clear forward head is not.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -371,6 +372,69 @@ TEST(SegmentEstimate, AClickedShoulderLineIsTurnedToFaceTheCamerasAClearTurnKeep
   const SegmentEstimates kept = estimateSegments(turned, {});
   EXPECT_FALSE(kept.shoulders_square);
   EXPECT_NEAR(yawOf(turned, kept), 70.0 * M_PI / 180.0, 1e-6);
+}
+
+// The same person's head: its click is as uncertain along the viewing ray as a shoulder's, and
+// the skeleton's neck -> head segment (the distance from the mid-shoulder point) came out long by
+// the depth difference (on the suite's click seeds 5 and 9 the neck hung 26 / 38 mm under the
+// head goal). The head prior (the head centre over the mid-shoulder point, SD 3 cm) takes the
+// segment's error down by more than half over 200 draws (19.7 -> 7.5 mm RMS); a head 35 cm
+// forward of the shoulders keeps its click (beyond 3 SDs of the prior and the clicks' own depth
+// uncertainty, ~8 cm together).
+TEST(SegmentEstimate, TheClickedHeadIsPulledOverTheShouldersAClearForwardHeadKeepsItsClick) {
+  const StereoCalibration rig = test::testRig();
+  const ik::CalibrationJoints truth = ik::calibrationJointsOf(ik::defaultSkeleton(1.75));
+  StanceClicker clicker(rig, 5);
+  const Eigen::Vector3d mid = 0.5 * (truth.shoulder_left_W + truth.shoulder_right_W);
+  const double true_length = (*truth.head_W - mid).norm();
+  auto joints = [&](const Eigen::Vector3d& head_offset, bool noisy) {
+    ClickedJoints j;
+    const std::array<Eigen::Vector3d, 2> shoulder = {truth.shoulder_left_W, truth.shoulder_right_W};
+    const std::array<Eigen::Vector3d, 2> elbow = {truth.elbow_left_W, truth.elbow_right_W};
+    const std::array<Eigen::Vector3d, 2> wrist = {truth.wrist_left_W, truth.wrist_right_W};
+    for (int s = 0; s < 2; ++s) {
+      j.shoulder[s] = clicker.at(shoulder[s], noisy);
+      j.elbow[s] = clicker.at(elbow[s], noisy);
+      j.wrist[s] = clicker.at(wrist[s], noisy);
+    }
+    j.head = clicker.at(*truth.head_W + head_offset, noisy);
+    return j;
+  };
+  // The neck -> head distance the skeleton gets: the head (with the shoulders' mean shift and its
+  // own) from the mid-shoulder point (with theirs).
+  auto lengthOf = [](const ClickedJoints& j, const SegmentEstimates& e, bool with_head_prior) {
+    const Eigen::Vector3d both = 0.5 * (e.shoulder_shift[0] + e.shoulder_shift[1]);
+    const Eigen::Vector3d shoulders = 0.5 * (j.shoulder[0].p_W + j.shoulder[1].p_W) + both;
+    return (j.head->p_W + both + (with_head_prior ? e.head_shift : Eigen::Vector3d::Zero()) - shoulders)
+        .norm();
+  };
+  double clicked = 0.0, estimated = 0.0;
+  const int draws = 200;
+  for (int i = 0; i < draws; ++i) {
+    const ClickedJoints j = joints(Eigen::Vector3d::Zero(), true);
+    const SegmentEstimates e = estimateSegments(j, {});
+    EXPECT_TRUE(e.head_over_shoulders);
+    EXPECT_NEAR(e.head_shift.z(), 0.0, 1e-12);  // horizontally: the head's height is the stature's
+    clicked += std::pow(lengthOf(j, e, false) - true_length, 2);
+    estimated += std::pow(lengthOf(j, e, true) - true_length, 2);
+  }
+  clicked = std::sqrt(clicked / draws);
+  estimated = std::sqrt(estimated / draws);
+  std::printf("neck -> head length, RMS error of %d click draws: clicked %.1f mm, estimated %.1f mm\n", draws,
+              1e3 * clicked, 1e3 * estimated);
+  EXPECT_GT(clicked, 0.008) << "the clicks' own error";
+  EXPECT_LT(estimated, 0.5 * clicked) << clicked;
+  // A head 35 cm forward of the shoulders (a bow), exactly clicked with the default noise's
+  // uncertainty: kept.
+  const ClickedJoints forward = joints(0.35 * Eigen::Vector3d::UnitX(), false);
+  const SegmentEstimates kept = estimateSegments(forward, {});
+  EXPECT_FALSE(kept.head_over_shoulders);
+  EXPECT_EQ(kept.head_shift, Eigen::Vector3d::Zero());
+  // Without the priors (use_prior false) the head is not moved.
+  SegmentEstimationOptions no_prior;
+  no_prior.use_prior = false;
+  EXPECT_EQ(estimateSegments(joints(Eigen::Vector3d::Zero(), true), no_prior).head_shift,
+            Eigen::Vector3d::Zero());
 }
 
 // A covariance that is not finite (a corrupt clicks file's degenerate triangulation) moves no

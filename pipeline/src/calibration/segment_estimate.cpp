@@ -144,6 +144,42 @@ std::array<Eigen::Vector3d, 2> stanceShifts(const ClickedJoints& c,
   return shift;
 }
 
+// The head prior of a calibration frame (StancePriors::head_*), as one linear update of the
+// clicked head (moved along its own uncertainty, mostly its viewing ray, horizontally) toward
+// standing over the mid-shoulder point, the shoulders as the stance priors left them. The
+// head's depth is as uncertain as a shoulder's (~6 cm), and the skeleton's neck → head segment
+// is the distance from the mid-shoulder point: a head click 6-8 cm off in depth made it 2-4 cm
+// too long, and every posture hung the shoulders that much under the head goal (click seeds 5
+// and 9: the neck 26 / 38 mm low at the calibration frame). A head further than 3 SDs from the
+// prior (a clear forward head) keeps its click. Returns the head's shift (zero when unused).
+Eigen::Vector3d headShift(const ClickedJoints& c, const std::array<Eigen::Vector3d, 2>& shoulder_shift,
+                          const StancePriors& prior, bool& used) {
+  used = false;
+  if (!c.head || !(prior.head_sigma_m > 0.0)) return Eigen::Vector3d::Zero();
+  Eigen::Vector3d left = c.shoulder[0].p_W - c.shoulder[1].p_W;
+  left.z() = 0.0;
+  if (!(left.norm() > 1e-6)) return Eigen::Vector3d::Zero();
+  left.normalize();
+  const Eigen::Vector2d forward(left.y(), -left.x());
+  const Eigen::Vector3d both = 0.5 * (shoulder_shift[0] + shoulder_shift[1]);
+  const Eigen::Vector3d mid = 0.5 * (c.shoulder[0].p_W + c.shoulder[1].p_W) + both;
+  const Eigen::Vector3d head = c.head->p_W + both;
+  const Eigen::Vector2d y = mid.head<2>() + prior.head_forward_m * forward - head.head<2>();
+  const Eigen::Matrix3d& P = c.head->covariance;
+  const Eigen::Matrix3d mid_cov = 0.25 * (c.shoulder[0].covariance + c.shoulder[1].covariance);
+  const Eigen::Matrix2d S = P.topLeftCorner<2, 2>() + mid_cov.topLeftCorner<2, 2>() +
+                            prior.head_sigma_m * prior.head_sigma_m * Eigen::Matrix2d::Identity();
+  const Eigen::LDLT<Eigen::Matrix2d> ldlt(S);
+  if (!y.allFinite() || ldlt.info() != Eigen::Success) return Eigen::Vector3d::Zero();
+  const Eigen::Vector2d w = ldlt.solve(y);
+  if (!w.allFinite() || !(y.dot(w) <= 9.0)) return Eigen::Vector3d::Zero();
+  Eigen::Vector3d shift = P.leftCols<2>() * w;
+  shift.z() = 0.0;
+  if (!shift.allFinite()) return Eigen::Vector3d::Zero();
+  used = true;
+  return shift;
+}
+
 ClickedJoints shifted(ClickedJoints c, const std::array<Eigen::Vector3d, 2>& shift) {
   for (int s = 0; s < 2; ++s) {
     c.shoulder[s].p_W += shift[s];
@@ -261,6 +297,7 @@ SegmentEstimates estimateSegments(const ClickedJoints& clicked, const SegmentEst
   }
   if (options.use_prior)
     e.shoulder_shift = stanceShifts(clicked, e.ankle, p.stance, e.trunk_over_feet, e.shoulders_square);
+  if (options.use_prior) e.head_shift = headShift(clicked, e.shoulder_shift, p.stance, e.head_over_shoulders);
   const LengthPrior thigh{proportions.hip_height_ratio - proportions.knee_height_ratio,
                           p.leg_relative_spread};
   const LengthPrior shank{proportions.knee_height_ratio - proportions.ankle_height_ratio,
@@ -281,7 +318,7 @@ ik::CalibrationJoints withEstimatedLengths(const ik::CalibrationJoints& as_click
     (s == 0 ? clicked.wrist_left_W : clicked.wrist_right_W) += d;
   }
   const Eigen::Vector3d both = 0.5 * (e.shoulder_shift[0] + e.shoulder_shift[1]);
-  if (clicked.head_W) *clicked.head_W += both;
+  if (clicked.head_W) *clicked.head_W += both + e.head_shift;
   if (clicked.back_W) *clicked.back_W += both;
   ik::CalibrationJoints out = clicked;
   const Eigen::Vector3d mid = 0.5 * (clicked.shoulder_left_W + clicked.shoulder_right_W);

@@ -80,7 +80,7 @@ struct LengthPrior {
 // ankles (20 click seeds on squat-pick's stance: 39 mm RMS; the ankles themselves, held by the
 // floor, within 13 mm) and turn the shoulder line up to 17 degrees; the rest posture, the
 // standing CoM over the feet and every posture after it inherit both (squat-pick's pelvis 134-168
-// mm RMS, the shoulders 48-67 mm on every clip, on the worst seeds). Two priors, combined with the
+// mm RMS, the shoulders 48-67 mm on every clip, on the worst seeds). Three priors, combined with the
 // clicks along their uncertainty (as the ankle on the floor):
 // - the trunk over the feet: a person standing at ease holds the shoulder joints nearly over the
 //   ankles (the lateral plumb line of the standing posture runs through the shoulder, hip, knee and
@@ -92,13 +92,24 @@ struct LengthPrior {
 //   23.24 mm (25.76 / 28.93 without the priors); held out 2 cm would have been best
 //   (docs/results-history.md);
 // - facing the cameras, as the step asks: the shoulder line across the cameras' viewing
-//   direction, SD 10 degrees (a judgment: a person asked to face the cameras).
-// A clicked stance further than 3 SDs from a prior (a clear lean or turn) keeps its clicks there.
-// A sigma of 0 turns a prior off.
+//   direction, SD 10 degrees (a judgment: a person asked to face the cameras);
+// - the head over the shoulders: the clicked head's depth is as uncertain as a shoulder's, and the
+//   skeleton's neck -> head segment is its distance from the mid-shoulder point, so a head click
+//   6-8 cm off in depth made it 2-4 cm long and every posture hung the shoulders that much under
+//   the head goal (click seeds 5 and 9 of the suite). The head centre stands over the
+//   mid-shoulder point (the plumb line through the ear and the acromion; the head's centre a
+//   little in front of the ear), head_forward_m in front, SD head_sigma_m per horizontal axis
+//   (3 cm, as the trunk's; not swept). The mean chosen on the tuning subset among 0, 1 and 2 cm,
+//   PIK5 and analytic mean of the nine columns over 10 click seeds: 19.60 / 20.07, 19.58 / 20.03,
+//   19.54 / 20.00 mm (20.65 / 21.70 without the head prior; docs/results-history.md).
+// A clicked stance further than 3 SDs from a prior (a clear lean, turn or forward head) keeps its
+// clicks there. A sigma of 0 turns a prior off.
 struct StancePriors {
   double forward_m = 0.0;
   double forward_sigma_m = 0.03;
   double square_sigma_rad = 0.1745;  // 10 degrees
+  double head_forward_m = 0.02;
+  double head_sigma_m = 0.03;
 };
 
 struct AnthropometricPriors {
@@ -147,6 +158,10 @@ struct SegmentEstimates {
   std::array<Eigen::Vector3d, 2> shoulder_shift = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   bool trunk_over_feet = false;
   bool shoulders_square = false;
+  // What the head prior moves the clicked head by (after the shoulders' mean shift), horizontally,
+  // and whether it was used (a head clicked; not a clear forward head).
+  Eigen::Vector3d head_shift = Eigen::Vector3d::Zero();
+  bool head_over_shoulders = false;
 };
 
 // The clicked joints (ik::Side index): the arms, and the optional head, back, knees and ankles.
