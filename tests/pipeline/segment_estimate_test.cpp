@@ -256,6 +256,20 @@ struct StanceClicker {
     EXPECT_TRUE(c);
     return c.value_or(ClickedPoint{});
   }
+  // The person's shoulders, elbows and wrists, each moved by `offset`.
+  ClickedJoints arms(const ik::CalibrationJoints& truth, bool noisy,
+                     const Eigen::Vector3d& offset = Eigen::Vector3d::Zero()) {
+    ClickedJoints j;
+    const std::array<Eigen::Vector3d, 2> shoulder = {truth.shoulder_left_W, truth.shoulder_right_W};
+    const std::array<Eigen::Vector3d, 2> elbow = {truth.elbow_left_W, truth.elbow_right_W};
+    const std::array<Eigen::Vector3d, 2> wrist = {truth.wrist_left_W, truth.wrist_right_W};
+    for (int s = 0; s < 2; ++s) {
+      j.shoulder[s] = at(shoulder[s] + offset, noisy);
+      j.elbow[s] = at(elbow[s] + offset, noisy);
+      j.wrist[s] = at(wrist[s] + offset, noisy);
+    }
+    return j;
+  }
   const StereoCalibration& rig;
   std::mt19937 rng;
   std::normal_distribution<double> error{0.0, kDefaultClickNoisePx};
@@ -378,7 +392,7 @@ TEST(SegmentEstimate, AClickedShoulderLineIsTurnedToFaceTheCamerasAClearTurnKeep
 // the skeleton's neck -> head segment (the distance from the mid-shoulder point) came out long by
 // the depth difference (on the suite's click seeds 5 and 9 the neck hung 26 / 38 mm under the
 // head goal). The head prior (the head centre over the mid-shoulder point, SD 3 cm) takes the
-// segment's error down by more than half over 200 draws (19.7 -> 7.5 mm RMS); a head 35 cm
+// segment's error down by more than half over 200 draws (19.7 -> 7.7 mm RMS); a head 35 cm
 // forward of the shoulders keeps its click (beyond 3 SDs of the prior and the clicks' own depth
 // uncertainty, ~8 cm together).
 TEST(SegmentEstimate, TheClickedHeadIsPulledOverTheShouldersAClearForwardHeadKeepsItsClick) {
@@ -388,15 +402,7 @@ TEST(SegmentEstimate, TheClickedHeadIsPulledOverTheShouldersAClearForwardHeadKee
   const Eigen::Vector3d mid = 0.5 * (truth.shoulder_left_W + truth.shoulder_right_W);
   const double true_length = (*truth.head_W - mid).norm();
   auto joints = [&](const Eigen::Vector3d& head_offset, bool noisy) {
-    ClickedJoints j;
-    const std::array<Eigen::Vector3d, 2> shoulder = {truth.shoulder_left_W, truth.shoulder_right_W};
-    const std::array<Eigen::Vector3d, 2> elbow = {truth.elbow_left_W, truth.elbow_right_W};
-    const std::array<Eigen::Vector3d, 2> wrist = {truth.wrist_left_W, truth.wrist_right_W};
-    for (int s = 0; s < 2; ++s) {
-      j.shoulder[s] = clicker.at(shoulder[s], noisy);
-      j.elbow[s] = clicker.at(elbow[s], noisy);
-      j.wrist[s] = clicker.at(wrist[s], noisy);
-    }
+    ClickedJoints j = clicker.arms(truth, noisy);
     j.head = clicker.at(*truth.head_W + head_offset, noisy);
     return j;
   };
@@ -443,16 +449,8 @@ TEST(SegmentEstimate, ANonFiniteClickCovarianceLeavesTheStanceAlone) {
   const StereoCalibration rig = test::testRig();
   const ik::CalibrationJoints truth = ik::calibrationJointsOf(ik::defaultSkeleton(1.75));
   StanceClicker clicker(rig, 3);
-  ClickedJoints j;
-  const std::array<Eigen::Vector3d, 2> shoulder = {truth.shoulder_left_W, truth.shoulder_right_W};
-  const std::array<Eigen::Vector3d, 2> elbow = {truth.elbow_left_W, truth.elbow_right_W};
-  const std::array<Eigen::Vector3d, 2> wrist = {truth.wrist_left_W, truth.wrist_right_W};
-  for (int s = 0; s < 2; ++s) {
-    j.shoulder[s] = clicker.at(shoulder[s], true);
-    j.elbow[s] = clicker.at(elbow[s], true);
-    j.wrist[s] = clicker.at(wrist[s], true);
-    j.ankle[s] = clicker.at(*truth.ankle_W[s], true);
-  }
+  ClickedJoints j = clicker.arms(truth, true);
+  for (int s = 0; s < 2; ++s) j.ankle[s] = clicker.at(*truth.ankle_W[s], true);
   j.shoulder[0].covariance(0, 0) = std::numeric_limits<double>::quiet_NaN();
   const SegmentEstimates e = estimateSegments(j, {});
   EXPECT_FALSE(e.trunk_over_feet);
