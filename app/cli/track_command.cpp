@@ -320,7 +320,11 @@ const CommandRegistration registration(30, [](CLI::App& root, const GlobalOption
                                   "Run vision (and IK) headless on a source; per-effector summary and "
                                   "3D error on synthetic clips");
   auto o = std::make_shared<TrackOptions>();
-  cmd->add_option("--source", o->source, "synth:NAME | video:L,R | images:L,R | camera:I,J")->required();
+  cmd->add_option(
+         "--source", o->source,
+         "synth:NAME (a built-in motion) | synth:FILE.bvh (a BVH clip on the performer, its map beside it "
+         "or the CMU names) | video:L,R | images:L,R | camera:I,J")
+      ->required();
   cmd->add_option("--calib", o->calib, "Stereo calibration YAML (not needed for synth:)");
   cmd->add_option("--frames", o->frames, "Stop after this many frames (0: the whole source)")
       ->check(CLI::NonNegativeNumber);

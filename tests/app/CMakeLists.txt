@@ -118,6 +118,10 @@ add_test(NAME app.cli_evaluate_suite_text
          COMMAND reachlab-cli evaluate --suite --seconds 0.2 --resolution 320x240)
 set_tests_properties(app.cli_evaluate_suite_text PROPERTIES LABELS app
   PASS_REGULAR_EXPRESSION "squat-pick +T .*tuning subset, in place \\(issue 17 acceptance\\): [0-9]+ clips.*held out, in place")
+# track on a BVH clip (synth:FILE.bvh): the real person's motion through vision and IK, recorded.
+add_test(NAME app.cli_track_bvh_source
+         COMMAND sh -c "d='${CMAKE_CURRENT_BINARY_DIR}/track_bvh' && mkdir -p \"$d\" && rm -f \"$d/cmu.h5\" && $<TARGET_FILE:reachlab-cli> track --source 'synth:${shared_bvh_dir}/cmu_115_02.bvh' --frames 5 --out \"$d/cmu.h5\" && /usr/bin/python3 -c 'import h5py,sys; f=h5py.File(sys.argv[1]); assert f[\"frames/truth/p_W\"].shape[0]==5, f[\"frames/truth/p_W\"].shape' \"$d/cmu.h5\"")
+set_tests_properties(app.cli_track_bvh_source PROPERTIES LABELS app)
 # The room column (issue 21): every clip also in the textured room, its vision row and summary;
 # beside --background room it is a usage error.
 add_test(NAME app.cli_evaluate_suite_room_column
