@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace reachlab::pipeline {
 namespace {
@@ -71,6 +72,16 @@ std::optional<ClickedPoint> ankleOnFloor(const ClickedPoint& ankle, double heigh
   return out;
 }
 
+// The subject's forward (horizontal, unit): across the clicked shoulder line, toward the
+// cameras for a subject facing them. Absent when the shoulders are clicked one above the other.
+std::optional<Eigen::Vector3d> subjectForward(const ClickedJoints& c) {
+  Eigen::Vector3d left = c.shoulder[0].p_W - c.shoulder[1].p_W;
+  left.z() = 0.0;
+  if (!(left.norm() > 1e-6)) return std::nullopt;
+  left.normalize();
+  return Eigen::Vector3d(left.y(), -left.x(), 0.0);
+}
+
 // The stance priors of a calibration frame (StancePriors), as one linear update of the two
 // clicked shoulders (each moved along its own uncertainty, mostly its viewing ray): the
 // mid-shoulder's offset from the mid-ankle along the subject's forward (across the clicked
@@ -82,11 +93,9 @@ std::array<Eigen::Vector3d, 2> stanceShifts(const ClickedJoints& c,
                                             const StancePriors& prior, bool& over_feet, bool& square) {
   over_feet = square = false;
   std::array<Eigen::Vector3d, 2> shift = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  Eigen::Vector3d left = c.shoulder[0].p_W - c.shoulder[1].p_W;
-  left.z() = 0.0;
-  if (!(left.norm() > 1e-6)) return shift;
-  left.normalize();
-  const Eigen::Vector3d forward(left.y(), -left.x(), 0.0);
+  const std::optional<Eigen::Vector3d> facing = subjectForward(c);
+  if (!facing) return shift;
+  const Eigen::Vector3d& forward = *facing;
   // The viewing direction: the mid-shoulder's most uncertain axis (its viewing ray), horizontal,
   // signed toward the subject's forward.
   const Eigen::Matrix3d mid_cov = 0.25 * (c.shoulder[0].covariance + c.shoulder[1].covariance);
@@ -148,19 +157,16 @@ std::array<Eigen::Vector3d, 2> stanceShifts(const ClickedJoints& c,
 // clicked head (moved along its own uncertainty, mostly its viewing ray, horizontally) toward
 // standing over the mid-shoulder point, the shoulders as the stance priors left them. The
 // head's depth is as uncertain as a shoulder's (~6 cm), and the skeleton's neck → head segment
-// is the distance from the mid-shoulder point: a head click 6-8 cm off in depth made it 2-4 cm
-// too long, and every posture hung the shoulders that much under the head goal (click seeds 5
-// and 9: the neck 26 / 38 mm low at the calibration frame). A head further than 3 SDs from the
-// prior (a clear forward head) keeps its click. Returns the head's shift (zero when unused).
+// is the distance from the mid-shoulder point: a depth difference of the two clicks lengthens it
+// (7.5 cm by 13 mm, 13 cm by 38), and every posture hung the shoulders that much under the head
+// goal (click seeds 5 and 9: the neck 26 / 38 mm low at the calibration frame). A head further than 3 SDs
+// from the prior (a clear forward head) keeps its click. Returns the head's shift (zero when unused).
 Eigen::Vector3d headShift(const ClickedJoints& c, const std::array<Eigen::Vector3d, 2>& shoulder_shift,
                           const StancePriors& prior, bool& used) {
   used = false;
-  if (!c.head || !(prior.head_sigma_m > 0.0)) return Eigen::Vector3d::Zero();
-  Eigen::Vector3d left = c.shoulder[0].p_W - c.shoulder[1].p_W;
-  left.z() = 0.0;
-  if (!(left.norm() > 1e-6)) return Eigen::Vector3d::Zero();
-  left.normalize();
-  const Eigen::Vector2d forward(left.y(), -left.x());
+  const std::optional<Eigen::Vector3d> facing = subjectForward(c);
+  if (!c.head || !(prior.head_sigma_m > 0.0) || !facing) return Eigen::Vector3d::Zero();
+  const Eigen::Vector2d forward = facing->head<2>();
   const Eigen::Vector3d both = 0.5 * (shoulder_shift[0] + shoulder_shift[1]);
   const Eigen::Vector3d mid = 0.5 * (c.shoulder[0].p_W + c.shoulder[1].p_W) + both;
   const Eigen::Vector3d head = c.head->p_W + both;
@@ -295,9 +301,10 @@ SegmentEstimates estimateSegments(const ClickedJoints& clicked, const SegmentEst
       e.ankle_on_floor[s] = true;
     }
   }
-  if (options.use_prior)
+  if (options.use_prior) {
     e.shoulder_shift = stanceShifts(clicked, e.ankle, p.stance, e.trunk_over_feet, e.shoulders_square);
-  if (options.use_prior) e.head_shift = headShift(clicked, e.shoulder_shift, p.stance, e.head_over_shoulders);
+    e.head_shift = headShift(clicked, e.shoulder_shift, p.stance, e.head_over_shoulders);
+  }
   const LengthPrior thigh{proportions.hip_height_ratio - proportions.knee_height_ratio,
                           p.leg_relative_spread};
   const LengthPrior shank{proportions.knee_height_ratio - proportions.ankle_height_ratio,

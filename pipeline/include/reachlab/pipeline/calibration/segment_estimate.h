@@ -94,14 +94,14 @@ struct LengthPrior {
 // - facing the cameras, as the step asks: the shoulder line across the cameras' viewing
 //   direction, SD 10 degrees (a judgment: a person asked to face the cameras);
 // - the head over the shoulders: the clicked head's depth is as uncertain as a shoulder's, and the
-//   skeleton's neck -> head segment is its distance from the mid-shoulder point, so a head click
-//   6-8 cm off in depth made it 2-4 cm long and every posture hung the shoulders that much under
-//   the head goal (click seeds 5 and 9 of the suite). The head centre stands over the
-//   mid-shoulder point (the plumb line through the ear and the acromion; the head's centre a
-//   little in front of the ear), head_forward_m in front, SD head_sigma_m per horizontal axis
-//   (3 cm, as the trunk's; not swept). The mean chosen on the tuning subset among 0, 1 and 2 cm,
-//   PIK5 and analytic mean of the nine columns over 10 click seeds: 19.60 / 20.07, 19.58 / 20.03,
-//   19.54 / 20.00 mm (20.65 / 21.70 without the head prior; docs/results-history.md).
+//   skeleton's neck -> head segment is its distance from the mid-shoulder point, so a depth
+//   difference of the two clicks made it long (7.5 cm by 13 mm, 13 cm by 38) and every posture
+//   hung the shoulders that much under the head goal (click seeds 5 and 9 of the suite: 26 / 38 mm). The head
+//   centre stands over the mid-shoulder point (the plumb line through the ear and the acromion; the head's
+//   centre a little in front of the ear), head_forward_m in front, SD head_sigma_m per horizontal axis (3 cm,
+//   as the trunk's; not swept). The mean chosen on the tuning subset among 0, 1 and 2 cm, PIK5 and analytic
+//   mean of the nine columns over 10 click seeds: 19.60 / 20.07, 19.58 / 20.03, 19.54 / 20.00 mm (20.65
+//   / 21.70 without the head prior; docs/results-history.md).
 // A clicked stance further than 3 SDs from a prior (a clear lean, turn or forward head) keeps its
 // clicks there. A sigma of 0 turns a prior off.
 struct StancePriors {
