@@ -14,6 +14,7 @@
 #include "reachlab/widgets/error_banner.h"
 #include "support/bvh_fixtures.h"
 #include "support/qt_wait.h"
+#include "support/test_paths.h"
 
 namespace reachlab::app {
 namespace {
@@ -25,8 +26,7 @@ struct BakedClip {
 // CMU 115_02 with baked joint orients, and a map that gives its units (1.75 m over the
 // original's standing height): the file of the issue that failed with "got 0.997811".
 BakedClip bakedClip() {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "reachlab_app_bvh_rest_pose";
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = test::processTempDir("app_bvh_rest_pose");
   BakedClip clip{(dir / "baked.bvh").string(), (dir / "baked_units.map").string()};
   pipeline::writeBvh(test::bakeJointOrients(pipeline::readBvh(test::cmuClipPath("cmu_115_02.bvh")), 3),
                      clip.bvh);

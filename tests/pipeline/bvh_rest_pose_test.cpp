@@ -9,11 +9,12 @@
 
 #include "reachlab/pipeline/performer/bvh.h"
 #include "support/bvh_fixtures.h"
+#include "support/test_paths.h"
 
 namespace reachlab::pipeline {
 namespace {
 
-const std::filesystem::path kDir = std::filesystem::temp_directory_path() / "reachlab_bvh_rest_pose_test";
+const std::filesystem::path kDir = test::processTempDir("bvh_rest_pose_test");
 
 std::string written(const BvhClip& clip, const std::string& name) {
   std::filesystem::create_directories(kDir);

@@ -221,8 +221,7 @@ TEST(Bvh, MalformedFilesGiveLineNumberedErrors) {
 }
 
 TEST(Bvh, ASkeletonMapPlaysARenamedClipInGivenUnits) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "reachlab_bvh_map_test";
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = test::processTempDir("bvh_map_test");
   // A CMU clip rewritten with other joint names and played with explicit units: the mapping
   // file must recover the same motion, and the height must follow from the units.
   BvhClip clip = readBvh(cmuClip("cmu_115_02.bvh"));

@@ -6,14 +6,13 @@
 #include <fstream>
 
 #include "reachlab/pipeline/calibration/stereo_calibration.h"
+#include "support/test_paths.h"
 
 namespace reachlab::pipeline {
 namespace {
 
 std::string tempPath(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "reachlab_calibration_badarg";
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  return (test::processTempDir("calibration_badarg") / name).string();
 }
 
 StereoCalibration validRig() {

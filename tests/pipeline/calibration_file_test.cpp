@@ -7,14 +7,13 @@
 #include <random>
 
 #include "reachlab/pipeline/calibration/stereo_calibration.h"
+#include "support/test_paths.h"
 
 namespace reachlab::pipeline {
 namespace {
 
 std::string tempPath(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "reachlab_calibration_file";
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  return (test::processTempDir("calibration_file") / name).string();
 }
 
 cv::Mat randomDistortion(std::mt19937& rng, int count) {

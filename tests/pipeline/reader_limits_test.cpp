@@ -16,14 +16,13 @@
 #include "reachlab/pipeline/scene/scene_file.h"
 #include "reachlab/pipeline/settings/solver_settings_json.h"
 #include "reachlab/pipeline/sources/image_decode.h"
+#include "support/test_paths.h"
 
 namespace reachlab::pipeline {
 namespace {
 
 std::string tempPath(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "reachlab_reader_limits";
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  return (test::processTempDir("reader_limits") / name).string();
 }
 
 std::string write(const std::string& name, const std::string& text) {

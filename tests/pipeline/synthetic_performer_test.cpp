@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "reachlab/pipeline/performer/synthetic_source.h"
+#include "support/test_paths.h"
 
 namespace reachlab::pipeline {
 namespace {
@@ -59,7 +60,7 @@ TEST(StereoRig, SavedAndLoadedLikeARealCalibration) {
   o.distortion = true;
   o.image_size = {320, 240};
   const StereoCalibration rig = makeStereoRig(o);
-  const std::string path = (std::filesystem::temp_directory_path() / "reachlab_synthetic_rig.yml").string();
+  const std::string path = (test::processTempDir("synthetic_performer") / "rig.yml").string();
   saveStereoCalibration(rig, path);
   const StereoCalibration back = loadStereoCalibration(path);
   std::filesystem::remove(path);

@@ -15,16 +15,14 @@
 #include "reachlab/pipeline/frame/frame_result.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
 #include "reachlab/sessions/session_types.h"
+#include "support/test_paths.h"
 
 namespace reachlab::sessions::testing {
 
 // One folder per test process: two checkouts' test runs on one machine (or a rerun beside a
 // run) wrote the same files and failed each other's tests (Reanalysis.BadOptionsAreNamed).
 inline std::string tempPath(const std::string& name) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("reachlab_sessions_tests_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  return (test::processTempDir("sessions_tests") / name).string();
 }
 
 // What a recorder stores about a synthetic source: description, rate, rig and true skeleton.
