@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "reachlab/pipeline/scene/scene_file.h"
+#include "support/test_paths.h"
 
 namespace reachlab::pipeline {
 namespace {
@@ -14,10 +15,7 @@ namespace fs = std::filesystem;
 
 fs::path tempDir() {
   const fs::path dir =
-      fs::temp_directory_path() /
-      ("reachlab_scene_editing_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::remove_all(dir);
+      test::processTempDir("scene_editing") / ::testing::UnitTest::GetInstance()->current_test_info()->name();
   fs::create_directories(dir);
   return dir;
 }

@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "reachlab/ik/collision.h"
+#include "support/test_paths.h"
 
 namespace reachlab::pipeline {
 namespace {
@@ -18,9 +19,7 @@ namespace fs = std::filesystem;
 
 fs::path tempDir() {
   const fs::path dir =
-      fs::temp_directory_path() /
-      ("reachlab_scene_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+      test::processTempDir("scene_test") / ::testing::UnitTest::GetInstance()->current_test_info()->name();
   fs::create_directories(dir);
   return dir;
 }
