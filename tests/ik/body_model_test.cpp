@@ -147,11 +147,13 @@ TEST(BodyModel, HeadLeansByTheNeckFractionOfTheTrunkLean) {
   auto leanOf = [&](const Eigen::Matrix3d& R) { return std::acos(std::clamp((R * up).dot(up), -1.0, 1.0)); };
   EXPECT_NEAR(leanOf(kin_rigid.R_W[index(Joint::Thorax)]), 0.6, 1e-12);
   EXPECT_LT((kin_rigid.R_W[index(Joint::Head)] - kin_rigid.R_W[index(Joint::Thorax)]).norm(), 1e-15);
-  EXPECT_NEAR(leanOf(kin.R_W[index(Joint::Head)]), 0.45 * 0.6, 1e-12);
+  EXPECT_NEAR(leanOf(kin.R_W[index(Joint::Head)]), leaning.options().neck_lean * 0.6, 1e-12);
   // Neck and shoulders do not depend on the head's chain; the head stays neck_to_head away.
   EXPECT_LT((kin.position(Joint::Neck) - kin_rigid.position(Joint::Neck)).norm(), 1e-15);
   EXPECT_NEAR((kin.position(Joint::Head) - kin.position(Joint::Neck)).norm(), skeleton.neck_to_head, 1e-12);
-  EXPECT_GT((kin.position(Joint::Head) - kin_rigid.position(Joint::Head)).norm(), 0.05);
+  // The head's own lean is (1 - neck_lean) of the trunk's short of the rigid one's.
+  EXPECT_GT((kin.position(Joint::Head) - kin_rigid.position(Joint::Head)).norm(),
+            0.9 * skeleton.neck_to_head * (1.0 - leaning.options().neck_lean) * 0.6);
   // The twist is followed fully.
   BodyVector twisted = leaning.restAngles();
   twisted[dofIndex(BodyDof::ThoraxTwist)] = 0.5;

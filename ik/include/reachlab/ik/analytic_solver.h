@@ -60,8 +60,11 @@ struct AnalyticSettings {
   // metres.
   double hand_symmetry_scale = 0.08;
   // Balanced: the neck → head segment leans by this fraction of the thorax's lean (people keep
-  // the eyes level when they bend; 1 = head rigid on the thorax, as the paper's trunk).
-  double neck_lean = 0.45;
+  // the eyes level when they bend; 1 = head rigid on the thorax, as the paper's trunk). Chosen
+  // on the tuning subset (evaluate --suite, 10 click seeds, analytic mean of the nine columns):
+  // 0.25 / 0.45 / 0.65 / 0.75 / 0.85 / 1 gave 23.75 / 20.00 / 18.48 / 18.25 / 18.36 / 19.04 mm
+  // (docs/results-history.md, "How far the head leans with the trunk").
+  double neck_lean = 0.75;
   // Balanced: where the whole-body CoM is put in the horizontal plane, between the measured CoG
   // (0) and the support point (1: static balance, as the numeric IK's CoM task). The frontal
   // stereo pair sees the silhouette centroid's depth poorly, and the centroid weighs the body

@@ -157,12 +157,16 @@ struct BodyModelOptions {
   SegmentMasses segments;   // the Pelvis layout (always the whole body, legs segment by segment)
   // The neck -> head segment leans by this fraction of the trunk's lean (foot, back and thorax
   // flexion and lateral bend; the thorax twist is followed fully): people keep the eyes level
-  // when they bend. The same reflex and value as the analytic solver's balanced trunk
-  // (AnalyticSettings::neck_lean). 1 = head rigid on the thorax (the paper's trunk): the head
-  // goal then pulled the thorax to where a rigid head would be, and the shoulders with it
-  // (PIK shoulders ~30 mm off on forward- and lateral-reach even with true goals).
-  // With mass_model FollowHierarchy the PIK's Paper hierarchy uses 1 (and no clavicle below).
-  double neck_lean = 0.45;
+  // when they bend. The same reflex as the analytic solver's balanced trunk
+  // (AnalyticSettings::neck_lean, its value chosen apart). 1 = head rigid on the thorax (the paper's trunk):
+  // the head goal then pulled the thorax to where a rigid head would be, and the shoulders with it (PIK
+  // shoulders ~30 mm off on forward- and lateral-reach even with true goals). With mass_model FollowHierarchy
+  // the PIK's Paper hierarchy uses 1 (and no clavicle below). Chosen on the tuning subset (evaluate --suite,
+  // 10 click seeds, PIK5 mean of the nine columns): 0.25 / 0.45 / 0.65 / 0.75 / 0.85 / 1 gave 25.07 / 19.54
+  // / 18.81 / 18.80 / 19.26 / 20.46 mm; of the tied 0.65 and 0.75 the one meeting all six targets on more
+  // tuning clips (27 / 26 of 50 clip-seeds; docs/results-history.md, "How far the head leans with the
+  // trunk").
+  double neck_lean = 0.65;
   // The clavicle's elevation (about the calibration forward axis, at the neck) per radian of
   // humerothoracic elevation past clavicle_onset: the shoulder girdle's share of raising the
   // arm, which lifts the shoulder joint 2-3 cm on an arm raised sideways. The same rhythm and
