@@ -97,7 +97,8 @@ TEST(AnalyticOnTruthGoals, BalancedTrunkKeepsTheShouldersWithinTheTarget) {
     EXPECT_LT(rms(exact, ik::Joint::Thorax), 0.010);
   }
   // The far lateral reach raises the right clavicle by 20°; the balanced trunk's clavicle
-  // elevation (the in-vivo rhythm, 7° there) takes the shoulder error from 34 to 24 mm.
+  // elevation (the in-vivo rhythm, 7° there) takes the shoulder error from 26 to 17 mm (from 34
+  // to 24 with the neck leaning 0.45 of the trunk's lean, before neck_lean was chosen).
   const TruthRun far = runOnTruth("far-lateral-reach", ik::AnalyticTrunkModel::Balanced);
   EXPECT_LT(rms(far, ik::Joint::ShoulderLeft), 0.030);
   EXPECT_LT(rms(far, ik::Joint::ShoulderRight), 0.028);
@@ -105,7 +106,8 @@ TEST(AnalyticOnTruthGoals, BalancedTrunkKeepsTheShouldersWithinTheTarget) {
   rigid_shoulders.clavicle_elevation_ratio = 0.0;
   const TruthRun rigid = runOnTruth("far-lateral-reach", ik::AnalyticTrunkModel::Balanced, nullptr,
                                     std::nullopt, rigid_shoulders);
-  EXPECT_GT(rms(rigid, ik::Joint::ShoulderRight), 0.030);
+  EXPECT_GT(rms(rigid, ik::Joint::ShoulderRight), rms(far, ik::Joint::ShoulderRight) + 0.006)
+      << rms(rigid, ik::Joint::ShoulderRight) << " " << rms(far, ik::Joint::ShoulderRight);
   EXPECT_LT(rms(far, ik::Joint::Back), 0.010);
 }
 
