@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "reachlab/pipeline/calibration/segment_estimate.h"
 #include "reachlab/pipeline/performer/simulated_operator.h"
 #include "reachlab/pipeline/performer/synthetic_source.h"
 
@@ -88,8 +89,11 @@ TEST(SimulatedOperator, ExactClicksOnAFrameGiveThatFramesJointsAndThePerformersL
     const PerformerModel& m = source.model();
     EXPECT_NEAR(c.skeleton.upper_arm_length[0], m.length(Bone::UpperArmLeft), 1e-6);
     EXPECT_NEAR(c.skeleton.forearm_length[1], m.length(Bone::ForearmRight), 1e-6);
-    // No height typed in: from the head click, as buildSkeleton estimates it.
-    EXPECT_NEAR(c.skeleton.subject_height, truth.p_W[ik::index(ik::Joint::Head)].z() / 0.936, 1e-6);
+    // No height typed in: from the head click, the head-centre proportion of a stance at ease.
+    EXPECT_NEAR(
+        c.skeleton.subject_height,
+        truth.p_W[ik::index(ik::Joint::Head)].z() / (AnthropometricPriors{}.relaxed_stance_ratio * 0.936),
+        1e-6);
     EXPECT_NE(describe(c).find("frame " + std::to_string(frame)), std::string::npos) << describe(c);
   }
 }
@@ -164,8 +168,10 @@ TEST(SimulatedOperator, ATypedHeightIsTheSkeletonsStatureAndScalesItsPriors) {
   OperatorOptions o;  // default click noise: the lengths lean on the stature's priors
   const OperatorCalibration from_head = clickCalibration(source, o);
   EXPECT_FALSE(from_head.clicks.subject_height.has_value());
-  EXPECT_LT(from_head.skeleton.subject_height, source.model().height - 0.01)
-      << "a person standing at ease holds the head lower than at the measured stature";
+  // From the head click and the relaxed stance's proportion: near the stature, not exact (this
+  // seed's stature came out 9 mm short).
+  EXPECT_NEAR(from_head.skeleton.subject_height, source.model().height, 0.02);
+  EXPECT_LT(from_head.skeleton.subject_height, source.model().height);
 
   o.typed_height_sd_m = 0.0;  // typed exactly
   const OperatorCalibration exact = clickCalibration(source, o);

@@ -221,15 +221,17 @@ std::array<std::optional<ClickedPoint>, 2> hipsOf(const ClickedJoints& c, double
   return hips;
 }
 
-LengthEstimate statureOf(const ClickedJoints& arms, const ik::SkeletonOptions& proportions) {
+LengthEstimate statureOf(const ClickedJoints& arms, const ik::SkeletonOptions& proportions, double relaxed) {
   if (arms.typed_height) return {*arms.typed_height, 0.0};
-  if (arms.head)
-    return {arms.head->p_W.z() / proportions.head_centre_height_ratio,
-            std::sqrt(std::max(0.0, arms.head->covariance(2, 2))) / proportions.head_centre_height_ratio};
+  // The proportions are of the erect stature; the clicked stance stands at ease, `relaxed` of it.
+  if (arms.head) {
+    const double ratio = relaxed * proportions.head_centre_height_ratio;
+    return {arms.head->p_W.z() / ratio, std::sqrt(std::max(0.0, arms.head->covariance(2, 2))) / ratio};
+  }
   const double mid_z = 0.5 * (arms.shoulder[0].p_W.z() + arms.shoulder[1].p_W.z());
   const double var_z = 0.25 * (arms.shoulder[0].covariance(2, 2) + arms.shoulder[1].covariance(2, 2));
-  return {mid_z / proportions.mid_shoulder_height_ratio,
-          std::sqrt(std::max(0.0, var_z)) / proportions.mid_shoulder_height_ratio};
+  const double ratio = relaxed * proportions.mid_shoulder_height_ratio;
+  return {mid_z / ratio, std::sqrt(std::max(0.0, var_z)) / ratio};
 }
 
 }  // namespace
@@ -279,7 +281,7 @@ LengthEstimate measuredLength(const ClickedPoint& a, const ClickedPoint& b) {
 SegmentEstimates estimateSegments(const ClickedJoints& clicked, const SegmentEstimationOptions& options,
                                   const ik::SkeletonOptions& proportions) {
   SegmentEstimates e;
-  e.stature = statureOf(clicked, proportions);
+  e.stature = statureOf(clicked, proportions, options.priors.relaxed_stance_ratio);
   const AnthropometricPriors& p = options.priors;
   e.upper_arm = estimatePair(asOptional(clicked.shoulder), asOptional(clicked.elbow),
                              priorOf(p.upper_arm, e.stature), options);
@@ -347,6 +349,9 @@ ik::CalibrationJoints withEstimatedLengths(const ik::CalibrationJoints& as_click
       along(clicked.elbow_left_W, clicked.wrist_left_W, out.elbow_left_W, e.forearm.fused[0].length);
   out.wrist_right_W =
       along(clicked.elbow_right_W, clicked.wrist_right_W, out.elbow_right_W, e.forearm.fused[1].length);
+  // The estimated stature, so that ik::buildSkeleton does not take it from the head click again
+  // (the erect proportions alone: relaxed_stance_ratio).
+  if (!out.subject_height) out.subject_height = e.stature.length;
   for (int s = 0; s < 2; ++s) {
     if (e.ankle[s] && out.ankle_W[s]) out.ankle_W[s] = e.ankle[s]->p_W;
     if (e.thigh.present[s]) out.thigh_length[s] = e.thigh.fused[s].length;

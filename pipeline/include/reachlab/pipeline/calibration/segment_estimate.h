@@ -113,6 +113,15 @@ struct StancePriors {
 };
 
 struct AnthropometricPriors {
+  // The stature from a clicked head (or shoulders) when none is typed in: the proportions are of
+  // the erect stature a stadiometer measures, and a person standing at ease for the clicks is 1-1.5 %
+  // shorter (Flügel et al. 1988, as cited by the German KAN's guide to body dimensions), so the
+  // clicked height is taken as this fraction of the proportions' one. Over click seeds the
+  // statures from the clicks came out 23.6 mm (1.35 %) short on every clip, the CMU person's too,
+  // and every segment prior scaled from them short with them (an arm 9 mm). Chosen on the tuning
+  // subset among 1, 0.99, 0.985 and 0.98 (docs/results-history.md, "The clicked person stands at
+  // ease"). A typed height is the erect stature as measured and is used as typed.
+  double relaxed_stance_ratio = 0.99;
   LengthPrior upper_arm{0.186, 0.056, 0.0};
   LengthPrior forearm{0.146, 0.063, 0.0};
   LengthPrior shoulder_width{0.259, 0.052, -0.06};
@@ -173,8 +182,8 @@ struct ClickedJoints {
 };
 
 // The estimates above. The stature is the typed height, else the head click's height over
-// options' head_centre_height_ratio, else the mid-shoulder height over
-// mid_shoulder_height_ratio (the same as ik::buildSkeleton), each with the click's vertical SD.
+// priors.relaxed_stance_ratio x proportions' head_centre_height_ratio, else the mid-shoulder
+// height over relaxed_stance_ratio x mid_shoulder_height_ratio, each with the click's vertical SD.
 SegmentEstimates estimateSegments(const ClickedJoints& clicked, const SegmentEstimationOptions& options,
                                   const ik::SkeletonOptions& proportions = {});
 
@@ -183,7 +192,8 @@ SegmentEstimates estimateSegments(const ClickedJoints& clicked, const SegmentEst
 // shoulders symmetric about their clicked mid-point, each elbow along shoulder → clicked elbow,
 // each wrist along elbow → clicked wrist; the ankles on the floor where the estimate put them,
 // the thigh and shank lengths given to ik::buildSkeleton (which bends the rest knee toward the
-// clicked one). Everything else as clicked.
+// clicked one), the estimated stature as the subject height (unless one was typed). Everything
+// else as clicked.
 ik::CalibrationJoints withEstimatedLengths(const ik::CalibrationJoints& clicked, const SegmentEstimates& e);
 
 }  // namespace reachlab::pipeline
