@@ -35,7 +35,8 @@ TEST(CollisionEvaluation, ForwardReachIntoTheCubeIsFoundOnTimeByBothSolvers) {
     // --goals truth) the head prior took the numeric recall's mean 0.79 -> 0.87 (seed 8 0 -> 0.83,
     // seed 5 still 0) and the analytic's 1.0 -> 0.99 (seed 5 0.89): docs/results-history.md.
     // The neck leaning 0.75 / 0.65 of the trunk (chosen on the tuning subset) moved seed 1 to 0.96
-    // and 0.75 (18 late), the ten seeds' means to 0.97 and 0.85.
+    // and 0.75 (18 late), the ten seeds' means to 0.97 and 0.85; the stature at ease to 0.95 and
+    // 0.96 (the true body, with the clicked skeleton's radii, 73 frames in), means 0.96 and 0.87.
     ASSERT_TRUE(score.frames.recall());
     EXPECT_GE(*score.frames.recall(), 0.7) << s;
     ASSERT_TRUE(score.frames.precision());
