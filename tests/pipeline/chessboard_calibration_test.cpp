@@ -29,8 +29,7 @@ std::string samplePath(const std::string& name) {
   if (fs::exists(plain)) return plain.string();
   const fs::path gz = plain.string() + ".gz";
   if (!fs::exists(gz)) return {};
-  const fs::path dir = fs::path(testing::TempDir()) / "reachlab_opencv_samples";
-  fs::create_directories(dir);
+  const fs::path dir = test::processTempDir("opencv_samples");
   const fs::path out = dir / name;
   if (!fs::exists(out)) {
     const std::string command = "gzip -dc '" + gz.string() + "' > '" + out.string() + "'";
@@ -131,7 +130,7 @@ TEST_F(OpenCvChessboards, RmsEqualsDirectStereoCalibrateOnTheSameCorners) {
 
 TEST_F(OpenCvChessboards, CalibratedFileRoundTripsAndTriangulatesTheBoard) {
   const StereoCalibrationReport report = calibrateStereoFromChessboards(pairs, options);
-  const std::string path = (fs::path(testing::TempDir()) / "reachlab_opencv_calib.yml").string();
+  const std::string path = (test::processTempDir("opencv_calib") / "calib.yml").string();
   saveStereoCalibration(report.calib, path);
   const StereoCalibration loaded = loadStereoCalibration(path);
   EXPECT_EQ(loaded.image_size, report.calib.image_size);

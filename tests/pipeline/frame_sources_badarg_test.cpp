@@ -8,6 +8,7 @@
 #include "reachlab/pipeline/sources/frame_source_spec.h"
 #include "sources/image_folder_source.h"
 #include "sources/video_pair_source.h"
+#include "support/test_paths.h"
 
 namespace reachlab::pipeline {
 namespace {
@@ -43,7 +44,7 @@ TEST(FrameSourceSpecBadArg, UnknownKindListsTheKnownOnes) {
 }
 
 TEST(ImageFolderSourceBadArg, DifferentCountsNameTheFirstUnpairedFile) {
-  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "reachlab_sources_badarg";
+  const std::filesystem::path dir = test::processTempDir("sources_badarg");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir / "L");
   std::filesystem::create_directories(dir / "R");
@@ -62,8 +63,7 @@ TEST(ImageFolderSourceBadArg, DifferentCountsNameTheFirstUnpairedFile) {
 }
 
 TEST(VideoPairSourceBadArg, AFileThatIsNotVideoIsNamed) {
-  const std::filesystem::path dir =
-      std::filesystem::path(testing::TempDir()) / "reachlab_sources_badarg_video";
+  const std::filesystem::path dir = test::processTempDir("sources_badarg_video");
   std::filesystem::create_directories(dir);
   std::ofstream((dir / "left.avi").string()) << "not a video";
   std::ofstream((dir / "right.avi").string()) << "not a video either";

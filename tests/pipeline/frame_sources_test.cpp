@@ -15,6 +15,7 @@
 #include "sources/image_folder_source.h"
 #include "sources/video_pair_source.h"
 #include "support/mat_allocation_counter.h"
+#include "support/test_paths.h"
 
 namespace reachlab::pipeline {
 namespace {
@@ -22,7 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) / ("reachlab_sources_" + name);
+  const fs::path dir = test::processTempDir("sources") / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
