@@ -72,6 +72,33 @@ TEST(CollisionStage, TruthReportUsesTheSameGeometryAsTheDirectQuery) {
   }
 }
 
+// The truth body is the performer's own: its sizes are its skeleton's, not the clicked one's.
+TEST(CollisionStage, TheTruthBodyTakesItsOwnSkeletonsSizes) {
+  const ik::Skeleton clicked = ik::defaultSkeleton(1.5), performer = ik::defaultSkeleton(1.95);
+  const ik::Scene scene = loadScene("side-box");
+  CollisionStage stage(scene, clicked);
+  stage.setTruthSkeleton(performer);
+  stage.setSkeleton(clicked);  // a new calibration keeps the truth's sizes
+  ik::CollisionWorld world(scene);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> j(-0.3, 0.3);
+  int differ = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    FrameResult frame;
+    GroundTruth truth;
+    truth.p_W = performer.rest_W;
+    for (std::size_t i = 1; i < ik::kJointCount; ++i) truth.p_W[i] += Eigen::Vector3d(j(rng), j(rng), j(rng));
+    frame.truth = truth;
+    stage.process(frame);
+    ik::CollisionReport own, clicked_sizes;
+    world.query(ik::bodyGeometryOf(truth.p_W, ik::bodySizesFor(performer)), own);
+    world.query(ik::bodyGeometryOf(truth.p_W, ik::bodySizesFor(clicked)), clicked_sizes);
+    EXPECT_DOUBLE_EQ(frame.collision_truth.min_distance, own.min_distance);
+    differ += own.min_distance != clicked_sizes.min_distance;
+  }
+  EXPECT_GT(differ, 100) << "the two skeletons' sizes must tell the bodies apart";
+}
+
 TEST(CollisionStage, ProcessDoesNotAllocateAfterWarmUp) {
   const ik::Skeleton skeleton = ik::defaultSkeleton(1.75);
   CollisionStage stage(loadScene("workbench"), skeleton);

@@ -49,7 +49,8 @@ CollisionClip playClip(const std::string& motion, const CollisionEvaluationOptio
   const ik::Skeleton skeleton = clickCalibration(source, clicking).skeleton;
   if (!stage) stage = std::make_shared<CollisionStage>(scene, skeleton);
   stage->setSkeleton(skeleton);
-  std::optional<ik::AnalyticSolver> analytic;  // truth goals: the solvers called directly
+  stage->setTruthSkeleton(source.trueSkeleton());  // the performer's own body is the truth
+  std::optional<ik::AnalyticSolver> analytic;      // truth goals: the solvers called directly
   std::optional<ik::PikSolver> numeric;
   BuiltPipeline built;
   if (!options.vision_goals) {

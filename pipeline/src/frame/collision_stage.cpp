@@ -31,6 +31,10 @@ void CollisionStage::setSkeleton(const ik::Skeleton& skeleton) {
   sizes_ = ik::bodySizesFor(skeleton);
 }
 
+void CollisionStage::setTruthSkeleton(const ik::Skeleton& truth) {
+  truth_sizes_ = ik::bodySizesFor(truth);
+}
+
 void CollisionStage::setThresholds(const ik::CollisionSettings& collision, const ik::ReachSettings& reach) {
   if (collision.near_miss_distance != settings_.collision.near_miss_distance) {
     world_ = ik::CollisionWorld(scene_, collision);
@@ -60,7 +64,7 @@ void CollisionStage::checkCollisions(FrameResult& result) noexcept {
   check(result.numeric, result.collision_numeric);
   result.collision_truth = ik::CollisionReport{};
   if (settings_.check_truth && result.truth)
-    world_.query(ik::bodyGeometryOf(result.truth->p_W, sizes_), result.collision_truth);
+    world_.query(ik::bodyGeometryOf(result.truth->p_W, truthBodySizes()), result.collision_truth);
 }
 
 void CollisionStage::tagReach(FrameResult& result) noexcept {

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <utility>
 
 #include "reachlab/ik/body_geometry.h"
@@ -45,6 +46,10 @@ class CollisionStage {
   // the clouds. Throws like the constructor; call between frames.
   void setScene(const ik::Scene& scene);
   void setSkeleton(const ik::Skeleton& skeleton);
+  // The ground-truth body's own segment sizes (a synthetic performer's true skeleton). Without
+  // one the truth body takes the solvers' (clicked) sizes, and a change of the clicked stature
+  // moved the "true" collisions (behind-cube 71 -> 73 frames for 1.7 cm of stature).
+  void setTruthSkeleton(const ik::Skeleton& truth);
   void clearClouds();
   // New thresholds (PipelineSettings::collision / ::reach): rebuilds the world when the near-miss
   // distance changed and re-bins the clouds' samples when the voxel size did; call between frames.
@@ -53,6 +58,7 @@ class CollisionStage {
 
   const ik::Scene& scene() const { return scene_; }
   const ik::BodySizes& bodySizes() const { return sizes_; }
+  const ik::BodySizes& truthBodySizes() const { return truth_sizes_ ? *truth_sizes_ : sizes_; }
   const ik::ReachCloud& cloud(ik::SolverKind solver) const {
     return solver == ik::SolverKind::Analytic ? analytic_cloud_ : numeric_cloud_;
   }
@@ -64,6 +70,7 @@ class CollisionStage {
   ik::Scene scene_;
   CollisionStageSettings settings_;
   ik::BodySizes sizes_;
+  std::optional<ik::BodySizes> truth_sizes_;
   ik::CollisionWorld world_;
   ik::ReachCloud analytic_cloud_;
   ik::ReachCloud numeric_cloud_;
