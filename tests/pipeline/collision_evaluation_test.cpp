@@ -36,7 +36,7 @@ TEST(CollisionEvaluation, ForwardReachIntoTheCubeIsFoundOnTimeByBothSolvers) {
     // seed 5 still 0) and the analytic's 1.0 -> 0.99 (seed 5 0.89): docs/results-history.md.
     // The neck leaning 0.75 / 0.65 of the trunk (chosen on the tuning subset) moved seed 1 to 0.96
     // and 0.75 (18 late), the ten seeds' means to 0.97 and 0.85; the stature at ease to 0.95 and
-    // 0.96 (the true body, with the clicked skeleton's radii, 73 frames in), means 0.96 and 0.87.
+    // 0.96 (the true body, in its own sizes, 73 frames in), means 0.96 and 0.87.
     ASSERT_TRUE(score.frames.recall());
     EXPECT_GE(*score.frames.recall(), 0.7) << s;
     ASSERT_TRUE(score.frames.precision());
