@@ -20,6 +20,15 @@ ik::Posture restPosture(const ik::Skeleton& s, ik::SolverKind kind) {
   return p;
 }
 
+// A true body: the skeleton's rest joints, each but the foot moved up to 30 cm per axis.
+GroundTruth jostled(const ik::Skeleton& skeleton, std::mt19937& rng) {
+  std::uniform_real_distribution<double> j(-0.3, 0.3);
+  GroundTruth truth;
+  truth.p_W = skeleton.rest_W;
+  for (std::size_t i = 1; i < ik::kJointCount; ++i) truth.p_W[i] += Eigen::Vector3d(j(rng), j(rng), j(rng));
+  return truth;
+}
+
 TEST(CollisionStage, FlagsTheHipsInTheBehindCubeAndTagsTheWrists) {
   const ik::Skeleton skeleton = ik::defaultSkeleton(1.75);
   CollisionStage stage(loadScene("behind-cube"), skeleton);
@@ -54,12 +63,9 @@ TEST(CollisionStage, TruthReportUsesTheSameGeometryAsTheDirectQuery) {
   CollisionStage stage(scene, skeleton);
   ik::CollisionWorld world(scene);
   std::mt19937 rng(4);
-  std::uniform_real_distribution<double> j(-0.3, 0.3);
   for (int trial = 0; trial < 100; ++trial) {
     FrameResult frame;
-    GroundTruth truth;
-    truth.p_W = skeleton.rest_W;
-    for (std::size_t i = 1; i < ik::kJointCount; ++i) truth.p_W[i] += Eigen::Vector3d(j(rng), j(rng), j(rng));
+    const GroundTruth truth = jostled(skeleton, rng);
     frame.truth = truth;
     stage.process(frame);
     ik::CollisionReport direct;
@@ -81,13 +87,10 @@ TEST(CollisionStage, TheTruthBodyTakesItsOwnSkeletonsSizes) {
   stage.setSkeleton(clicked);  // a new calibration keeps the truth's sizes
   ik::CollisionWorld world(scene);
   std::mt19937 rng(5);
-  std::uniform_real_distribution<double> j(-0.3, 0.3);
   int differ = 0;
   for (int trial = 0; trial < 200; ++trial) {
     FrameResult frame;
-    GroundTruth truth;
-    truth.p_W = performer.rest_W;
-    for (std::size_t i = 1; i < ik::kJointCount; ++i) truth.p_W[i] += Eigen::Vector3d(j(rng), j(rng), j(rng));
+    const GroundTruth truth = jostled(performer, rng);
     frame.truth = truth;
     stage.process(frame);
     ik::CollisionReport own, clicked_sizes;
