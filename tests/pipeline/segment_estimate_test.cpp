@@ -256,17 +256,16 @@ struct StanceClicker {
     EXPECT_TRUE(c);
     return c.value_or(ClickedPoint{});
   }
-  // The person's shoulders, elbows and wrists, each moved by `offset`.
-  ClickedJoints arms(const ik::CalibrationJoints& truth, bool noisy,
-                     const Eigen::Vector3d& offset = Eigen::Vector3d::Zero()) {
+  // The person's shoulders, elbows and wrists.
+  ClickedJoints arms(const ik::CalibrationJoints& truth, bool noisy) {
     ClickedJoints j;
     const std::array<Eigen::Vector3d, 2> shoulder = {truth.shoulder_left_W, truth.shoulder_right_W};
     const std::array<Eigen::Vector3d, 2> elbow = {truth.elbow_left_W, truth.elbow_right_W};
     const std::array<Eigen::Vector3d, 2> wrist = {truth.wrist_left_W, truth.wrist_right_W};
     for (int s = 0; s < 2; ++s) {
-      j.shoulder[s] = at(shoulder[s] + offset, noisy);
-      j.elbow[s] = at(elbow[s] + offset, noisy);
-      j.wrist[s] = at(wrist[s] + offset, noisy);
+      j.shoulder[s] = at(shoulder[s], noisy);
+      j.elbow[s] = at(elbow[s], noisy);
+      j.wrist[s] = at(wrist[s], noisy);
     }
     return j;
   }

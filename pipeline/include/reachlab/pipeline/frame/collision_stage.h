@@ -48,7 +48,7 @@ class CollisionStage {
   void setSkeleton(const ik::Skeleton& skeleton);
   // The ground-truth body's own segment sizes (a synthetic performer's true skeleton). Without
   // one the truth body takes the solvers' (clicked) sizes, and a change of the clicked stature
-  // moved the "true" collisions (behind-cube 71 -> 73 frames for 1.7 cm of stature).
+  // moved the "true" collisions (behind-cube 71 -> 73 frames for 2.5 cm of stature).
   void setTruthSkeleton(const ik::Skeleton& truth);
   void clearClouds();
   // New thresholds (PipelineSettings::collision / ::reach): rebuilds the world when the near-miss

@@ -5,9 +5,8 @@
 // the only place the evaluation's solvers learn anything from the ground truth.
 #pragma once
 
-#include <optional>
-
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "reachlab/ik/skeleton.h"
@@ -35,9 +34,8 @@ struct OperatorOptions {
   bool clicked_lengths = false;
   // The operator types the subject's measured stature into the step's "Subject height" field
   // (as an engineer who measured the person does): the value typed, metres. Absent: no height is
-  // typed and the head click's height gives it. The priors of the segment lengths then scale with
-  // the typed stature instead of the head's height in the clicked stance, which a person standing
-  // at ease (soft knees) holds ~1 % lower than at the measured stature.
+  // typed and the head click's height gives it (AnthropometricPriors::relaxed_stance_ratio). The
+  // priors of the segment lengths then scale with the typed stature instead of that estimate.
   std::optional<double> typed_height_m;
   // On a synthetic source: type the performer's true height plus a Gaussian error of this SD
   // (metres, drawn from `seed`), as typed_height_m; negative: none typed.
