@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include "drawn_scene.h"
 #include "reachlab/ik/body_mass.h"
 #include "reachlab/pipeline/vision/silhouette_centroid.h"
@@ -179,19 +181,22 @@ class FixedPostureSolver : public ik::PostureSolver {
   ik::Posture m_posture;
 };
 
-// The CoG goal is the silhouette centroid minus the last posture's arm bias (and the raw
-// centroid stays in the vision result); with the correction off it goes as measured.
+// The CoG goal is the silhouette centroid minus the last posture's bias, across the line of sight
+// and (depth_correction) along it (and the raw centroid stays in the vision result); with the
+// correction off it goes as measured.
 TEST(FramePipeline, TheCogGoalLosesTheLastPosturesSilhouetteBias) {
-  for (bool correct : {true, false}) {
-    SCOPED_TRACE(correct);
+  for (auto [correct, depth] : {std::pair{true, true}, std::pair{true, false}, std::pair{false, true}}) {
+    SCOPED_TRACE(::testing::Message() << "area " << correct << " depth " << depth);
     PipelineSettings settings;
     settings.solvers.mode = SolverMode::Analytic;
     settings.cog.area_correction = correct;
+    settings.cog.depth_correction = depth;
     auto solver = std::make_unique<FixedPostureSolver>(test::drawnSkeleton());
     FixedPostureSolver* s = solver.get();
     FramePipeline pipeline(test::drawnRig(), test::drawnSkeleton(), settings, std::move(solver), nullptr);
     SilhouetteCentroidModel model(test::drawnRig(), ik::bodySizesFor(test::drawnSkeleton()));
-    const Eigen::Vector3d bias = *model.centroidBias(s->posture());
+    const Eigen::Vector3d bias = *model.centroidBias(
+        s->posture(), depth ? CentroidBiasParts::ArmsAcrossAndBodyDepth : CentroidBiasParts::ArmsAcrossSight);
     ASSERT_GT(bias.y(), 0.005);  // the raised left arm
     DrawnSource source(3);
     StereoFrame frame;

@@ -18,6 +18,7 @@ TEST(PipelineSettings, JsonRoundTripKeepsEveryField) {
   s.wrists.use_major_axis = false;
   s.cog.enabled = false;
   s.cog.area_correction = false;
+  s.cog.depth_correction = false;
   s.solvers.mode = SolverMode::Numeric;
   const PipelineSettings r = settingsFromJson(settingsToJson(s));
   EXPECT_EQ(settingsToJson(r), settingsToJson(s));
@@ -26,6 +27,17 @@ TEST(PipelineSettings, JsonRoundTripKeepsEveryField) {
   EXPECT_EQ(r.solvers.mode, SolverMode::Numeric);
   EXPECT_FALSE(r.wrists.use_major_axis);
   EXPECT_FALSE(r.cog.area_correction);
+  EXPECT_FALSE(r.cog.depth_correction);
+}
+
+// Settings recorded before the CoG's depth correction existed have a "cog" without it: they are
+// read as they ran, without it; a file without "cog" at all takes the default (on).
+TEST(PipelineSettings, ACogWithoutDepthCorrectionIsReadAsRecordedWithoutIt) {
+  EXPECT_FALSE(
+      settingsFromJson(R"({"cog": {"enabled": true, "area_correction": true}})").cog.depth_correction);
+  EXPECT_TRUE(settingsFromJson(R"({"cog": {"depth_correction": true}})").cog.depth_correction);
+  EXPECT_TRUE(settingsFromJson("{}").cog.depth_correction);
+  EXPECT_TRUE(PipelineSettings{}.cog.depth_correction);
 }
 
 TEST(PipelineSettings, MissingFieldsKeepDefaults) {

@@ -2,6 +2,7 @@
 // centre, for the arms (the light limbs that are large in the image).
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "reachlab/ik/body_mass.h"
@@ -36,6 +37,21 @@ void raiseSideways(ik::Posture& p, const ik::Skeleton& skeleton, ik::Side side) 
       shoulder + out * (skeleton.upper_arm_length[s] + skeleton.forearm_length[s]) * Eigen::Vector3d::UnitY();
 }
 
+constexpr CentroidBiasParts kArms = CentroidBiasParts::ArmsAcrossSight;
+constexpr CentroidBiasParts kWhole = CentroidBiasParts::ArmsAcrossAndBodyDepth;
+
+// Everything above the hips turned forward about the hips' axis by `angle`, toward the cameras
+// (a bow from the hips); the arms go with the trunk.
+void bow(ik::Posture& p, double angle) {
+  const Eigen::Vector3d hips =
+      0.5 * (p.p_W[ik::index(ik::Joint::HipLeft)] + p.p_W[ik::index(ik::Joint::HipRight)]);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  for (ik::Joint joint : {ik::Joint::Back, ik::Joint::Thorax, ik::Joint::Neck, ik::Joint::Head,
+                          ik::Joint::ShoulderLeft, ik::Joint::ShoulderRight, ik::Joint::ElbowLeft,
+                          ik::Joint::ElbowRight, ik::Joint::WristLeft, ik::Joint::WristRight})
+    p.p_W[ik::index(joint)] = hips + R * (p.p_W[ik::index(joint)] - hips);
+}
+
 struct Fixture {
   PerformerModel performer = makePerformerModel(1.75);
   ik::Skeleton skeleton = trueSkeleton(performer);
@@ -47,7 +63,7 @@ TEST(SilhouetteCentroid, ARaisedArmPullsTheCentroidTowardItHangingArmsDoNot) {
   Fixture f;
   ik::Posture rest = standing(f.skeleton);
   setCom(rest, f.skeleton.subject_height);
-  const std::optional<Eigen::Vector3d> hanging = f.model.centroidBias(rest);
+  const std::optional<Eigen::Vector3d> hanging = f.model.centroidBias(rest, kArms);
   ASSERT_TRUE(hanging);
   EXPECT_LT(std::abs(hanging->y()), 0.003) << "symmetric arms, no sideways bias";
 
@@ -56,8 +72,8 @@ TEST(SilhouetteCentroid, ARaisedArmPullsTheCentroidTowardItHangingArmsDoNot) {
   raiseSideways(right, f.skeleton, ik::Side::Right);
   setCom(left, f.skeleton.subject_height);
   setCom(right, f.skeleton.subject_height);
-  const std::optional<Eigen::Vector3d> to_left = f.model.centroidBias(left);
-  const std::optional<Eigen::Vector3d> to_right = f.model.centroidBias(right);
+  const std::optional<Eigen::Vector3d> to_left = f.model.centroidBias(left, kArms);
+  const std::optional<Eigen::Vector3d> to_right = f.model.centroidBias(right, kArms);
   ASSERT_TRUE(to_left && to_right);
   // An arm is 5 % of the mass but ~10 % of the frontal silhouette out there: 1-4 cm.
   EXPECT_GT(to_left->y(), 0.01);
@@ -67,6 +83,35 @@ TEST(SilhouetteCentroid, ARaisedArmPullsTheCentroidTowardItHangingArmsDoNot) {
   // Across the line of sight only: nothing along it.
   const Eigen::Vector3d eye = 0.5 * (f.rig.X_WCl.translation() + f.rig.X_WCr().translation());
   EXPECT_LT(std::abs(to_left->dot((left.com_W + *to_left - eye).normalized())), 0.002);
+}
+
+// A bow toward the cameras moves the triangulated centroid's depth far ahead of the mass (the
+// trunk is large in both images and the disparity of the two centroids is not that of one
+// point); ArmsAcrossAndBodyDepth draws that, ArmsAcrossSight leaves it out.
+TEST(SilhouetteCentroid, ABowTowardTheCamerasPutsTheCentroidAheadOfTheMass) {
+  Fixture f;
+  const Eigen::Vector3d eye = 0.5 * (f.rig.X_WCl.translation() + f.rig.X_WCr().translation());
+  const auto depth = [&](const ik::Posture& p, const Eigen::Vector3d& bias) {
+    // Toward the cameras positive.
+    return -bias.dot((p.com_W + bias - eye).normalized());
+  };
+  ik::Posture upright = standing(f.skeleton);
+  setCom(upright, f.skeleton.subject_height);
+  ik::Posture bowed = standing(f.skeleton);
+  bow(bowed, 60.0 * 3.14159265358979 / 180.0);
+  setCom(bowed, f.skeleton.subject_height);
+  ASSERT_GT(bowed.com_W.x(), upright.com_W.x() + 0.05) << "the rig looks along -x at the body";
+  const std::optional<Eigen::Vector3d> upright_bias = f.model.centroidBias(upright, kWhole);
+  const std::optional<Eigen::Vector3d> bowed_bias = f.model.centroidBias(bowed, kWhole);
+  const std::optional<Eigen::Vector3d> bowed_across = f.model.centroidBias(bowed, kArms);
+  ASSERT_TRUE(upright_bias && bowed_bias && bowed_across);
+  EXPECT_LT(std::abs(depth(upright, *upright_bias)), 0.03) << "upright: a few centimetres at most";
+  EXPECT_GT(depth(bowed, *bowed_bias) - depth(upright, *upright_bias), 0.05) << "bowed: well ahead";
+  EXPECT_LT(std::abs(depth(bowed, *bowed_across)), 0.002) << "across only: nothing along the sight";
+  // The part across the line of sight is the same in both.
+  const Eigen::Vector3d sight = (bowed.com_W + *bowed_bias - eye).normalized();
+  const Eigen::Vector3d whole_across = *bowed_bias - bowed_bias->dot(sight) * sight;
+  EXPECT_LT((whole_across - *bowed_across).norm(), 0.002);
 }
 
 TEST(SilhouetteCentroid, TheBodysPlaceHardlyFeedsBack) {
@@ -79,11 +124,11 @@ TEST(SilhouetteCentroid, TheBodysPlaceHardlyFeedsBack) {
   ik::Posture p = standing(f.skeleton);
   raiseSideways(p, f.skeleton, ik::Side::Left);
   setCom(p, f.skeleton.subject_height);
-  const Eigen::Vector3d here = *f.model.centroidBias(p);
+  const Eigen::Vector3d here = *f.model.centroidBias(p, kArms);
   ik::Posture moved = p;
   for (Eigen::Vector3d& joint : moved.p_W) joint.y() += 0.04;
   setCom(moved, f.skeleton.subject_height);
-  EXPECT_LT((*f.model.centroidBias(moved) - here).norm(), 0.002);
+  EXPECT_LT((*f.model.centroidBias(moved, kArms) - here).norm(), 0.002);
   ik::Posture under = p;
   for (std::size_t j = 0; j < ik::kJointCount; ++j) {
     const auto joint = static_cast<ik::Joint>(j);
@@ -92,7 +137,7 @@ TEST(SilhouetteCentroid, TheBodysPlaceHardlyFeedsBack) {
       under.p_W[j].y() += 0.04;
   }
   setCom(under, f.skeleton.subject_height);
-  EXPECT_LT((*f.model.centroidBias(under) - here).norm(), 0.3 * 0.04);  // loop gain below 0.3
+  EXPECT_LT((*f.model.centroidBias(under, kArms) - here).norm(), 0.3 * 0.04);  // loop gain below 0.3
 }
 
 TEST(SilhouetteCentroid, NoImageSizeOrNoPostureGivesNoBiasAndNothingAllocatesPerCall) {
@@ -101,20 +146,20 @@ TEST(SilhouetteCentroid, NoImageSizeOrNoPostureGivesNoBiasAndNothingAllocatesPer
   setCom(p, f.skeleton.subject_height);
   ik::Posture invalid = p;
   invalid.valid = false;
-  EXPECT_FALSE(f.model.centroidBias(invalid));
+  EXPECT_FALSE(f.model.centroidBias(invalid, kWhole));
   StereoCalibration unsized = f.rig;
   unsized.image_size = cv::Size(0, 0);
   SilhouetteCentroidModel blind(unsized, ik::bodySizesFor(f.skeleton));
-  EXPECT_FALSE(blind.centroidBias(p));
+  EXPECT_FALSE(blind.centroidBias(p, kArms));
   EXPECT_THROW(SilhouetteCentroidModel(f.rig, ik::bodySizesFor(f.skeleton), 0), std::invalid_argument);
   // A body out of the cameras' view leaves no pixel.
   ik::Posture away = p;
   for (Eigen::Vector3d& joint : away.p_W) joint.z() += 50.0;
   away.com_W.z() += 50.0;
-  EXPECT_FALSE(f.model.centroidBias(away));
-  f.model.centroidBias(p);  // warm
+  EXPECT_FALSE(f.model.centroidBias(away, kWhole));
+  f.model.centroidBias(p, kWhole);  // warm
   test::AllocationScope scope;
-  for (int i = 0; i < 10; ++i) f.model.centroidBias(p);
+  for (int i = 0; i < 10; ++i) f.model.centroidBias(p, kWhole);
   EXPECT_EQ(scope.count(), 0u);
 }
 

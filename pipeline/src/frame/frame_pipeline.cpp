@@ -53,8 +53,8 @@ void FramePipeline::process(const StereoFrame& frame, FrameResult& result) {
   const Clock::time_point t1 = Clock::now();
   result.timings.vision_us = microseconds(t0, t1);
 
-  // The goals carry the CoG as a mass centre: the silhouette's area-weighting bias, predicted
-  // from the last posture, comes off (the raw centroid stays in result.vision.cog_W).
+  // The goals carry the CoG as a mass centre: the silhouette's area-weighting and depth bias,
+  // predicted from the last posture, comes off (the raw centroid stays in result.vision.cog_W).
   if (result.goals.cog_W && m_cog_bias && m_settings.cog.area_correction) *result.goals.cog_W -= *m_cog_bias;
 
   const SolverMode mode = m_settings.solvers.mode;
@@ -79,7 +79,9 @@ void FramePipeline::process(const StereoFrame& frame, FrameResult& result) {
   // from; drawn only while vision measures a CoG at all).
   m_cog_bias.reset();
   if (elbows && m_settings.cog.enabled && m_settings.cog.area_correction)
-    m_cog_bias = m_centroid_model.centroidBias(*elbows);
+    m_cog_bias = m_centroid_model.centroidBias(*elbows, m_settings.cog.depth_correction
+                                                            ? CentroidBiasParts::ArmsAcrossAndBodyDepth
+                                                            : CentroidBiasParts::ArmsAcrossSight);
   if (elbows)
     m_vision.setElbows({elbows->position(ik::Joint::ElbowLeft), elbows->position(ik::Joint::ElbowRight)});
   // The elbow cue's circles hang from these shoulders: PIK first, its shoulders were measured

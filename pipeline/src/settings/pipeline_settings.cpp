@@ -125,6 +125,10 @@ void read(const json& j, PipelineSettings& s) {
     ObjectReader r(*o, "cog");
     r.boolean("enabled", s.cog.enabled);
     r.boolean("area_correction", s.cog.area_correction);
+    // Every writer has written "cog"; those before "depth_correction" (2026-12-25) corrected
+    // only across the line of sight, so a "cog" without it is read as that.
+    s.cog.depth_correction = false;
+    r.boolean("depth_correction", s.cog.depth_correction);
     r.finish();
   }
   if (const json* o = root.object("solvers")) {
@@ -198,7 +202,9 @@ json write(const PipelineSettings& s) {
                {"step_dead_band_m", s.feet.step_dead_band_m},
                {"hold_frames", s.feet.hold_frames},
                {"heel_rise_threshold_m", s.feet.heel_rise_threshold_m}};
-  j["cog"] = {{"enabled", s.cog.enabled}, {"area_correction", s.cog.area_correction}};
+  j["cog"] = {{"enabled", s.cog.enabled},
+              {"area_correction", s.cog.area_correction},
+              {"depth_correction", s.cog.depth_correction}};
   j["solvers"] = {{"mode", kSolverModeNames[static_cast<std::size_t>(s.solvers.mode)]}};
   j["collision"] = {{"near_miss_distance", s.collision.near_miss_distance}};
   j["reach"] = {{"residual_threshold", s.reach.residual_threshold},

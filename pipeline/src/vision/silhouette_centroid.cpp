@@ -130,7 +130,8 @@ std::optional<Eigen::Vector3d> SilhouetteCentroidModel::triangulatedCentroid() {
   return t.p_W;
 }
 
-std::optional<Eigen::Vector3d> SilhouetteCentroidModel::centroidBias(const ik::Posture& posture) {
+std::optional<Eigen::Vector3d> SilhouetteCentroidModel::centroidBias(const ik::Posture& posture,
+                                                                     CentroidBiasParts parts) {
   if (m_width == 0 || !posture.valid || !posture.com_W.allFinite()) return std::nullopt;
   using ik::BodyPart;
   const ik::BodyGeometry body = ik::bodyGeometryOf(posture, m_sizes);
@@ -169,11 +170,17 @@ std::optional<Eigen::Vector3d> SilhouetteCentroidModel::centroidBias(const ik::P
   const double arm = m_arm_mass;  // each arm, fraction of the body
   const Eigen::Vector3d body_mass = (posture.com_W - arm * arms_mass) / (1.0 - 2.0 * arm);
   const Eigen::Vector3d bias = (*with_arms - *without_arms) - (posture.com_W - body_mass);
-  // Across the line of sight only: the pair measures the centroid's depth from a few pixels of
-  // disparity, and the model's capsules are not the body's depth profile.
   const Eigen::Vector3d eye = 0.5 * (m_calib.X_WCl.translation() + m_calib.X_WCr().translation());
   const Eigen::Vector3d sight = (*with_arms - eye).normalized();
-  return Eigen::Vector3d(bias - bias.dot(sight) * sight);
+  const Eigen::Vector3d across = bias - bias.dot(sight) * sight;
+  if (parts == CentroidBiasParts::ArmsAcrossSight) return across;
+  // Along the line of sight the whole body's, not the arms' alone: the depth comes from a few
+  // pixels of disparity between two silhouettes that are not views of one point, and a trunk or
+  // thighs turned toward the cameras move it most (the armless body's centroid is its mass
+  // centre across the sight, not along it). The capsules are not the body's depth profile, but
+  // they bend as it does: on the built-in bows and squats the measured CoG's depth error falls
+  // from 131-143 to 28-41 mm RMS.
+  return Eigen::Vector3d(across + (*with_arms - posture.com_W).dot(sight) * sight);
 }
 
 }  // namespace reachlab::pipeline

@@ -133,6 +133,12 @@ struct CogSettings {
   // arm raised sideways is light but large in the image. Chosen on the tuning subset (worst
   // CoM 25.9 -> 23.4, pelvis 44.3 -> 38.2, shoulders 37.0 -> 36.6 mm; docs/results-history.md).
   bool area_correction = true;
+  // With area_correction, also take off the whole posture's bias along the cameras' line of
+  // sight, the centroid's depth (CentroidBiasParts::ArmsAcrossAndBodyDepth): a squat or a bow
+  // moves the silhouette centroid 20 cm ahead of the CoM. Chosen on the tuning subset (ten
+  // click seeds, mean of the nine RMS columns: analytic 18.11 -> 16.73 mm; docs/results.md).
+  // Off in settings written before it existed (a reanalysis repeats what was recorded).
+  bool depth_correction = true;
 };
 
 enum class SolverMode : int { None = 0, Analytic = 1, Numeric = 2, Both = 3 };

@@ -3,7 +3,11 @@
 // area, not its mass. An arm raised sideways is thin and light but large in the image, so the
 // centroid moves 2-4 cm further toward it than the CoM does. Drawing the model's own silhouette
 // in both views and triangulating its centroid the same way gives that bias for the posture;
-// the pipeline takes it off the measured CoG before the solvers balance on it.
+// the pipeline takes it off the measured CoG before the solvers balance on it. Along the line of
+// sight the pair measures the centroid's depth from the two silhouettes' disparity, and a body
+// that bends toward the cameras moves it far ahead of the mass: the thighs of a squat, the
+// trunk of a bow (squat-pick and bend-low-shelf: 21-23 cm at the bottom, the CoM over the feet).
+// The whole drawn body's depth bias takes that off too.
 #pragma once
 
 #include <Eigen/Core>
@@ -19,6 +23,14 @@
 
 namespace reachlab::pipeline {
 
+// Which parts of the bias centroidBias draws.
+enum class CentroidBiasParts {
+  // Across the line of sight, the arms' share alone (their image area against their mass).
+  ArmsAcrossSight,
+  // That, and along the line of sight the whole silhouette's centroid depth against the CoM's.
+  ArmsAcrossAndBodyDepth,
+};
+
 class SilhouetteCentroidModel {
  public:
   // Draws at 1/`downscale` of the calibration's image size (4: 160x120 for 640x480). Allocates
@@ -27,11 +39,13 @@ class SilhouetteCentroidModel {
   SilhouetteCentroidModel(const StereoCalibration& calib, const ik::BodySizes& sizes, int downscale = 4);
 
   // The triangulated centroid of the posture's silhouette in both views minus the posture's CoM
-  // (com_W), across the line of sight from the pair (the depth part dropped), metres, world
-  // frame: the arms' share of it (their image area against their mass, relative to the armless
-  // body, whose centroid is taken as its mass centre). nullopt when the posture is invalid or its silhouette
-  // leaves no pixel in a view. Parts outside the image are clipped as the camera clips them. No allocation.
-  std::optional<Eigen::Vector3d> centroidBias(const ik::Posture& posture);
+  // (com_W), metres, world frame. Across the line of sight from the pair: the arms' share of it
+  // (their image area against their mass, relative to the armless body, whose centroid is taken
+  // as its mass centre). Along it (with ArmsAcrossAndBodyDepth, else 0): the whole drawn body's
+  // centroid depth minus the CoM's. nullopt when the posture is invalid or its silhouette leaves
+  // no pixel in a view. Parts outside the image are clipped as the camera clips them. No
+  // allocation.
+  std::optional<Eigen::Vector3d> centroidBias(const ik::Posture& posture, CentroidBiasParts parts);
 
   // The centroid in pixels (full resolution) of the posture's silhouette in view 0 (left) or 1,
   // as drawn by the last centroidBias call; for tests.
