@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -205,6 +206,42 @@ TEST(SegmentEstimate, AClearlyAsymmetricPersonKeepsTwoLengths) {
   for (int i = 0; i < draws; ++i)
     pooled += clickPerson(rig, symmetric, 0.3, rng).segmentLengths()->forearm_pooled;
   EXPECT_GE(pooled, draws * 8 / 10);
+}
+
+// The hips are placed by the proportions, not clicked: a thigh from them to an exactly clicked
+// knee is uncertain by the hip model's error (hip_centre_sigma_m). Mid-stride (CMU 12_01's first
+// frame) the knees stand at heights the standing hips do not explain, and the thighs from exact
+// clicks came out 1.154 apart, which buildSkeleton refuses (over 1.15): now they lean on each
+// other and on the prior. Without the hip model's error they are the clicked distances.
+TEST(SegmentEstimate, ThighsFromTheModelsHipsCarryItsErrorEvenWithExactClicks) {
+  const ik::CalibrationJoints truth = ik::calibrationJointsOf(ik::defaultSkeleton(1.75));
+  const auto exact = [](const Eigen::Vector3d& p) { return ClickedPoint{p, Eigen::Matrix3d::Zero()}; };
+  ClickedJoints j;
+  j.shoulder = {exact(truth.shoulder_left_W), exact(truth.shoulder_right_W)};
+  j.elbow = {exact(truth.elbow_left_W), exact(truth.elbow_right_W)};
+  j.wrist = {exact(truth.wrist_left_W), exact(truth.wrist_right_W)};
+  j.head = exact(*truth.head_W);
+  // One knee forward and up (the swing leg), the other back and down (the stance leg).
+  j.knee[0] = exact(*truth.knee_W[0] + Eigen::Vector3d(0.18, 0.0, 0.07));
+  j.knee[1] = exact(*truth.knee_W[1] + Eigen::Vector3d(-0.08, 0.0, -0.05));
+  SegmentEstimationOptions options;
+  options.click_sigma_px = 0.0;
+  const auto ratio = [](const std::array<LengthEstimate, 2>& l) {
+    return std::max(l[0].length, l[1].length) / std::min(l[0].length, l[1].length);
+  };
+  const SegmentEstimates e = estimateSegments(j, options);
+  ASSERT_TRUE(e.thigh.present[0] && e.thigh.present[1]);
+  ASSERT_GT(ratio(e.thigh.clicked), 1.15) << "the clicked thighs are further apart than a skeleton allows";
+  EXPECT_GT(e.thigh.measured[0].sigma, 0.015) << "the hip model's error is in the thigh";
+  EXPECT_LT(ratio(e.thigh.fused), 1.12);
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_GT(e.thigh.fused[s].length, std::min(e.thigh.clicked[0].length, e.thigh.clicked[1].length));
+    EXPECT_LT(e.thigh.fused[s].length, std::max(e.thigh.clicked[0].length, e.thigh.clicked[1].length));
+  }
+  options.priors.hip_centre_sigma_m = 0.0;
+  const SegmentEstimates sure = estimateSegments(j, options);
+  EXPECT_FALSE(sure.thigh.pooled);
+  for (int s = 0; s < 2; ++s) EXPECT_NEAR(sure.thigh.fused[s].length, sure.thigh.clicked[s].length, 1e-9);
 }
 
 TEST(SegmentEstimate, AnAnkleOnTheFloorIsPulledOntoItALiftedOneKeepsItsClick) {

@@ -199,8 +199,9 @@ ClickedJoints shifted(ClickedJoints c, const std::array<Eigen::Vector3d, 2>& shi
 }
 
 // The hips as ik::buildSkeleton hangs them from the back joint (clicked, or below the
-// mid-shoulder point), with the uncertainty of what they hang from.
-std::array<std::optional<ClickedPoint>, 2> hipsOf(const ClickedJoints& c, double stature,
+// mid-shoulder point), with the uncertainty of what they hang from and of the hip model's
+// placement (`hip_sigma`, per axis, each side's own).
+std::array<std::optional<ClickedPoint>, 2> hipsOf(const ClickedJoints& c, double stature, double hip_sigma,
                                                   const ik::SkeletonOptions& proportions) {
   ClickedPoint back;
   if (c.back) {
@@ -217,7 +218,7 @@ std::array<std::optional<ClickedPoint>, 2> hipsOf(const ClickedJoints& c, double
   std::array<std::optional<ClickedPoint>, 2> hips;
   for (int s = 0; s < 2; ++s)
     hips[s] = ClickedPoint{ik::restHipCentre(back.p_W, left, stature, static_cast<ik::Side>(s), proportions),
-                           back.covariance};
+                           back.covariance + hip_sigma * hip_sigma * Eigen::Matrix3d::Identity()};
   return hips;
 }
 
@@ -311,8 +312,9 @@ SegmentEstimates estimateSegments(const ClickedJoints& clicked, const SegmentEst
                           p.leg_relative_spread};
   const LengthPrior shank{proportions.knee_height_ratio - proportions.ankle_height_ratio,
                           p.leg_relative_spread};
-  e.thigh = estimatePair(hipsOf(shifted(clicked, e.shoulder_shift), e.stature.length, proportions),
-                         clicked.knee, priorOf(thigh, e.stature), options);
+  e.thigh = estimatePair(
+      hipsOf(shifted(clicked, e.shoulder_shift), e.stature.length, p.hip_centre_sigma_m, proportions),
+      clicked.knee, priorOf(thigh, e.stature), options);
   e.shank = estimatePair(clicked.knee, e.ankle, priorOf(shank, e.stature), options);
   return e;
 }

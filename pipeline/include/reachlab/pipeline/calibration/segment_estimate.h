@@ -126,6 +126,15 @@ struct AnthropometricPriors {
   LengthPrior forearm{0.146, 0.063, 0.0};
   LengthPrior shoulder_width{0.259, 0.052, -0.06};
   double leg_relative_spread = 0.058;
+  // The hip joint centres are not clicked: buildSkeleton places them from the back joint by the
+  // proportions, so a thigh measured from them to a clicked knee carries that model's error too,
+  // standard deviation per axis, metres. Without it a thigh from exact clicks was "measured" to
+  // the millimetre however far the person's pelvis was from the model's: a mid-stride calibration
+  // frame (CMU 12_01's first) gave thighs 1.154 apart, which ik::buildSkeleton refuses (over
+  // 1.15), instead of pooling them and leaning on the prior. 2 cm is a judgment, not swept:
+  // hip-centre prediction from pelvic landmarks is reported 1-3 cm off against imaging
+  // (Harrington et al. 2007, J Biomech 40:595), and these hips have no pelvic landmark at all.
+  double hip_centre_sigma_m = 0.02;
   double ankle_height_sigma_m = 0.006;
   StancePriors stance;
 };
