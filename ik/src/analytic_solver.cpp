@@ -9,6 +9,7 @@
 #include "analytic_trunk_geometry.h"
 #include "fast_atan2.h"
 #include "reachlab/ik/legs.h"
+#include "reachlab/ik/shoulder_girdle.h"
 
 namespace reachlab::ik {
 namespace {
@@ -51,13 +52,6 @@ Eigen::Matrix3d rotationFromEuler(const std::array<double, 3>& e) {
           Eigen::AngleAxisd(e[2], Eigen::Vector3d::UnitZ()))
       .toRotationMatrix();
 }
-
-// Balanced: how far the shoulder girdle may carry a shoulder toward a wrist goal beyond the
-// straight arm's reach, metres. The girdle protracts, elevates and depresses the shoulder by
-// several centimetres (the clavicle turns 15–30° about the sternoclavicular joint), and a
-// nearly straight arm (a hanging one, a far reach) puts its goal just out of reach whenever the
-// trunk places the shoulder a centimetre too far from it.
-constexpr double kGirdleReach = 0.03;
 
 }  // namespace
 
@@ -487,9 +481,8 @@ bool AnalyticSolver::solveArms(const EffectorGoals& goals) {
     if (goal) {
       Eigen::Vector3d& shoulder_W = m_posture.p_W[index(shoulderOf(side))];
       if (m_settings.trunk_model == AnalyticTrunkModel::Balanced) {
-        const Eigen::Vector3d to_goal = *goal - shoulder_W;
-        const double distance = to_goal.norm(), excess = distance - m_reach_max[s];
-        if (excess > 0.0) shoulder_W += (std::min(excess, kGirdleReach) / distance) * to_goal;
+        // Balanced: the shoulder girdle carries the shoulder toward a goal beyond the arm.
+        shoulder_W += girdleShift(shoulder_W, *goal, m_reach_max[s]);
       }
       const Eigen::Vector3d goal_T = m_R_WT.transpose() * (*goal - shoulder_W);
       // The observed elbow, when given, in the same shoulder-relative trunk axes.

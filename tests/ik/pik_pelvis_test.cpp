@@ -9,6 +9,7 @@
 
 #include "pik_test_support.h"
 #include "reachlab/ik/pik_solver.h"
+#include "reachlab/ik/shoulder_girdle.h"
 #include "tiptoe_goals.h"
 
 namespace reachlab::ik {
@@ -182,6 +183,52 @@ TEST(PikPelvis, AWristGoalOutOfReachIsReachedTowardAndTheBodySettles) {
   EXPECT_LT(spread, 2e-3);
   EXPECT_LT(chased, 2e-3);
   EXPECT_EQ(chased_status, SolveStatus::Unreachable);
+}
+
+// A wrist goal just beyond the straight arm (a clicked arm a centimetre or two short): the
+// shoulder girdle, which the body model has no dof for, carries the posture's shoulder and arm
+// up to kGirdleReach toward it, as the analytic solver's, and the goal counts as reached; a goal
+// further than that is met kGirdleReach closer than the arm alone reaches, and is Unreachable.
+// The solver's own kinematics (the next frame's start) are the arm's alone.
+TEST(PikPelvis, TheShoulderGirdleCarriesTheArmUpToItsReachBeyondIt) {
+  const Skeleton sk = defaultSkeleton(1.75);
+  for (const double beyond : {0.02, 0.08}) {
+    SCOPED_TRACE(beyond);
+    PikSolver solver(sk, pelvisSettings());
+    EffectorGoals goals = standingGoals(sk, solver);
+    const Eigen::Vector3d shoulder = solver.kinematics().position(Joint::ShoulderRight);
+    const Eigen::Vector3d down = (*goals.wrist_right_W - shoulder).normalized();
+    goals.wrist_right_W = shoulder + (solver.model().armLength(Side::Right) + beyond) * down;
+    for (int frame = 0; frame < 30; ++frame) solver.solve(goals);
+    const Posture& p = solver.solve(goals);
+    const BodyKinematics& kin = solver.kinematics();
+    const double arm_alone = (kin.position(Joint::WristRight) - *goals.wrist_right_W).norm();
+    const double with_girdle = (p.position(Joint::WristRight) - *goals.wrist_right_W).norm();
+    const Eigen::Vector3d shift = p.position(Joint::ShoulderRight) - kin.position(Joint::ShoulderRight);
+    EXPECT_NEAR((p.position(Joint::WristRight) - kin.position(Joint::WristRight) - shift).norm(), 0.0, 1e-12)
+        << "the arm moves with its shoulder";
+    EXPECT_LE(shift.norm(), kGirdleReach + 1e-12);
+    EXPECT_NEAR((p.com_W - kin.com_W - solver.model().options().segments.arm * shift).norm(), 0.0, 1e-12);
+    EXPECT_EQ(p.position(Joint::ShoulderLeft), kin.position(Joint::ShoulderLeft)) << "within reach: no shift";
+    if (beyond < kGirdleReach) {
+      EXPECT_LT(with_girdle, 2e-3) << "arm alone " << arm_alone;
+      EXPECT_NE(p.stats.status, SolveStatus::Unreachable);
+    } else {
+      EXPECT_GT(arm_alone, kGirdleReach + 0.01) << "the trunk did not take it all";
+      EXPECT_NEAR(arm_alone - with_girdle, kGirdleReach, 1e-9);
+      EXPECT_EQ(p.stats.status, SolveStatus::Unreachable);
+    }
+  }
+  // The virtual foot (and the Paper hierarchy on it) chases the goal: no girdle.
+  PikSettings virtual_foot;
+  virtual_foot.body.layout = BodyLayout::VirtualFoot;
+  PikSolver paper(sk, virtual_foot);
+  EffectorGoals goals = standingGoals(sk, paper);
+  const Eigen::Vector3d shoulder = paper.kinematics().position(Joint::ShoulderRight);
+  goals.wrist_right_W = shoulder + (paper.model().armLength(Side::Right) + 0.02) *
+                                       (*goals.wrist_right_W - shoulder).normalized();
+  const Posture& p = paper.solve(goals);
+  EXPECT_EQ(p.position(Joint::ShoulderRight), paper.kinematics().position(Joint::ShoulderRight));
 }
 
 // A hanging arm is nearly straight: its elbow moves ~sqrt(2 δ · upper · fore / arm) off the
