@@ -9,7 +9,7 @@
 #include "analytic_trunk_geometry.h"
 #include "fast_atan2.h"
 #include "reachlab/ik/legs.h"
-#include "reachlab/ik/shoulder_girdle.h"
+#include "shoulder_girdle.h"
 
 namespace reachlab::ik {
 namespace {

@@ -3,7 +3,7 @@
 #include "balance.h"
 #include "pik_task_config.h"
 #include "reachlab/ik/enum_names.h"
-#include "reachlab/ik/shoulder_girdle.h"
+#include "shoulder_girdle.h"
 
 #include <algorithm>
 #include <chrono>

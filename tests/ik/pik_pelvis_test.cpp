@@ -9,7 +9,7 @@
 
 #include "pik_test_support.h"
 #include "reachlab/ik/pik_solver.h"
-#include "reachlab/ik/shoulder_girdle.h"
+#include "shoulder_girdle.h"
 #include "tiptoe_goals.h"
 
 namespace reachlab::ik {

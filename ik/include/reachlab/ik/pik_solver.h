@@ -132,7 +132,7 @@ struct PikSettings {
   // at arm's length toward it (on the wrists' level), and what the arm cannot reach is asked of
   // the shoulder on the trunk level (in the null space of balance, the wrists and the head); the
   // posture's shoulder is then carried up to kGirdleReach further toward it by the shoulder girdle
-  // (shoulder_girdle.h, as the analytic solver's; not a dof, so the next frame starts from the arm's
+  // (ik/src/shoulder_girdle.h, as the analytic solver's; not a dof, so the next frame starts from the arm's
   // own reach), and a goal beyond that too says Unreachable. The girdle took the PIK5 tuning mean of
   // the nine columns from 18.09 to 17.76 mm over ten click seeds (held out 33.45 -> 32.98),
   // forward-reach's left wrist on seed 1 from 28.1 to 19.7. Tracking, not predicting: a vision wrist the
