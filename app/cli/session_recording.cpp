@@ -81,6 +81,7 @@ RecordingSummary recordSession(RecordingRequest request) {
   spec.numeric = pik;
   spec.background = request.background;
   spec.scene = request.scene;
+  spec.truth_skeleton = source->truthSkeleton();
   pipeline::BuiltPipeline built;
   try {
     built = pipeline::buildFramePipeline(spec);

@@ -202,6 +202,7 @@ void runLive(const TrackOptions& o, std::unique_ptr<FrameSource> source, const S
   spec.settings = settings;
   spec.background = background;
   spec.scene = scene;
+  spec.truth_skeleton = source->truthSkeleton();
   spec.numeric = pikSettingsOf(o);
   BuiltPipeline built;
   try {

@@ -55,6 +55,7 @@ OpenedPipeline openPipeline(const widgets::SourceRequest& request,
                             const PipelineCalibration& calibrated) {
   OpenedPipeline opened;
   ik::Skeleton skeleton = ik::defaultSkeleton();
+  std::optional<ik::Skeleton> truth_skeleton;  // synthetic sources: the performer's own
   if (request.kind == widgets::SourceKind::Synthetic || request.kind == widgets::SourceKind::Bvh) {
     pipeline::SyntheticSourceOptions options;
     options.motion = request.kind == widgets::SourceKind::Bvh ? request.path_a : request.motion;
@@ -75,6 +76,7 @@ OpenedPipeline openPipeline(const widgets::SourceRequest& request,
     }
     // What an operator clicks on a frame of the clip (the calibration flow redoes it by hand).
     skeleton = pipeline::clickCalibration(*source, request.calibration).skeleton;
+    truth_skeleton = source->truthSkeleton();
     opened.calibration = source->calibration();
     opened.source = std::move(source);
   } else {
@@ -125,6 +127,7 @@ OpenedPipeline openPipeline(const widgets::SourceRequest& request,
   // The same collision and reach stages as the CLI's --scene (checks timed into collision_us,
   // tagging into reach_us), with the pipeline settings' thresholds. The chain keeps it alive.
   spec.scene = scene;
+  spec.truth_skeleton = truth_skeleton;
   pipeline::BuiltPipeline built = pipeline::buildFramePipeline(spec, std::move(analytic), std::move(numeric));
   if (!built.background_problem.empty()) {
     opened.background_problem = built.background_problem;

@@ -6,6 +6,8 @@
 
 #include <random>
 
+#include "reachlab/pipeline/frame/pipeline_builder.h"
+#include "reachlab/pipeline/performer/synthetic_source.h"
 #include "reachlab/pipeline/scene/scene_file.h"
 #include "support/allocation_counter.h"
 
@@ -100,6 +102,30 @@ TEST(CollisionStage, TheTruthBodyTakesItsOwnSkeletonsSizes) {
     differ += own.min_distance != clicked_sizes.min_distance;
   }
   EXPECT_GT(differ, 100) << "the two skeletons' sizes must tell the bodies apart";
+}
+
+// The live sites (the workstation, track, the recorder) build the stage through
+// buildFramePipeline: the source's truth skeleton (a synthetic performer's) reaches the stage;
+// without one the truth takes the clicked sizes. A file or camera source knows no truth skeleton.
+TEST(CollisionStage, ThePipelineBuilderHandsTheSourcesTruthSkeletonToTheStage) {
+  const ik::Skeleton clicked = ik::defaultSkeleton(1.5);
+  SyntheticSourceOptions options;
+  options.motion = "forward-reach";
+  const SyntheticSource source(options);
+  const std::optional<ik::Skeleton> performer = source.truthSkeleton();
+  ASSERT_TRUE(performer);
+  EXPECT_EQ(performer->subject_height, source.trueSkeleton().subject_height);
+  PipelineSpec spec;
+  spec.calibration = source.rig();
+  spec.skeleton = clicked;
+  spec.scene = loadScene("behind-cube");
+  spec.truth_skeleton = performer;
+  const BuiltPipeline built = buildFramePipeline(spec);
+  ASSERT_TRUE(built.collision);
+  EXPECT_EQ(built.collision->truthBodySizes().radius, ik::bodySizesFor(*performer).radius);
+  EXPECT_NE(built.collision->truthBodySizes().radius, ik::bodySizesFor(clicked).radius);
+  spec.truth_skeleton.reset();
+  EXPECT_EQ(buildFramePipeline(spec).collision->truthBodySizes().radius, ik::bodySizesFor(clicked).radius);
 }
 
 TEST(CollisionStage, ProcessDoesNotAllocateAfterWarmUp) {

@@ -27,6 +27,7 @@ BuiltPipeline buildFramePipeline(const PipelineSpec& spec, std::unique_ptr<ik::P
   } else if (spec.scene) {
     built.collision = addCollisionStages(*built.pipeline, *spec.scene, spec.skeleton, spec.collision);
   }
+  if (built.collision && spec.truth_skeleton) built.collision->setTruthSkeleton(*spec.truth_skeleton);
   return built;
 }
 

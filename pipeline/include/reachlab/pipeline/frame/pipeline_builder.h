@@ -35,6 +35,9 @@ struct PipelineSpec {
   std::optional<ik::Scene> scene;
   CollisionStageSettings collision;
   std::shared_ptr<CollisionStage> shared_stage;
+  // The skeleton of the body the frames' truth belongs to (FrameSource::truthSkeleton): the
+  // collision stage's true body takes its segment sizes, not `skeleton`'s clicked ones.
+  std::optional<ik::Skeleton> truth_skeleton;
 };
 
 struct BuiltPipeline {

@@ -70,6 +70,7 @@ class SyntheticSource final : public FrameSource {
   // the body, clicked exactly), for comparing a calibrated skeleton with the model.
   ik::CalibrationJoints trueCalibration() const { return trueCalibrationJoints(m_model); }
   ik::Skeleton trueSkeleton() const { return pipeline::trueSkeleton(m_model); }
+  std::optional<ik::Skeleton> truthSkeleton() const override { return trueSkeleton(); }
 
  private:
   double motionTime(std::int64_t index) const;  // where in the motion frame `index` is

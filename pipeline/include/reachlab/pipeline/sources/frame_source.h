@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "reachlab/ik/skeleton.h"
 #include "reachlab/pipeline/calibration/stereo_calibration.h"
 #include "reachlab/pipeline/sources/stereo_frame.h"
 
@@ -38,6 +39,9 @@ class FrameSource {
   virtual std::optional<StereoCalibration> calibration() const { return std::nullopt; }
   // Nominal frame rate, frames per second (0 when unknown).
   virtual double frameRate() const { return 0.0; }
+  // The skeleton of the body whose true joints the frames carry (StereoFrame::truth), when the
+  // source knows it: the synthetic performer's own segment sizes, not the clicked ones.
+  virtual std::optional<ik::Skeleton> truthSkeleton() const { return std::nullopt; }
 };
 
 }  // namespace reachlab::pipeline
