@@ -135,7 +135,7 @@ struct PikSettings {
   // (ik/src/shoulder_girdle.h, as the analytic solver's; not a dof, so the next frame starts from the arm's
   // own reach), and a goal beyond that too says Unreachable. The girdle took the PIK5 tuning mean of
   // the nine columns from 18.09 to 17.76 mm over ten click seeds (held out 33.45 -> 32.98),
-  // forward-reach's left wrist on seed 1 from 28.1 to 19.7. Tracking, not predicting: a vision wrist the
+  // forward-reach's left wrist on seed 1 from 28.3 to 6.8 mm. Tracking, not predicting: a vision wrist the
   // clicked arm cannot reach is mostly an arm a few millimetres short, or a goal that jumped, and chasing it
   // at the wrists' level with the floating pelvis and the back folded the legged body (a goal
   // 1.7 m away: back flexion 1 rad, pelvis 0.27 m back; the posture cycled 0.2 m from frame to

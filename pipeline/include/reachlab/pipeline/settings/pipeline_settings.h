@@ -135,8 +135,9 @@ struct CogSettings {
   bool area_correction = true;
   // With area_correction, also take off the whole posture's bias along the cameras' line of
   // sight, the centroid's depth (CentroidBiasParts::ArmsAcrossAndBodyDepth): a squat or a bow
-  // moves the silhouette centroid 20 cm ahead of the CoM. Chosen on the tuning subset (ten
-  // click seeds, mean of the nine RMS columns: analytic 18.11 -> 16.73 mm; docs/results.md).
+  // moves the silhouette centroid 20 cm ahead of the CoM. On, chosen on the tuning subset (ten
+  // click seeds, mean of the nine RMS columns: analytic 18.11 -> 16.73 mm, PIK5 18.31 -> 18.20;
+  // docs/results-history.md, "The PIK's shoulder girdle; ...").
   // Off in settings written before it existed (a reanalysis repeats what was recorded).
   bool depth_correction = true;
 };
