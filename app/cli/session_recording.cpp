@@ -66,6 +66,7 @@ RecordingSummary recordSession(RecordingRequest request) {
   meta.frame_rate = source->frameRate();
   meta.calibration = *calibration;
   meta.skeleton = skeleton;
+  meta.truth_skeleton = source->truthSkeleton();
   meta.settings_json["pipeline"] = pipeline::settingsToJson(request.settings);
   meta.settings_json["analytic"] = pipeline::analyticSettingsToJson(analytic);
   meta.settings_json["pik"] = pipeline::pikSettingsToJson(pik);

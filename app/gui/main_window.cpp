@@ -287,6 +287,7 @@ void MainWindow::closePipeline(const QString& why) {
 void MainWindow::adoptPipeline(OpenedPipeline& opened) {
   m_calibration = opened.calibration;
   m_skeleton = opened.skeleton;
+  m_truth_skeleton = opened.truth_skeleton;
   m_settings = opened.settings;
   m_description = opened.description;
   m_analytic_solver = opened.analytic;
@@ -387,6 +388,7 @@ sessions::SessionMetadata MainWindow::recordingMetadata() const {
   meta.source = m_description;
   meta.calibration = m_calibration;
   meta.skeleton = m_skeleton;
+  meta.truth_skeleton = m_truth_skeleton;
   // The vision settings and the empty scene they segment against: what a reanalysis reruns.
   meta.settings_json["pipeline"] = pipeline::settingsToJson(m_settings);
   // The solvers as the panel has them now (the worker applies the panel's values between frames),

@@ -201,6 +201,7 @@ class MainWindow : public QMainWindow {
   PipelineCalibration m_calibrated;  // set by the calibration flow, used by every open
   std::optional<pipeline::StereoCalibration> m_calibration;
   ik::Skeleton m_skeleton;
+  std::optional<ik::Skeleton> m_truth_skeleton;  // the source's, for the recording's truth body
   pipeline::PipelineSettings m_settings;
   std::string m_description;
   ik::Scene m_world_scene;

@@ -101,6 +101,7 @@ OpenedPipeline openPipeline(const widgets::SourceRequest& request,
     opened.capture_background_frames = 0;
   }
   opened.skeleton = skeleton;
+  opened.truth_skeleton = truth_skeleton;
   opened.description = opened.source->describe();
   if (!opened.calibration) {
     opened.processor = std::make_unique<ImagesOnlyProcessor>();

@@ -32,6 +32,7 @@ struct OpenedPipeline {
   std::unique_ptr<pipeline::FrameProcessor> processor;
   std::optional<pipeline::StereoCalibration> calibration;  // for overlays and the 3D frusta
   ik::Skeleton skeleton;                                   // what the solvers use
+  std::optional<ik::Skeleton> truth_skeleton;              // the synthetic performer's own
   pipeline::PipelineSettings settings;                     // the vision stages' settings
   std::string description;                                 // the source's describe()
   // The solvers inside `processor`, owned by it: touch them only from Runner commands (they

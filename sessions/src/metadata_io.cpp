@@ -64,10 +64,10 @@ nlohmann::json parseJson(const std::string& text, const std::string& where) {
 
 // Segment lengths a person has (metres): a recorded skeleton outside them is damaged, and the
 // solvers would refuse it later with a less helpful message.
-void checkSkeleton(const ik::Skeleton& s) {
-  const auto check = [](const char* field, double value, double lo, double hi) {
+void checkSkeleton(const ik::Skeleton& s, const std::string& where) {
+  const auto check = [&](const char* field, double value, double lo, double hi) {
     if (!(value >= lo && value <= hi))
-      throw FormatError("/skeleton json " + std::string(field) + " is " + std::to_string(value) +
+      throw FormatError(where + " json " + std::string(field) + " is " + std::to_string(value) +
                         " m, expected " + std::to_string(lo) + " to " + std::to_string(hi) + " m");
   };
   check("subject_height", s.subject_height, 0.5, 2.7);
@@ -85,7 +85,7 @@ void checkSkeleton(const ik::Skeleton& s) {
     check(field, value, 0.0, 2.0);
   for (const Eigen::Vector3d& p : s.rest_W)
     if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 10.0)
-      throw FormatError("/skeleton/rest_W holds a joint that is not a position near the subject");
+      throw FormatError(where + "/rest_W holds a joint that is not a position near the subject");
 }
 
 }  // namespace
@@ -145,11 +145,13 @@ void writeMetadata(H5::H5File& file, const SessionMetadata& m, ImageStorage imag
                          "OpenCV stereo_calib names; camera frames x right, y down, z forward; "
                          "p_Cr = R p_Cl + T; X_WCl = left camera pose in world (4x4 row-major)");
   }
-  if (m.skeleton) {
-    H5::Group g = detail::createGroup(file, "skeleton");
-    writeStringAttribute(g, "json", skeletonToJson(*m.skeleton));
+  for (const auto& [name, skeleton] :
+       {std::pair{"skeleton", &m.skeleton}, std::pair{"truth_skeleton", &m.truth_skeleton}}) {
+    if (!*skeleton) continue;
+    H5::Group g = detail::createGroup(file, name);
+    writeStringAttribute(g, "json", skeletonToJson(**skeleton));
     std::vector<double> rest;
-    for (const auto& p : m.skeleton->rest_W) rest.insert(rest.end(), {p.x(), p.y(), p.z()});
+    for (const auto& p : (*skeleton)->rest_W) rest.insert(rest.end(), {p.x(), p.y(), p.z()});
     writeMatrix(g, "rest_W", {ik::kJointCount, 3}, rest.data());
   }
   if (m.background) writeBackground(file, *m.background);
@@ -162,13 +164,14 @@ void writeMetadata(H5::H5File& file, const SessionMetadata& m, ImageStorage imag
 
 namespace {
 
-// /skeleton: the lengths (attribute json) and the rest posture; a format-1 file's legs follow
-// the height.
-ik::Skeleton readSkeleton(const H5::H5File& file) {
-  H5::Group g = file.openGroup("skeleton");
+// /skeleton (or /truth_skeleton): the lengths (attribute json) and the rest posture; a format-1
+// file's legs follow the height.
+ik::Skeleton readSkeleton(const H5::H5File& file, const std::string& name) {
+  H5::Group g = file.openGroup(name);
+  const std::string where = "/" + name;
   const auto text = readStringAttribute(g, "json");
-  if (!text) throw FormatError("missing attribute /skeleton json");
-  const nlohmann::json j = parseJson(*text, "/skeleton json");
+  if (!text) throw FormatError("missing attribute " + where + " json");
+  const nlohmann::json j = parseJson(*text, where + " json");
   ik::Skeleton s;
   try {
     s.subject_height = j.at("subject_height").get<double>();
@@ -187,18 +190,18 @@ ik::Skeleton readSkeleton(const H5::H5File& file) {
       s.hip_width = j.at("hip_width").get<double>();
     }
   } catch (const nlohmann::json::exception& e) {
-    throw FormatError(std::string("/skeleton json lacks a field: ") + e.what());
+    throw FormatError(where + " json lacks a field: " + e.what());
   }
   // Format 1 (11 joints, no legs in the json): the legs follow the height, as for a skeleton
   // clicked without knees and ankles.
   const bool legs = j.contains("thigh_length");
   const std::size_t joints = legs ? ik::kJointCount : ik::kUpperJointCount;
-  const auto rest = readFixed(g, "rest_W", "/skeleton", {joints, 3});
+  const auto rest = readFixed(g, "rest_W", where, {joints, 3});
   for (std::size_t k = 0; k < joints; ++k) s.rest_W[k] = {rest[3 * k], rest[3 * k + 1], rest[3 * k + 2]};
   if (!legs)
     if (const std::string error = ik::addProportionalLegs(s); !error.empty())
-      throw FormatError("/skeleton (format 1, no legs): " + error);
-  checkSkeleton(s);
+      throw FormatError(where + " (format 1, no legs): " + error);
+  checkSkeleton(s, where);
   return s;
 }
 
@@ -243,7 +246,8 @@ SessionMetadata readMetadata(const H5::H5File& file) {
     c.rms_px = readDoubleAttribute(g, "rms_px").value_or(0.0);
     m.calibration = c;
   }
-  if (file.nameExists("skeleton")) m.skeleton = readSkeleton(file);
+  if (file.nameExists("skeleton")) m.skeleton = readSkeleton(file, "skeleton");
+  if (file.nameExists("truth_skeleton")) m.truth_skeleton = readSkeleton(file, "truth_skeleton");
   m.background = readBackground(
       file, m.calibration ? std::optional<cv::Size>(m.calibration->image_size) : std::optional<cv::Size>());
   if (file.nameExists("settings")) {

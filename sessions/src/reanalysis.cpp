@@ -193,6 +193,7 @@ ReanalysisResult computeVisionReanalysis(const SessionReader& reader, const Rean
   // The empty scene the recording segmented against (the reader checked it fits the rig).
   spec.background = meta.background;
   spec.scene = options.scene;
+  spec.truth_skeleton = meta.truth_skeleton;  // the recorded truth's own sizes, as live
   spec.collision.expected_samples = 4 * n + 4;
   pipeline::BuiltPipeline built;
   try {

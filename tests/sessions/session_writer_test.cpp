@@ -146,6 +146,30 @@ TEST(SessionWriter, MetadataRoundTrip) {
   EXPECT_EQ(m.scene_json, expected.scene_json);
 }
 
+// A synthetic source's own skeleton (the truth body's sizes) is stored beside the clicked one in
+// /truth_skeleton, read back as written, and absent when the source had none.
+TEST(SessionWriter, TheTruthSkeletonRoundTripsAndIsAbsentWithoutOne) {
+  const std::string path = tempPath("truth_skeleton.h5");
+  SessionMetadata meta = syntheticMetadata();
+  meta.truth_skeleton = ik::defaultSkeleton(1.93);
+  {
+    SessionWriter writer(path, meta, {});
+    auto r = syntheticResult(0, 4, {0, 0});
+    while (!writer.push(r)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    writer.close();
+  }
+  const SessionReader reader(path);
+  const SessionMetadata& m = reader.metadata();
+  ASSERT_TRUE(m.truth_skeleton && m.skeleton);
+  EXPECT_EQ(m.truth_skeleton->subject_height, 1.93);
+  EXPECT_EQ(m.truth_skeleton->rest_W, meta.truth_skeleton->rest_W);
+  EXPECT_EQ(m.truth_skeleton->thigh_length, meta.truth_skeleton->thigh_length);
+  EXPECT_NE(m.truth_skeleton->subject_height, m.skeleton->subject_height);
+  const std::string without = tempPath("no_truth_skeleton.h5");
+  record(without, 1, 4, {});
+  EXPECT_FALSE(SessionReader(without).metadata().truth_skeleton);
+}
+
 TEST(SessionWriter, StoresImagesRawPngAndJpeg) {
   const cv::Size size(160, 120);
   for (ImageStorage storage : {ImageStorage::Raw, ImageStorage::Png, ImageStorage::Jpeg}) {

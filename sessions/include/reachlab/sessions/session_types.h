@@ -54,6 +54,10 @@ struct SessionMetadata {
   double frame_rate = 0.0;  // nominal, frames per second (0: unknown)
   std::optional<pipeline::StereoCalibration> calibration;
   std::optional<ik::Skeleton> skeleton;
+  // The skeleton of the body the frames' truth belongs to (a synthetic performer's own,
+  // FrameSource::truthSkeleton): the collision check of the true body takes its segment sizes,
+  // live and in a reanalysis alike. Absent for real sources and older files.
+  std::optional<ik::Skeleton> truth_skeleton;
   std::string scene_json;                            // obstacles etc. as JSON text ("" when none)
   std::vector<StoredMesh> scene_meshes;              // the scene's meshes (/scene/meshes)
   std::map<std::string, std::string> settings_json;  // stage name → that stage's settings JSON
