@@ -3,7 +3,6 @@
 #include "balance.h"
 #include "pik_task_config.h"
 #include "reachlab/ik/enum_names.h"
-#include "shoulder_girdle.h"
 
 #include <algorithm>
 #include <chrono>
@@ -575,28 +574,7 @@ const Posture& PikSolver::solve(const EffectorGoals& goals, int max_steps) {
     }
   }
   fillPosture(m_model, m_kin, m_posture);
-  // On legs a wrist goal out of reach is met where the arm reaches toward it, and the shoulder
-  // girdle (not a dof of the body model) carries the arm up to kGirdleReach further, as the
-  // analytic solver's: a goal beyond that too is Unreachable, converged or not.
-  const std::array<const std::optional<Eigen::Vector3d>*, 2> wrist_goal = {&goals.wrist_left_W,
-                                                                           &goals.wrist_right_W};
-  const bool girdle = pelvisBody() && m_settings.wrist_within_reach;
-  for (int s = 0; s < 2; ++s) {
-    const Side side = static_cast<Side>(s);
-    if (!*wrist_goal[s]) continue;
-    const Eigen::Vector3d& shoulder = m_kin.position(shoulderOf(side));
-    double reach = m_model.armLength(side);
-    if (girdle) {
-      const Eigen::Vector3d shift = girdleShift(shoulder, **wrist_goal[s], reach);
-      for (Joint joint : {shoulderOf(side), elbowOf(side), wristOf(side)})
-        m_posture.p_W[index(joint)] += shift;
-      m_posture.com_W += m_model.options().segments.arm * shift;
-      reach += kGirdleReach;
-    }
-    if ((status == SolveStatus::MaxSteps || status == SolveStatus::Converged) &&
-        (**wrist_goal[s] - shoulder).norm() > reach + m_settings.tolerance)
-      status = SolveStatus::Unreachable;
-  }
+  status = reachBeyondTheArms(goals, status);
   m_cold = false;
   writeStats(status, iterations, elapsed());
   return m_posture;

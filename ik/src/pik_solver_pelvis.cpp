@@ -1,11 +1,12 @@
 // The ReachLab PIK's Pelvis body (BodyLayout::Pelvis): standing on the feet, the shoulder
-// targets carried with the pelvis, the legs' extension range, the reach beyond the arm and the
-// pelvis' attraction over the feet. The rest of PikSolver is pik_solver.cpp.
+// targets carried with the pelvis, the legs' extension range, the reach beyond the arm (and the
+// shoulder girdle's) and the pelvis' attraction over the feet. The rest of PikSolver is pik_solver.cpp.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
 #include "reachlab/ik/pik_solver.h"
+#include "shoulder_girdle.h"
 
 namespace reachlab::ik {
 
@@ -35,6 +36,31 @@ Eigen::Vector3d PikSolver::wristTarget(Side side, const Eigen::Vector3d& goal) c
   const double reach = m_model.armLength(side);
   const double distance = to_goal.norm();
   return distance > reach ? Eigen::Vector3d(shoulder + (reach / distance) * to_goal) : goal;
+}
+
+SolveStatus PikSolver::reachBeyondTheArms(const EffectorGoals& goals, SolveStatus status) {
+  // On legs a wrist goal out of reach is met where the arm reaches toward it, and the shoulder
+  // girdle (not a dof of the body model) carries the arm up to kGirdleReach further, as the
+  // analytic solver's: a goal beyond that too is Unreachable, converged or not.
+  const bool girdle = pelvisBody() && m_settings.wrist_within_reach;
+  for (Side side : {Side::Left, Side::Right}) {
+    const std::optional<Eigen::Vector3d>& goal =
+        side == Side::Left ? goals.wrist_left_W : goals.wrist_right_W;
+    if (!goal) continue;
+    const Eigen::Vector3d& shoulder = m_kin.position(shoulderOf(side));
+    double reach = m_model.armLength(side);
+    if (girdle) {
+      const Eigen::Vector3d shift = girdleShift(shoulder, *goal, reach);
+      for (Joint joint : {shoulderOf(side), elbowOf(side), wristOf(side)})
+        m_posture.p_W[index(joint)] += shift;
+      m_posture.com_W += m_model.options().segments.arm * shift;
+      reach += kGirdleReach;
+    }
+    if ((status == SolveStatus::MaxSteps || status == SolveStatus::Converged) &&
+        (*goal - shoulder).norm() > reach + m_settings.tolerance)
+      status = SolveStatus::Unreachable;
+  }
+  return status;
 }
 
 void PikSolver::reachError(int s, const std::optional<Eigen::Vector3d>& goal,

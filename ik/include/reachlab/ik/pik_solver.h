@@ -277,6 +277,10 @@ class PikSolver final : public PostureSolver {
   double legOvershoot(int side) const;
   // The wrist task's target for a goal (wrist_within_reach on the Pelvis body: at arm's length).
   Eigen::Vector3d wristTarget(Side side, const Eigen::Vector3d& goal) const;
+  // After the solve (m_posture filled): on legs the shoulder girdle carries the posture's arm up to
+  // kGirdleReach toward a wrist goal beyond it; `status` (MaxSteps or Converged) becomes Unreachable
+  // for a goal beyond the arm (and the girdle). Returns the status.
+  SolveStatus reachBeyondTheArms(const EffectorGoals& goals, SolveStatus status);
   // Pelvis body: the head task's height goal for a vision head at goal_z (PikSettings::head_height_noise).
   double headHeightGoal(double goal_z) const;
   bool pelvisBody() const { return m_model.layout() == BodyLayout::Pelvis; }
