@@ -242,7 +242,14 @@ TEST(ReaderLimits, CalibrationWhoseTopLevelIsNotAMapIsRefused) {
       {"%YAML:1.0\n---\njust a string\n", "line 3: not a line of a calibration file"},
       // Found by fuzz_calibration (minimised): OpenCV's YAML parser threw std::length_error; its
       // indented top level is refused before OpenCV reads it now.
-      {"%YAML:1.\n o:4\n :", "the top-level keys must start at the beginning of the line"}};
+      {"%YAML:1.\n o:4\n :", "the top-level keys must start at the beginning of the line"},
+      // Found by fuzz_calibration in CI: a second document that is a list, its lines taken for a
+      // matrix's numbers after the '[' in a string; OpenCV's lookup asserted on it.
+      {"%YAML:1.0\na: \"[\"\n...\n---\n- 7\n", "line 5: not a line of a calibration file"},
+      // Found by fuzz_calibration seeded with that case: OpenCV never returned on it with "--"
+      // and "-  7" after the string's '[' (a comment's '[' did the same).
+      {"%YAML:1.0\na: \"[\"\n...\n--\n-  7\n", "line 4: not a line of a calibration file"},
+      {"%YAML:1.0\na: 1 # [\n...\n--\n-  7\n", "line 4: not a line of a calibration file"}};
   for (const auto& [text, expected] : cases) {
     const std::string path = write("not_a_map.yml", text);
     const std::string error = errorOf<CalibrationError>([&] { loadStereoCalibration(path); });

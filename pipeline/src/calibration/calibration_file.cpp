@@ -142,6 +142,27 @@ struct YamlLineProblem {
   std::size_t line = 0;  // 1-based
   const char* what = "";
 };
+// How many '[' of a flow sequence a line opens, less the ']' it closes. A bracket inside quotes
+// or after a comment's '#' is text to OpenCV: counted, it let the lines after `a: "["` or
+// `a: 1 # [` pass as a matrix's numbers while OpenCV read them as the top level, where "--" and
+// "-  7" hang its parser (fuzz_calibration, 2026-12-25).
+int flowDepthChange(std::string_view row) {
+  int change = 0;
+  char quote = 0;
+  for (const char ch : row) {
+    if (quote != 0) {
+      if (ch == quote) quote = 0;
+    } else if (ch == '"' || ch == '\'') {
+      quote = ch;
+    } else if (ch == '#') {
+      break;
+    } else {
+      change += ch == '[' ? 1 : ch == ']' ? -1 : 0;
+    }
+  }
+  return change;
+}
+
 std::optional<YamlLineProblem> yamlLineProblem(const std::string& text) {
   const std::size_t first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos || text[first] == '<' || text[first] == '{')
@@ -180,8 +201,7 @@ std::optional<YamlLineProblem> yamlLineProblem(const std::string& text) {
     if (!ok)
       return YamlLineProblem{
           line, "not a line of a calibration file (expected 'key: value', a comment or a matrix's numbers)"};
-    if (c != std::string_view::npos && row[c] != '#')
-      for (char ch : row) flow += ch == '[' ? 1 : ch == ']' ? -1 : 0;
+    if (c != std::string_view::npos && row[c] != '#') flow += flowDepthChange(row);
     if (flow < 0) return YamlLineProblem{line, "a ']' closes no '[' (not a calibration file)"};
     if (end == text.size()) break;
     start = end + 1;
@@ -211,9 +231,17 @@ cv::FileStorage openForReading(const std::string& path) {
     throw CalibrationError(path + ": not a readable OpenCV FileStorage file (" + e.what() + ")");
   }
   // Key lookups throw cv::Exception unless the top level is a map (found by the fuzzer: a
-  // YAML document that is a list or a scalar).
-  if (!fs.root().isMap())
-    throw CalibrationError(path + ": not a calibration file (the top level is not a map of keys)");
+  // YAML document that is a list or a scalar). A lookup searches every document of the file, so
+  // each must be one (fuzz_calibration in CI, 2026-12-25: a second document that is a list, which
+  // passed the line check behind a '[' in a string; that check counts no such '[' now, and this one
+  // stays for what still passes it). root(i) past the last document is a node of no file.
+  for (int document = 0;; ++document) {
+    const cv::FileNode root = fs.root(document);
+    if (root.fs == nullptr) break;
+    if (!root.isMap())
+      throw CalibrationError(path + ": not a calibration file (the top level of document " +
+                             std::to_string(document + 1) + " is not a map of keys)");
+  }
   return fs;
 }
 
@@ -299,7 +327,9 @@ void saveStereoCalibration(const StereoCalibration& calib, const std::string& pa
   }
 }
 
-StereoCalibration loadStereoCalibration(const std::string& path) {
+namespace {
+
+StereoCalibration readOneFile(const std::string& path) {
   const cv::FileStorage fs = openForReading(path);
   StereoCalibration calib;
   if (!fs["M1"].empty() && fs["R"].empty() && fs["T"].empty())
@@ -317,8 +347,7 @@ StereoCalibration loadStereoCalibration(const std::string& path) {
   return calib;
 }
 
-StereoCalibration loadStereoCalibration(const std::string& intrinsics_path,
-                                        const std::string& extrinsics_path) {
+StereoCalibration readTwoFiles(const std::string& intrinsics_path, const std::string& extrinsics_path) {
   const cv::FileStorage intrinsics = openForReading(intrinsics_path);
   const cv::FileStorage extrinsics = openForReading(extrinsics_path);
   StereoCalibration calib;
@@ -331,6 +360,29 @@ StereoCalibration loadStereoCalibration(const std::string& intrinsics_path,
   readPlacement(in_extrinsics ? extrinsics : intrinsics, in_extrinsics ? extrinsics_path : intrinsics_path,
                 calib);
   return calib;
+}
+
+}  // namespace
+
+// What OpenCV still throws while our readers look keys up (an assertion on a shape no check
+// above foresaw) reaches the user as a CalibrationError naming the file, not as a crash.
+template <typename Read>
+StereoCalibration readRefusingOpenCvErrors(const std::string& files, Read read) {
+  try {
+    return read();
+  } catch (const cv::Exception& e) {
+    throw CalibrationError(files + ": not a readable calibration (" + e.msg + ")");
+  }
+}
+
+StereoCalibration loadStereoCalibration(const std::string& path) {
+  return readRefusingOpenCvErrors(path, [&] { return readOneFile(path); });
+}
+
+StereoCalibration loadStereoCalibration(const std::string& intrinsics_path,
+                                        const std::string& extrinsics_path) {
+  return readRefusingOpenCvErrors(intrinsics_path + " with " + extrinsics_path,
+                                  [&] { return readTwoFiles(intrinsics_path, extrinsics_path); });
 }
 
 }  // namespace reachlab::pipeline
