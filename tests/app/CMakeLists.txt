@@ -112,7 +112,7 @@ if(NOT EXISTS ${shared_bvh_dir})
   set(shared_bvh_dir ${PROJECT_SOURCE_DIR}/../../shared/data/bvh)  # a worktree one level deeper
 endif()
 add_test(NAME app.cli_evaluate_suite_json
-         COMMAND sh -c "$<TARGET_FILE:reachlab-cli> --json evaluate --suite --bvh-dir '${shared_bvh_dir}' --seconds 0.2 --resolution 320x240 | /usr/bin/python3 -c 'import json,sys; j=json.load(sys.stdin); c=j[\"clips\"]; names=[x[\"motion\"] for x in c]; ok=len(c)==16 and \"squat-pick\" in names and sum(x[\"set\"]==\"tuning\" for x in c)==5 and all(isinstance(x[\"evaluation\"][\"solvers\"][\"pik5\"][\"truth\"][\"wrist_left_mm\"][\"rmse\"],(int,float)) for x in c) and all(k in j[\"summary\"] for k in (\"tuning_in_place\",\"held_out_in_place\",\"not_in_place\")) and j[\"summary\"][\"tuning_in_place\"][\"clips\"]+j[\"summary\"][\"held_out_in_place\"][\"clips\"]+j[\"summary\"][\"not_in_place\"][\"clips\"]==16; sys.exit(0 if ok else 1)'")
+         COMMAND sh -c "$<TARGET_FILE:reachlab-cli> --json evaluate --suite --bvh-dir '${shared_bvh_dir}' --seconds 0.2 --resolution 320x240 | /usr/bin/python3 -c 'import json,sys; j=json.load(sys.stdin); c=j[\"clips\"]; names=[x[\"motion\"] for x in c]; ok=len(c)==17 and \"squat-pick\" in names and sum(x[\"set\"]==\"tuning\" for x in c)==6 and all(isinstance(x[\"evaluation\"][\"solvers\"][\"pik5\"][\"truth\"][\"wrist_left_mm\"][\"rmse\"],(int,float)) for x in c) and all(k in j[\"summary\"] for k in (\"tuning_in_place\",\"held_out_in_place\",\"not_in_place\")) and j[\"summary\"][\"tuning_in_place\"][\"clips\"]+j[\"summary\"][\"held_out_in_place\"][\"clips\"]+j[\"summary\"][\"not_in_place\"][\"clips\"]==17; sys.exit(0 if ok else 1)'")
 set_tests_properties(app.cli_evaluate_suite_json PROPERTIES LABELS app)
 add_test(NAME app.cli_evaluate_suite_text
          COMMAND reachlab-cli evaluate --suite --seconds 0.2 --resolution 320x240)
@@ -125,7 +125,7 @@ set_tests_properties(app.cli_track_bvh_source PROPERTIES LABELS app)
 # The room column (issue 21): every clip also in the textured room, its vision row and summary;
 # beside --background room it is a usage error.
 add_test(NAME app.cli_evaluate_suite_room_column
-         COMMAND sh -c "$<TARGET_FILE:reachlab-cli> --json evaluate --suite --room-column --seconds 0.2 --resolution 320x240 | /usr/bin/python3 -c 'import json,sys; j=json.load(sys.stdin); c=j[\"clips\"]; ok=len(c)==13 and all(isinstance(x[\"room\"][\"vision\"][\"head_mm\"][\"rmse\"],(int,float)) and x[\"room\"][\"background\"][\"scene\"]==\"room\" for x in c) and j[\"summary\"][\"tuning_in_place\"][\"room\"][\"clips\"]==5; sys.exit(0 if ok else 1)' && $<TARGET_FILE:reachlab-cli> evaluate --suite --room-column --background room; test $? -eq 2")
+         COMMAND sh -c "$<TARGET_FILE:reachlab-cli> --json evaluate --suite --room-column --seconds 0.2 --resolution 320x240 | /usr/bin/python3 -c 'import json,sys; j=json.load(sys.stdin); c=j[\"clips\"]; ok=len(c)==14 and all(isinstance(x[\"room\"][\"vision\"][\"head_mm\"][\"rmse\"],(int,float)) and x[\"room\"][\"background\"][\"scene\"]==\"room\" for x in c) and j[\"summary\"][\"tuning_in_place\"][\"room\"][\"clips\"]==6; sys.exit(0 if ok else 1)' && $<TARGET_FILE:reachlab-cli> evaluate --suite --room-column --background room; test $? -eq 2")
 set_tests_properties(app.cli_evaluate_suite_room_column PROPERTIES LABELS app)
 add_test(NAME app.cli_evaluate_suite_bad_dir_exit_2
          COMMAND sh -c "$<TARGET_FILE:reachlab-cli> evaluate --suite --bvh-dir /nonexistent/clips; test $? -eq 2")

@@ -100,7 +100,7 @@ std::vector<std::string> allMotions() {
 TEST(StandingWorkMotions, AreBuiltInAndPlayByName) {
   const PerformerModel m = makePerformerModel(1.75);
   for (const char* name : {"weight-shift-knee-bend", "side-step-reach", "bend-low-shelf", "squat-pick",
-                           "overhead-tiptoe", "turn-side-table"}) {
+                           "overhead-tiptoe", "turn-side-table", "reach-deep-bench"}) {
     EXPECT_TRUE(isBuiltinMotion(name)) << name;
     const auto motion = makeBuiltinMotion(name, m);
     EXPECT_EQ(motion->name(), name);
@@ -175,7 +175,8 @@ TEST(StandingWorkMotions, EachStartsFromAStanceOfItsOwnNotTheCalibrationPosture)
 
 struct Extremes {
   double max_trunk_flexion = 0.0, lowest_hips = 1e9, highest_wrist = 0.0, max_heel = 0.0;
-  double max_com_y = -1e9, min_com_y = 1e9, max_pelvis_heading = 0.0, max_chest_heading = 0.0;
+  double max_com_x = -1e9, min_com_x = 1e9, max_com_y = -1e9, min_com_y = 1e9, max_pelvis_heading = 0.0,
+         max_chest_heading = 0.0;
   double max_right_ankle_shift = 0.0, max_right_foot_air = 0.0, min_knee_angle = M_PI;
   double worst_com_off_left_foot_in_swing = 0.0;  // |CoM y - left ankle y| while the right foot is up
 };
@@ -197,6 +198,8 @@ Extremes extremesOf(const PerformerModel& m, const std::string& name) {
     for (int s = 0; s < 2; ++s)
       e.max_heel = std::max(e.max_heel, soleOf(m, pose, s).heel.z() - soleOf(m, pose, s).radius);
     const Eigen::Vector3d com = centreOfMass(m, pose);
+    e.max_com_x = std::max(e.max_com_x, com.x());
+    e.min_com_x = std::min(e.min_com_x, com.x());
     e.max_com_y = std::max(e.max_com_y, com.y());
     e.min_com_y = std::min(e.min_com_y, com.y());
     e.max_pelvis_heading = std::max(e.max_pelvis_heading, heading(pose[Bone::Pelvis]));
@@ -243,6 +246,13 @@ TEST(StandingWorkMotions, DoWhatTheirNamesSay) {
   const Extremes toes = extremesOf(m, "overhead-tiptoe");
   EXPECT_GT(toes.max_heel, 0.05) << "heels well off the floor";
   EXPECT_GT(toes.highest_wrist, 1.1 * h) << "hands overhead";
+
+  // The tuning subset's one motion whose CoM goes forward (every other tuning motion keeps it
+  // within a millimetre of where the person stood, forward): the weight rolls onto the balls.
+  const Extremes bench = extremesOf(m, "reach-deep-bench");
+  EXPECT_GT(bench.max_com_x - bench.min_com_x, 0.07) << "the CoM goes forward over the feet";
+  EXPECT_LT(bench.max_heel, 0.005) << "with the heels down";
+  EXPECT_GT(bench.max_trunk_flexion, 25.0 * kDeg);
 
   const Extremes turn = extremesOf(m, "turn-side-table");
   EXPECT_GT(turn.max_pelvis_heading, 25.0 * kDeg);

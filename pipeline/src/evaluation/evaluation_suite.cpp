@@ -10,8 +10,12 @@
 namespace reachlab::pipeline {
 
 const std::vector<std::string>& tuningMotionNames() {
-  static const std::vector<std::string> names = {"imaginary-box", "lateral-reach", "forward-reach",
-                                                 "weight-shift-knee-bend", "squat-pick"};
+  // reach-deep-bench joined on 2026-12-25: before it no tuning motion moved the CoM forward, so the
+  // subset could not choose how far the solvers trust the CoG's forward measurement
+  // (docs/results-history.md).
+  static const std::vector<std::string> names = {"imaginary-box", "lateral-reach",
+                                                 "forward-reach", "weight-shift-knee-bend",
+                                                 "squat-pick",    "reach-deep-bench"};
   return names;
 }
 

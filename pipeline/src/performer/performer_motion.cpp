@@ -153,9 +153,9 @@ const std::vector<std::string>& builtinMotionNames() {
 
 const std::vector<std::string>& pendingMotionNames() {
   // The motions of standing work (standing_work_motions.cpp) until the pipeline passes them.
-  static const std::vector<std::string> names = {"weight-shift-knee-bend", "side-step-reach",
-                                                 "bend-low-shelf",         "squat-pick",
-                                                 "overhead-tiptoe",        "turn-side-table"};
+  static const std::vector<std::string> names = {
+      "weight-shift-knee-bend", "side-step-reach", "bend-low-shelf",  "squat-pick",
+      "overhead-tiptoe",        "turn-side-table", "reach-deep-bench"};
   return names;
 }
 

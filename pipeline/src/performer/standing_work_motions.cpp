@@ -1,8 +1,9 @@
 // Built-in motions drawn from standing work (issue 17): a weight shift on bending knees, a side
 // step before a reach, a bow from the hips to a low shelf, a squat to the floor, an overhead
-// reach on tiptoe and a turn to a side table. Each starts from a stance of its own (feet apart,
-// weight on one leg, a lean, bent elbows), never the calibration posture, and balances its CoM
-// over the feet that carry it. World targets scale with the height (k = height / 1.75 m).
+// reach on tiptoe, a turn to a side table and a reach across a deep bench onto the balls of the
+// feet. Each starts from a stance of its own (feet apart, weight on one leg, a lean, bent elbows),
+// never the calibration posture, and balances its CoM over the feet that carry it. World targets
+// scale with the height (k = height / 1.75 m).
 #include <array>
 #include <cmath>
 #include <memory>
@@ -187,6 +188,36 @@ BodyPosture overheadTiptoe(const PerformerModel& m, double t) {
   return q;
 }
 
+// The right hand to the far edge of a deep bench, the left one on its near edge: the trunk leans
+// and the weight rolls forward onto the balls of the feet with the heels down, so the CoM goes
+// well ahead of where the person stood (nearly 10 cm), over the same feet.
+BodyPosture reachDeepBench(const PerformerModel& m, double t) {
+  Stance s;
+  s.spread = 0.03;
+  s.stagger = -0.05;  // the left foot ahead
+  s.toe_out = {7.0 * kDeg, 5.0 * kDeg};
+  s.weight_left = 0.55;
+  s.lean_forward = 3.0 * kDeg;
+  s.elbow = {20.0 * kDeg, 15.0 * kDeg};
+  BodyPosture q = standIn(m, s);
+  const double k = m.height / 1.75;
+  const double reach = envelope(t, 0.8, 3.0, 4.4, 6.6);
+  const double lean = envelope(t, 1.2, 3.0, 4.4, 6.2);
+  for (FootPlacement& f : q.foot) f.on_ball = 0.6 * lean;
+  q.pelvis_pitch = 16.0 * kDeg * lean;
+  q.spine_flexion = 3.0 * kDeg + 20.0 * kDeg * lean;
+  carry(q, ramp(t, 0.6, 2.0, 0.55, 0.5));
+  ArmPosture& far = q.arm[kRight];
+  far.reach_world = reach;
+  far.wrist_W = V(0.72 * k, -0.12 * k, 0.96 * k);
+  far.elbow_hint_W = V(0.0, -0.4, -1.0);
+  ArmPosture& near = q.arm[kLeft];
+  near.reach_world = envelope(t, 0.6, 2.0, 5.2, 6.8);
+  near.wrist_W = V(0.40 * k, 0.20 * k, 0.92 * k);
+  near.elbow_hint_W = V(-0.3, 0.5, -1.0);
+  return q;
+}
+
 // A turn of 45 degrees to the left, pivoting on the feet, both hands to a side table.
 BodyPosture turnSideTable(const PerformerModel& m, double t) {
   Stance s;
@@ -219,12 +250,13 @@ struct Entry {
   ProceduralMotion::Posture posture;
 };
 
-constexpr std::array<Entry, 6> kMotions = {{{"weight-shift-knee-bend", 8.0, weightShiftKneeBend},
+constexpr std::array<Entry, 7> kMotions = {{{"weight-shift-knee-bend", 8.0, weightShiftKneeBend},
                                             {"side-step-reach", 8.0, sideStepReach},
                                             {"bend-low-shelf", 7.0, bendLowShelf},
                                             {"squat-pick", 7.5, squatPick},
                                             {"overhead-tiptoe", 6.0, overheadTiptoe},
-                                            {"turn-side-table", 7.0, turnSideTable}}};
+                                            {"turn-side-table", 7.0, turnSideTable},
+                                            {"reach-deep-bench", 7.0, reachDeepBench}}};
 
 }  // namespace
 
