@@ -113,9 +113,12 @@ PikSolver::PikSolver(const Skeleton& skeleton, const PikSettings& settings)
       throw std::invalid_argument(std::string("PikSettings: ") + name + " must all be positive and finite");
   const BalanceTargetSettings& target = settings.balance_target;
   if (!(target.cog_weight.array() >= 0.0).all() || !(target.cog_weight.array() <= 1.0).all() ||
-      !(target.margin >= 0.0 && target.margin <= 0.1))
+      !(target.margin >= 0.0 && target.margin <= 0.1) ||
+      !(target.head_lead_gain >= 0.0 && target.head_lead_gain <= 2.0) ||
+      !(target.head_lead_leak >= 0.0 && target.head_lead_leak <= 1.0))
     throw std::invalid_argument(
-        "PikSettings: balance_target.cog_weight must lie in [0, 1] per axis and margin in [0, 0.1] metres");
+        "PikSettings: balance_target.cog_weight must lie in [0, 1] per axis, margin in [0, 0.1] metres, "
+        "head_lead_gain in [0, 2] and head_lead_leak in [0, 1]");
   m_ik.setLimits(m_model.limits().lower, m_model.limits().upper);
   m_ik.setWeights(pelvisBody() ? settings.pelvis_joint_weights : settings.joint_weights);
   m_ik.setRankTolerance(settings.rank_tolerance);
@@ -214,6 +217,7 @@ void PikSolver::reset() {
   m_rest_ankles_xy = 0.5 * (m_feet.ankle_W[0] + m_feet.ankle_W[1]).head<2>();
   m_balance_target = m_model.restComXY();
   m_target_follows_cog = false;
+  m_head_lead = 0.0;
   m_kin.ankle_goal_W = m_feet.ankle_W;
   m_kin.pelvis_yaw = 0.0;
   turnShoulderTargets();
@@ -574,6 +578,7 @@ const Posture& PikSolver::solve(const EffectorGoals& goals, int max_steps) {
     }
   }
   fillPosture(m_model, m_kin, m_posture);
+  leadBalanceByTheHead(goals);
   status = reachBeyondTheArms(goals, status);
   m_cold = false;
   writeStats(status, iterations, elapsed());

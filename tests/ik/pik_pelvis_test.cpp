@@ -105,7 +105,12 @@ TEST(PikPelvis, OnTheBallsOfTheFeetTheBalanceTargetIsOverTheForefeet) {
   const Skeleton sk = defaultSkeleton(1.75);
   const FootPrint print;
   const double h = sk.subject_height;
-  PikSolver solver(sk, pelvisSettings());
+  // The forefoot rule alone: this head goal stays over the standing place while the CoM goes onto
+  // the balls, and the head's lead would move the target within the forefoot toward it
+  // (TheHeadLeadsTheBalanceTargetForwardWithinTheSupport).
+  PikSettings settings = pelvisSettings();
+  settings.balance_target.head_lead_gain = 0.0;
+  PikSolver solver(sk, settings);
   EffectorGoals goals = standingGoals(sk, solver);
   solver.solve(goals, 30);
   const double ball_x = sk.rest(Joint::AnkleLeft).x() + print.ball * h;
@@ -268,6 +273,49 @@ TEST(PikPelvis, ThePaperHierarchyKeepsTheRigidVirtualFootBody) {
   const PikSolver solver(defaultSkeleton(1.75), settings);
   EXPECT_EQ(solver.model().layout(), BodyLayout::VirtualFoot);
   EXPECT_EQ(PikSolver(defaultSkeleton(1.75)).model().layout(), BodyLayout::Pelvis);  // the default
+}
+
+// Balance first holds the CoM over the standing support point, but that point is a prior: a
+// person leaning across a bench rolls the weight onto the balls of the feet, and the head goal
+// (measured to millimetres) then lies where the trunk cannot reach it with the CoM held back
+// (reach-deep-bench: PIK head 53 mm behind). head_lead_gain moves the next frame's target forward
+// by the head's miss; the target stays inside the support polygon, and the shift goes again when
+// the head is met back at the standing place.
+TEST(PikPelvis, TheHeadLeadsTheBalanceTargetForwardWithinTheSupport) {
+  const Skeleton sk = defaultSkeleton(1.75);
+  PikSettings off = pelvisSettings();
+  off.balance_target.head_lead_gain = 0.0;
+  off.balance_target.head_lead_leak = 0.0;
+  PikSettings on = pelvisSettings();
+  on.balance_target.head_lead_gain = 0.5;
+  on.balance_target.head_lead_leak = 0.1;
+  PikSolver held(sk, off), led(sk, on);
+  const EffectorGoals standing = standingGoals(sk, held);
+  held.solve(standing, 30);
+  led.solve(standing, 30);
+  const Eigen::Vector2d prior = led.balanceTarget();
+  EffectorGoals lean = standing;
+  const Eigen::Vector3d forward(0.30, 0.0, -0.12);
+  lean.head_W = *standing.head_W + forward;
+  lean.wrist_left_W = *standing.head_W + Eigen::Vector3d(0.45, 0.15, -0.55);
+  lean.wrist_right_W = *standing.head_W + Eigen::Vector3d(0.60, -0.15, -0.50);
+  for (int frame = 0; frame < 60; ++frame) {
+    held.solve(lean);
+    led.solve(lean);
+  }
+  const auto miss = [&](PikSolver& s) {
+    return (lean.head_W->head<2>() - s.solve(lean).position(Joint::Head).head<2>()).norm();
+  };
+  const double held_miss = miss(held), led_miss = miss(led);
+  ASSERT_GT(held_miss, 0.03) << "the case needs a head the held-back CoM cannot reach";
+  EXPECT_LT(led_miss, held_miss / 3.0) << "held " << held_miss << " led " << led_miss;
+  EXPECT_NEAR(held.balanceTarget().x(), prior.x(), 1e-9) << "off: the standing support point";
+  const Eigen::Vector2d target = led.balanceTarget();
+  EXPECT_GT(target.x() - prior.x(), 0.02) << "the target went forward";
+  const SupportPolygon support = supportPolygon(FeetState::standing(sk), sk.subject_height);
+  EXPECT_GE(support.depth(target), on.balance_target.margin - 1e-9) << "inside the support";
+  for (int frame = 0; frame < 90; ++frame) led.solve(standing);
+  EXPECT_LT((led.balanceTarget() - prior).norm(), 0.005) << "and back at the standing place";
 }
 
 }  // namespace

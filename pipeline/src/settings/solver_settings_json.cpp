@@ -264,7 +264,9 @@ std::string pikSettingsToJson(const ik::PikSettings& s) {
   j["wrist_within_reach"] = s.wrist_within_reach;
   j["leg"] = taskJson(s.leg);
   j["balance_target"] = {{"cog_weight", {s.balance_target.cog_weight.x(), s.balance_target.cog_weight.y()}},
-                         {"margin", s.balance_target.margin}};
+                         {"margin", s.balance_target.margin},
+                         {"head_lead_gain", s.balance_target.head_lead_gain},
+                         {"head_lead_leak", s.balance_target.head_lead_leak}};
   j["pelvis_joint_weights"] = perDof(s.pelvis_joint_weights);
   j["body"] = {
       {"layout", std::string(ik::layoutName(s.body.layout))},
@@ -339,6 +341,8 @@ void readBalanceTarget(ObjectReader& r, ik::BalanceTargetSettings& target) {
     t.numbers("cog_weight", cog_weight);
     target.cog_weight = Eigen::Vector2d(cog_weight[0], cog_weight[1]);
     t.number("margin", target.margin, -kInf, kInf);
+    t.number("head_lead_gain", target.head_lead_gain, -kInf, kInf);
+    t.number("head_lead_leak", target.head_lead_leak, -kInf, kInf);
     t.finish();
   }
 }

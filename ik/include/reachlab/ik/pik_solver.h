@@ -281,6 +281,9 @@ class PikSolver final : public PostureSolver {
   // kGirdleReach toward a wrist goal beyond it; `status` (MaxSteps or Converged) becomes Unreachable
   // for a goal beyond the arm (and the girdle). Returns the status.
   SolveStatus reachBeyondTheArms(const EffectorGoals& goals, SolveStatus status);
+  // After the solve: the next frame's forward balance shift from this frame's head miss
+  // (BalanceTargetSettings::head_lead_gain).
+  void leadBalanceByTheHead(const EffectorGoals& goals);
   // Pelvis body: the head task's height goal for a vision head at goal_z (PikSettings::head_height_noise).
   double headHeightGoal(double goal_z) const;
   bool pelvisBody() const { return m_model.layout() == BodyLayout::Pelvis; }
@@ -303,6 +306,7 @@ class PikSolver final : public PostureSolver {
   bool m_support_valid = false;
   Eigen::Vector2d m_balance_target = Eigen::Vector2d::Zero();
   bool m_target_follows_cog = false;  // this frame's target follows a measured CoG sideways
+  double m_head_lead = 0.0;           // forward shift of the balance target, metres (head_lead_gain)
   Eigen::Vector2d m_rest_ankles_xy = Eigen::Vector2d::Zero();  // mid-point of the calibration ankles
   double m_rest_ankles_z = 0.0;                                // their mean height
   double m_standing_head_z = 0.0;  // the model head's height in the calibration posture

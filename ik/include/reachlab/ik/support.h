@@ -86,6 +86,16 @@ SupportPolygon supportPolygon(const FeetState& feet, double subject_height, cons
 struct BalanceTargetSettings {
   Eigen::Vector2d cog_weight = Eigen::Vector2d(0.0, 1.0);
   double margin = 0.02;  // metres inside the support polygon's edge
+  // The head leads the CoM forward (numeric IK on legs). The standing support point is a prior;
+  // the support polygon and the head goal (measured to 2-3 mm) are not. When balance, first,
+  // holds the CoM where the trunk cannot reach the head goal, the head's forward miss after a
+  // frame's solve moves the next frame's target along the heading by head_lead_gain of it, and
+  // head_lead_leak of the shift goes each frame (back to the prior when the head is met). The
+  // target stays `margin` inside the polygon, and so does the shift (no wind-up). 0 / 0: off.
+  // 0.5 / 0.1 chosen on the tuning subset, ten click seeds (docs/results-history.md): gain and
+  // leak in the ratio 5 were flat there (22.32-22.39 mm against 24.75 off); 0.25 / 0.02 22.88.
+  double head_lead_gain = 0.5;
+  double head_lead_leak = 0.1;
 };
 // A supporting foot (planted, or any when none is) stands on its ball: its heel is raised.
 bool onTheBalls(const FeetState& feet);
