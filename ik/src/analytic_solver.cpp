@@ -188,6 +188,7 @@ void AnalyticSolver::reset() {
   m_twist = 0.0;
   m_head_W = m_skeleton.rest(Joint::Head);
   m_feet = FeetState::standing(m_skeleton);
+  m_leg_lead = 0.0;
   for (AnalyticArmState& arm : m_arm) arm = AnalyticArmState{};
   m_clavicle = {0.0, 0.0};
   m_R_clavicle = {Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity()};
@@ -560,6 +561,7 @@ const Posture& AnalyticSolver::solve(const EffectorGoals& goals) {
     return finish(SolveStatus::Singular);
   }
   m_posture.valid = true;
+  leadTheComByTheLegs();
   return finish(status);
 }
 

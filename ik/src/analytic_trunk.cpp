@@ -304,13 +304,35 @@ Eigen::Vector2d AnalyticSolver::standingComOverFeet() const {
   return now + Eigen::Rotation2Dd(m_feet.pelvis_yaw) * (m_standing_com_xy - rest);
 }
 
+void AnalyticSolver::leadTheComByTheLegs() {
+  if (m_settings.trunk_model == AnalyticTrunkModel::Paper || m_settings.leg_lead_gain == 0.0) return;
+  const Eigen::Vector2d forward(std::cos(m_feet.pelvis_yaw), std::sin(m_feet.pelvis_yaw));
+  double miss = 0.0;
+  int n = 0;
+  for (int s = 0; s < 2; ++s)
+    if (m_feet.supports(s)) {
+      miss += (m_feet.ankle_W[s] - m_posture.position(ankleOf(static_cast<Side>(s)))).head<2>().dot(forward);
+      ++n;
+    }
+  if (n > 0) miss /= n;
+  m_leg_lead = (1.0 - m_settings.leg_lead_leak) * m_leg_lead + m_settings.leg_lead_gain * miss;
+}
+
 SolveStatus AnalyticSolver::solveTrunkBalanced(const EffectorGoals& goals) {
   if (!goals.head_W) return SolveStatus::Converged;  // the trunk stays where it was
   const bool with_cog = m_settings.use_cog && goals.cog_W.has_value();
   const ArmMassInput arms = armMassInput(goals);
-  const Eigen::Vector3d cog = with_cog ? comGoal(*goals.cog_W, standingComOverFeet(), m_flexion_axis,
-                                                 m_settings, m_feet, m_skeleton.subject_height)
-                                       : Eigen::Vector3d::Zero();
+  Eigen::Vector3d cog = with_cog ? comGoal(*goals.cog_W, standingComOverFeet(), m_flexion_axis, m_settings,
+                                           m_feet, m_skeleton.subject_height)
+                                 : Eigen::Vector3d::Zero();
+  if (with_cog && m_leg_lead != 0.0) {
+    const Eigen::Vector2d forward(std::cos(m_feet.pelvis_yaw), std::sin(m_feet.pelvis_yaw));
+    const Eigen::Vector2d led =
+        supportPolygon(m_feet, m_skeleton.subject_height)
+            .clamp(cog.head<2>() + m_leg_lead * forward, BalanceTargetSettings{}.margin);
+    m_leg_lead = (led - cog.head<2>()).dot(forward);  // what the polygon allows, no more
+    cog.head<2>() = led;
+  }
   Eigen::Vector4d x = m_balance_x;
   if (!with_cog) x.head<2>().setZero();  // no CoG: the lower body stands upright
   // Newton steps with the residual's Jacobian at this frame's warm start (a bow's head moves

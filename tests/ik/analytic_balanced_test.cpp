@@ -99,6 +99,9 @@ TEST(AnalyticBalancedTrunk, RecoversTheBalancedPostureThatMadeHeadAndCog) {
   ASSERT_EQ(settings.trunk_model, AnalyticTrunkModel::Balanced);
   settings.support_weight = 0.0;  // the CoG as measured
   settings.lateral_support_weight = 0.0;
+  // The trunk model on its CoM goal alone: these bodies' tilted legs need not reach the standing
+  // ankles, and the legs' lead would move the goal (TheLegsLeadTheComGoalForwardWithinTheSupport).
+  settings.leg_lead_gain = 0.0;
   AnalyticSolver solver(sk, settings);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> legs(-0.15, 0.15), bend(-0.2, 1.45), side(-0.4, 0.4);
@@ -133,6 +136,7 @@ TEST(AnalyticBalancedTrunk, CentreOfMassProjectsOnTheCogAndTheFootStays) {
   AnalyticSettings settings;
   settings.support_weight = 0.0;  // the CoG as measured
   settings.lateral_support_weight = 0.0;
+  settings.leg_lead_gain = 0.0;  // the CoM goal alone, as above
   AnalyticSolver solver(sk, settings);
   const Eigen::Vector3d rest_com = solver.posture().com_W;
   std::mt19937 rng(17);
@@ -441,7 +445,11 @@ TEST(AnalyticBalanced, OnTheBallsOfTheFeetTheCentreOfMassGoesOverTheForefeet) {
   const double ball_x = sk.rest(Joint::AnkleLeft).x() + print.ball * h;
   const double forward = ball_x + 0.5 * (print.toe - print.ball) * h - standing_com_x;
   *tiptoe.head_W += Eigen::Vector3d(forward, 0.0, rise);
-  AnalyticSolver solver(sk);
+  // The forefoot rule alone: the straight legs end short of ankles raised by the head's whole
+  // rise, and the legs' lead (TheLegsLeadTheComGoalForwardWithinTheSupport) would move the goal.
+  AnalyticSettings no_lead;
+  no_lead.leg_lead_gain = 0.0;
+  AnalyticSolver solver(sk, no_lead);
   for (int frame = 0; frame < 5; ++frame) solver.solve(tiptoe);
   const Posture& p = solver.posture();
   EXPECT_GT(p.com_W.x(), ball_x + 0.02) << "the CoM over the forefeet";
@@ -458,9 +466,57 @@ TEST(AnalyticBalanced, OnTheBallsOfTheFeetTheCentreOfMassGoesOverTheForefeet) {
   // The same ankles with the heels down (no lift): the support point keeps the CoM back.
   EffectorGoals heels_down = tiptoe;
   heels_down.foot_left->heel_lift = heels_down.foot_right->heel_lift = 0.0;
-  AnalyticSolver down(sk);
+  AnalyticSolver down(sk, no_lead);
   for (int frame = 0; frame < 5; ++frame) down.solve(heels_down);
   EXPECT_LT(down.posture().com_W.x(), ball_x);
+}
+
+// The standing support point is a prior; planted feet are on the floor. A person leaning across a
+// deep bench rolls the weight onto the balls of the feet: with the CoM goal held over the standing
+// place, the trunk that meets the head puts the hips so far back that the legs cannot reach the
+// ankles, which hang off the floor (reach-deep-bench: 10 cm). leg_lead_gain moves the next frame's
+// CoM goal forward by the legs' miss, inside the support polygon; when the lean ends, back.
+TEST(AnalyticBalanced, TheLegsLeadTheComGoalForwardWithinTheSupport) {
+  const Skeleton sk = defaultSkeleton(1.75);
+  AnalyticSettings off;
+  off.leg_lead_gain = 0.0;
+  AnalyticSettings on;
+  on.leg_lead_gain = 2.0;
+  on.leg_lead_leak = 0.05;
+  AnalyticSolver held(sk, off), led(sk, on);
+  EffectorGoals standing;
+  standing.head_W = sk.rest(Joint::Head);
+  standing.cog_W = held.posture().com_W;
+  for (int frame = 0; frame < 5; ++frame) {
+    held.solve(standing);
+    led.solve(standing);
+  }
+  const double standing_com_x = led.posture().com_W.x();
+  EffectorGoals lean = standing;
+  lean.head_W = *standing.head_W + Eigen::Vector3d(0.40, 0.0, -0.25);
+  const auto legMiss = [&](const Posture& p) {
+    double worst = 0.0;
+    for (int s = 0; s < 2; ++s)
+      worst = std::max(
+          worst, (p.position(ankleOf(static_cast<Side>(s))) - sk.rest(ankleOf(static_cast<Side>(s)))).norm());
+    return worst;
+  };
+  for (int frame = 0; frame < 60; ++frame) {
+    held.solve(lean);
+    led.solve(lean);
+  }
+  const double held_miss = legMiss(held.posture()), led_miss = legMiss(led.posture());
+  ASSERT_GT(held_miss, 0.02) << "the case needs hips held beyond the legs' reach";
+  EXPECT_LT(led_miss, held_miss / 3.0) << "held " << held_miss << " led " << led_miss;
+  EXPECT_LT((led.posture().position(Joint::Head) - *lean.head_W).norm(), 1e-6)
+      << "the head still on its goal";
+  const double forward = led.posture().com_W.x() - standing_com_x;
+  EXPECT_GT(forward, 0.02) << "the CoM went forward";
+  const SupportPolygon support = supportPolygon(FeetState::standing(sk), sk.subject_height);
+  EXPECT_GE(support.depth(led.posture().com_W.head<2>()), BalanceTargetSettings{}.margin - 1e-3)
+      << "inside the support";
+  for (int frame = 0; frame < 120; ++frame) led.solve(standing);
+  EXPECT_LT(std::abs(led.posture().com_W.x() - standing_com_x), 0.005) << "and back over the standing place";
 }
 
 }  // namespace

@@ -36,6 +36,8 @@ TEST(SolverSettingsJson, AnalyticSettingsRoundTripExactly) {
   s.hand_symmetry_scale = 0.12;
   s.neck_lean = 0.6;
   s.support_weight = 0.3;
+  s.leg_lead_gain = 1.5;
+  s.leg_lead_leak = 0.2;
   s.max_trunk_tilt = 0.8;
   s.max_trunk_flexion = 1.2;
   s.pelvis_flexion_share = 0.3;
@@ -50,6 +52,8 @@ TEST(SolverSettingsJson, AnalyticSettingsRoundTripExactly) {
   EXPECT_EQ(t.hand_symmetry_scale, s.hand_symmetry_scale);
   EXPECT_EQ(t.neck_lean, s.neck_lean);
   EXPECT_EQ(t.support_weight, s.support_weight);
+  EXPECT_EQ(t.leg_lead_gain, s.leg_lead_gain);
+  EXPECT_EQ(t.leg_lead_leak, s.leg_lead_leak);
   EXPECT_EQ(t.max_trunk_tilt, s.max_trunk_tilt);
   EXPECT_EQ(t.max_trunk_flexion, s.max_trunk_flexion);
   EXPECT_EQ(t.pelvis_flexion_share, s.pelvis_flexion_share);
@@ -75,7 +79,7 @@ TEST(SolverSettingsJson, AnalyticSettingsRoundTripExactly) {
   EXPECT_EQ(t.masses.back, s.masses.back);
   // Every field is written (a session must record all of them).
   const auto j = nlohmann::json::parse(analyticSettingsToJson(s));
-  EXPECT_EQ(j.size(), 24u);
+  EXPECT_EQ(j.size(), 26u);
   EXPECT_EQ(j["masses"].size(), 6u);
   EXPECT_EQ(j["segment_masses"].size(), 12u);
   EXPECT_EQ(j["trunk_model"], "paper");

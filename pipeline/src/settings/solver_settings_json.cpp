@@ -142,6 +142,8 @@ std::string analyticSettingsToJson(const ik::AnalyticSettings& s) {
   j["neck_lean"] = s.neck_lean;
   j["support_weight"] = s.support_weight;
   j["lateral_support_weight"] = s.lateral_support_weight;
+  j["leg_lead_gain"] = s.leg_lead_gain;
+  j["leg_lead_leak"] = s.leg_lead_leak;
   j["max_trunk_tilt"] = s.max_trunk_tilt;
   j["max_trunk_flexion"] = s.max_trunk_flexion;
   j["pelvis_flexion_share"] = s.pelvis_flexion_share;
@@ -186,6 +188,8 @@ ik::AnalyticSettings analyticSettingsFromJson(const std::string& text) {
   r.number("neck_lean", s.neck_lean, -kInf, kInf);
   r.number("support_weight", s.support_weight, -kInf, kInf);
   r.number("lateral_support_weight", s.lateral_support_weight, -kInf, kInf);
+  r.number("leg_lead_gain", s.leg_lead_gain, -kInf, kInf);
+  r.number("leg_lead_leak", s.leg_lead_leak, -kInf, kInf);
   r.number("max_trunk_tilt", s.max_trunk_tilt, -kInf, kInf);
   r.number("max_trunk_flexion", s.max_trunk_flexion, -kInf, kInf);
   r.number("pelvis_flexion_share", s.pelvis_flexion_share, -kInf, kInf);

@@ -91,6 +91,16 @@ struct AnalyticSettings {
   // centroid is trusted as measured, and a sideways-raised arm's area in it goes through (the
   // held-out far-lateral-reach's pelvis 42 → 62 mm).
   double lateral_support_weight = 0.0;
+  // Balanced: the planted feet lead the CoM goal forward. The standing support point is a prior;
+  // the feet on the floor are not. When the trunk balanced on the CoM goal puts the hips beyond
+  // the legs' reach of the planted ankles (the hips held back while the person leans onto the
+  // balls of the feet: the ankles then hang off the floor), the legs' forward miss moves the next
+  // frame's CoM goal along the heading by leg_lead_gain of it, leg_lead_leak of the shift going
+  // each frame, within the support polygon. 0 / 0: off. 2 / 0.05 chosen on the tuning subset,
+  // ten click seeds (docs/results-history.md): analytic tuning mean 20.90 mm off, 18.43 at 1 / 0.1,
+  // 18.01 at 2 / 0.1, 17.81 here, 17.90 at 2 / 0.02; 2 is the top of the range swept.
+  double leg_lead_gain = 2.0;
+  double leg_lead_leak = 0.05;
   // Balanced: largest tilt of the lower body from upright, and of the thorax sideways or
   // backward, radians.
   double max_trunk_tilt = 1.0;
@@ -213,6 +223,9 @@ class AnalyticSolver final : public PostureSolver {
   SolveStatus solveTrunkBalanced(const EffectorGoals& goals);
   // The standing support point (the calibration CoM, x y) where the feet stand now.
   Eigen::Vector2d standingComOverFeet() const;
+  // After the solve (the legs stood on the feet): the next frame's forward CoM-goal shift from the
+  // supporting legs' miss of their ankles (AnalyticSettings::leg_lead_gain).
+  void leadTheComByTheLegs();
   // Balanced: where the arms' mass sits during the trunk fit. Each elbow is held relative to
   // its shoulder; each wrist is either fixed in the world (its goal) or held relative to the
   // shoulder (no goal: the arm keeps its posture relative to the trunk).
@@ -288,6 +301,7 @@ class AnalyticSolver final : public PostureSolver {
   std::array<Eigen::Matrix3d, 2> m_R_clavicle{Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity()};
   // Where the feet stand (the calibration stance until foot goals move them): the legs end there.
   FeetState m_feet;
+  double m_leg_lead = 0.0;  // forward shift of the CoM goal, metres (AnalyticSettings::leg_lead_gain)
   Posture m_posture;
 };
 
