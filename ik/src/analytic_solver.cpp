@@ -188,7 +188,7 @@ void AnalyticSolver::reset() {
   m_twist = 0.0;
   m_head_W = m_skeleton.rest(Joint::Head);
   m_feet = FeetState::standing(m_skeleton);
-  m_leg_lead = 0.0;
+  m_leg_lead = ForwardLead{};
   for (AnalyticArmState& arm : m_arm) arm = AnalyticArmState{};
   m_clavicle = {0.0, 0.0};
   m_R_clavicle = {Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity()};

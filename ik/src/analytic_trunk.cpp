@@ -306,7 +306,7 @@ Eigen::Vector2d AnalyticSolver::standingComOverFeet() const {
 
 void AnalyticSolver::leadTheComByTheLegs() {
   if (m_settings.trunk_model == AnalyticTrunkModel::Paper || m_settings.leg_lead_gain == 0.0) return;
-  const Eigen::Vector2d forward(std::cos(m_feet.pelvis_yaw), std::sin(m_feet.pelvis_yaw));
+  const Eigen::Vector2d forward = headingDirection(m_feet.pelvis_yaw);
   double miss = 0.0;
   int n = 0;
   for (int s = 0; s < 2; ++s)
@@ -315,7 +315,7 @@ void AnalyticSolver::leadTheComByTheLegs() {
       ++n;
     }
   if (n > 0) miss /= n;
-  m_leg_lead = (1.0 - m_settings.leg_lead_leak) * m_leg_lead + m_settings.leg_lead_gain * miss;
+  m_leg_lead.update(miss, m_settings.leg_lead_gain, m_settings.leg_lead_leak);
 }
 
 SolveStatus AnalyticSolver::solveTrunkBalanced(const EffectorGoals& goals) {
@@ -325,14 +325,9 @@ SolveStatus AnalyticSolver::solveTrunkBalanced(const EffectorGoals& goals) {
   Eigen::Vector3d cog = with_cog ? comGoal(*goals.cog_W, standingComOverFeet(), m_flexion_axis, m_settings,
                                            m_feet, m_skeleton.subject_height)
                                  : Eigen::Vector3d::Zero();
-  if (with_cog && m_leg_lead != 0.0) {
-    const Eigen::Vector2d forward(std::cos(m_feet.pelvis_yaw), std::sin(m_feet.pelvis_yaw));
-    const Eigen::Vector2d led =
-        supportPolygon(m_feet, m_skeleton.subject_height)
-            .clamp(cog.head<2>() + m_leg_lead * forward, BalanceTargetSettings{}.margin);
-    m_leg_lead = (led - cog.head<2>()).dot(forward);  // what the polygon allows, no more
-    cog.head<2>() = led;
-  }
+  if (with_cog && m_leg_lead.shift != 0.0)
+    cog.head<2>() = m_leg_lead.apply(cog.head<2>(), supportPolygon(m_feet, m_skeleton.subject_height),
+                                     m_feet.pelvis_yaw, BalanceTargetSettings{}.margin);
   Eigen::Vector4d x = m_balance_x;
   if (!with_cog) x.head<2>().setZero();  // no CoG: the lower body stands upright
   // Newton steps with the residual's Jacobian at this frame's warm start (a bow's head moves

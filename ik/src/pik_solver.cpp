@@ -217,7 +217,7 @@ void PikSolver::reset() {
   m_rest_ankles_xy = 0.5 * (m_feet.ankle_W[0] + m_feet.ankle_W[1]).head<2>();
   m_balance_target = m_model.restComXY();
   m_target_follows_cog = false;
-  m_head_lead = 0.0;
+  m_head_lead = ForwardLead{};
   m_kin.ankle_goal_W = m_feet.ankle_W;
   m_kin.pelvis_yaw = 0.0;
   turnShoulderTargets();

@@ -179,12 +179,11 @@ double PikSolver::legOvershoot(int side) const {
 void PikSolver::leadBalanceByTheHead(const EffectorGoals& goals) {
   const BalanceTargetSettings& s = m_settings.balance_target;
   if (!pelvisBody() || s.head_lead_gain == 0.0) return;
-  double miss = 0.0;  // no head goal (lost): the shift only decays
-  if (goals.head_W) {
-    const Eigen::Vector2d forward(std::cos(m_feet.pelvis_yaw), std::sin(m_feet.pelvis_yaw));
-    miss = (goals.head_W->head<2>() - m_posture.position(Joint::Head).head<2>()).dot(forward);
-  }
-  m_head_lead = (1.0 - s.head_lead_leak) * m_head_lead + s.head_lead_gain * miss;
+  const double miss =  // no head goal (lost): the shift only decays
+      goals.head_W ? (goals.head_W->head<2>() - m_posture.position(Joint::Head).head<2>())
+                         .dot(headingDirection(m_feet.pelvis_yaw))
+                   : 0.0;
+  m_head_lead.update(miss, s.head_lead_gain, s.head_lead_leak);
 }
 
 double PikSolver::headHeightGoal(double goal_z) const {
@@ -213,13 +212,9 @@ void PikSolver::standOnFeet(const EffectorGoals& goals) {
   m_target_follows_cog = goals.cog_W.has_value() && m_settings.balance_target.cog_weight.y() > 0.0;
   m_balance_target = ik::balanceTarget(m_feet, m_support, m_model.restComXY() - m_rest_ankles_xy, goals.cog_W,
                                        m_settings.balance_target, skeleton.subject_height);
-  if (m_head_lead != 0.0) {
-    const Eigen::Vector2d forward(std::cos(m_feet.pelvis_yaw), std::sin(m_feet.pelvis_yaw));
-    const Eigen::Vector2d led =
-        m_support.clamp(m_balance_target + m_head_lead * forward, m_settings.balance_target.margin);
-    m_head_lead = (led - m_balance_target).dot(forward);  // what the polygon allows, no more
-    m_balance_target = led;
-  }
+  if (m_head_lead.shift != 0.0)
+    m_balance_target =
+        m_head_lead.apply(m_balance_target, m_support, m_feet.pelvis_yaw, m_settings.balance_target.margin);
   // m_kin holds the kinematics of m_kin.q on the last feet (every solve, reset and
   // setJointAngles ends on a forward kinematics): unless the ankles or the heading changed (bit
   // for bit), it is this frame's already. Vision gives no feet yet, so they stand still.

@@ -65,6 +65,18 @@ double SupportPolygon::depth(const Eigen::Vector2d& p) const {
   return inside;
 }
 
+Eigen::Vector2d headingDirection(double yaw) {
+  return Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
+}
+
+Eigen::Vector2d ForwardLead::apply(const Eigen::Vector2d& target, const SupportPolygon& support, double yaw,
+                                   double margin) {
+  const Eigen::Vector2d forward = headingDirection(yaw);
+  const Eigen::Vector2d led = support.clamp(target + shift * forward, margin);
+  shift = (led - target).dot(forward);
+  return led;
+}
+
 Eigen::Vector2d SupportPolygon::centroid() const {
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
   for (int i = 0; i < count; ++i) c += vertex[i];

@@ -362,8 +362,6 @@ StereoCalibration readTwoFiles(const std::string& intrinsics_path, const std::st
   return calib;
 }
 
-}  // namespace
-
 // What OpenCV still throws while our readers look keys up (an assertion on a shape no check
 // above foresaw) reaches the user as a CalibrationError naming the file, not as a crash.
 template <typename Read>
@@ -374,6 +372,8 @@ StereoCalibration readRefusingOpenCvErrors(const std::string& files, Read read) 
     throw CalibrationError(files + ": not a readable calibration (" + e.msg + ")");
   }
 }
+
+}  // namespace
 
 StereoCalibration loadStereoCalibration(const std::string& path) {
   return readRefusingOpenCvErrors(path, [&] { return readOneFile(path); });

@@ -301,7 +301,7 @@ class AnalyticSolver final : public PostureSolver {
   std::array<Eigen::Matrix3d, 2> m_R_clavicle{Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity()};
   // Where the feet stand (the calibration stance until foot goals move them): the legs end there.
   FeetState m_feet;
-  double m_leg_lead = 0.0;  // forward shift of the CoM goal, metres (AnalyticSettings::leg_lead_gain)
+  ForwardLead m_leg_lead;  // of the CoM goal (AnalyticSettings::leg_lead_gain)
   Posture m_posture;
 };
 

@@ -306,7 +306,7 @@ class PikSolver final : public PostureSolver {
   bool m_support_valid = false;
   Eigen::Vector2d m_balance_target = Eigen::Vector2d::Zero();
   bool m_target_follows_cog = false;  // this frame's target follows a measured CoG sideways
-  double m_head_lead = 0.0;           // forward shift of the balance target, metres (head_lead_gain)
+  ForwardLead m_head_lead;            // of the balance target (BalanceTargetSettings::head_lead_gain)
   Eigen::Vector2d m_rest_ankles_xy = Eigen::Vector2d::Zero();  // mid-point of the calibration ankles
   double m_rest_ankles_z = 0.0;                                // their mean height
   double m_standing_head_z = 0.0;  // the model head's height in the calibration posture

@@ -97,6 +97,21 @@ struct BalanceTargetSettings {
   double head_lead_gain = 0.5;
   double head_lead_leak = 0.1;
 };
+// A balance goal's forward lead, shared by both solvers: the standing support point is a prior,
+// and a measurement the posture missed after a frame's solve (the PIK's head, the analytic's
+// planted ankles) moves the next frame's goal along the heading, a leaky integrator of that miss.
+struct ForwardLead {
+  double shift = 0.0;  // metres along the heading
+  // `target` moved by the shift along the heading `yaw`, kept `margin` inside the support; the
+  // shift is trimmed to what the polygon allows (no wind-up).
+  Eigen::Vector2d apply(const Eigen::Vector2d& target, const SupportPolygon& support, double yaw,
+                        double margin);
+  // After the solve: `gain` of the forward miss (metres) added, `leak` of the shift gone.
+  void update(double miss, double gain, double leak) { shift = (1.0 - leak) * shift + gain * miss; }
+};
+// The horizontal unit vector of a heading (radians about z from world x).
+Eigen::Vector2d headingDirection(double yaw);
+
 // A supporting foot (planted, or any when none is) stands on its ball: its heel is raised.
 bool onTheBalls(const FeetState& feet);
 // Where balance puts the CoM on the balls of the feet: `target` moved along the feet's heading
