@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "analytic_trunk_geometry.h"
+#include "hand_symmetry.h"
 #include "reachlab/ik/analytic_solver.h"
 #include "reachlab/ik/legs.h"
 
@@ -16,18 +17,6 @@ constexpr double kPi = 3.14159265358979323846;
 
 using detail::tilt;
 using detail::trunkAxes;
-// How far the hands are from mirror images of each other across the trunk axis (through the
-// head, along `up`): their height difference along the axis and the difference of their
-// distances from it, metres. Near 0 for a bimanual task, whose hand-to-hand vector then is
-// the thorax's lateral axis; large when one hand reaches alone.
-double handAsymmetry(const Eigen::Vector3d& left, const Eigen::Vector3d& right, const Eigen::Vector3d& head,
-                     const Eigen::Vector3d& up) {
-  const Eigen::Vector3d l = left - head, r = right - head;
-  const double height = (r - l).dot(up);
-  const double radial = (r - r.dot(up) * up).norm() - (l - l.dot(up) * up).norm();
-  return std::sqrt(height * height + radial * radial);
-}
-
 constexpr int kBalanceIterations = 12;
 constexpr double kBalanceTolerance = 1e-7;  // radians: stop when a step is this small
 
@@ -277,13 +266,13 @@ void AnalyticSolver::updateTwist(const EffectorGoals& goals, const Eigen::Matrix
   hands -= hands.dot(up) * up;
   double target = 0.0;
   if (hands.norm() > 1e-6) {
-    const double a = handAsymmetry(*goals.wrist_left_W, *goals.wrist_right_W, *goals.head_W, up) /
-                     m_settings.hand_symmetry_scale;
+    const double asymmetry =
+        detail::handAsymmetry(*goals.wrist_left_W, *goals.wrist_right_W, *goals.head_W, up);
     const Eigen::Vector3d untwisted = R_thorax * m_rest_right;
     // Hands crossed over (more than a quarter turn) are not a trunk twist.
     const double to_hands =
         std::clamp(std::atan2(untwisted.cross(hands).dot(up), untwisted.dot(hands)), -0.5 * kPi, 0.5 * kPi);
-    target = std::exp(-a * a) * to_hands;
+    target = detail::bimanualWeight(asymmetry, m_settings.hand_symmetry_scale) * to_hands;
   }
   m_twist += m_settings.trunk_hand_weight * (target - m_twist);
 }

@@ -143,6 +143,8 @@ PikSolver::PikSolver(const Skeleton& skeleton, const PikSettings& settings)
     if (!(f.damping > 0.0 && std::isfinite(f.damping) && f.max_error > 0.0))
       throw std::invalid_argument(
           "PikSettings: facing.damping and facing.max_error must be positive (radians)");
+    if (!(f.symmetry_scale >= 0.0 && std::isfinite(f.symmetry_scale)))
+      throw std::invalid_argument("PikSettings: facing.symmetry_scale must be >= 0 metres (0: off)");
     // The head's horizontal position only: it tells the trunk's lean. Its height mostly tells
     // how far the real neck bent, which the rigid model head cannot copy; with all 3 rows the
     // trunk was driven into S-curves against its limits (back one way, thorax the other) to
@@ -300,18 +302,6 @@ void PikSolver::headError(const EffectorGoals& goals, double& sum) {
   if (pelvisBody()) countConverging(std::abs(miss.z()), sum);
 }
 
-void PikSolver::facingError(const EffectorGoals& goals, double& sum) {
-  if (m_facing_task < 0) return;
-  const double weight = facingWeight(goals);
-  m_ik.setActive(m_facing_task, weight > 0.0);
-  if (weight > 0.0) {
-    const Eigen::Vector3d forward = m_kin.R_W[index(Joint::Thorax)].col(0);
-    const double e = std::remainder(m_facing_yaw - std::atan2(forward.y(), forward.x()), 2.0 * M_PI);
-    m_ik.error(m_facing_task)[0] = weight * e;
-    sum += std::abs(weight * e);  // a preference: in the stall test, not in convergence
-  }
-}
-
 void PikSolver::extraTaskErrors(const EffectorGoals& goals, double& sum) {
   m_elbow_pending = false;
   for (const ExtraTaskState& extra : m_extra) {
@@ -339,39 +329,6 @@ void PikSolver::extraTaskErrors(const EffectorGoals& goals, double& sum) {
     else
       sum += e.norm();
   }
-}
-
-double PikSolver::facingWeight(const EffectorGoals& goals) {
-  if (!goals.wrist_left_W || !goals.wrist_right_W) return 0.0;
-  const PikFacingSettings& f = m_settings.facing;
-  const Eigen::Vector2d across = (*goals.wrist_left_W - *goals.wrist_right_W).head<2>();
-  const double separation = across.norm();
-  if (!(separation >= f.min_separation)) return 0.0;
-  // Facing direction: the horizontal perpendicular of right → left hand, pointing forward
-  // (+x when the hands are side by side in front of a subject facing the cameras).
-  const Eigen::Vector2d facing(across.y() / separation, -across.x() / separation);
-  // "In front" along the thorax's current forward axis: a hand hanging at the side of a
-  // subject who reaches with the other one is not in front, whatever the hands' line says.
-  const Eigen::Vector3d thorax_x = m_kin.R_W[index(Joint::Thorax)].col(0);
-  const Eigen::Vector2d ahead = thorax_x.head<2>().normalized();
-  const Eigen::Vector2d neck = m_kin.position(Joint::Neck).head<2>();
-  const double forward = std::min((goals.wrist_left_W->head<2>() - neck).dot(ahead),
-                                  (goals.wrist_right_W->head<2>() - neck).dot(ahead));
-  if (!(forward > f.min_forward)) return 0.0;
-  // Crossed hands (the left one right of the right one, as when both reach to the face) turn
-  // the hands' line around, and its perpendicular points behind the subject: following it
-  // twisted the thorax toward its limit (shoulders 77 mm off on hands-cross-face, true goals).
-  // The line is trusted only while it faces within 60° of the thorax, fading in up to 45°.
-  const double alignment = facing.dot(ahead);
-  constexpr double kMinAlignment = 0.5, kFullAlignment = 0.7071;
-  if (!(alignment > kMinAlignment)) return 0.0;
-  m_facing_yaw = std::atan2(facing.y(), facing.x());
-  const auto smoothstep = [](double x) {  // no jump when a hand comes forward or turns the line
-    x = std::min(1.0, x);
-    return x * x * (3.0 - 2.0 * x);
-  };
-  return smoothstep((forward - f.min_forward) / (f.full_forward - f.min_forward)) *
-         smoothstep((alignment - kMinAlignment) / (kFullAlignment - kMinAlignment));
 }
 
 Eigen::Vector2d PikSolver::balanceError() const {

@@ -56,6 +56,9 @@ TEST(PikHierarchy, NamesAndLevels) {
   bad.facing.full_forward = bad.facing.min_forward;
   EXPECT_THROW(PikSolver(skeleton, bad), std::invalid_argument);
   bad = settingsFor(PikHierarchy::ReachLab);
+  bad.facing.symmetry_scale = -0.01;
+  EXPECT_THROW(PikSolver(skeleton, bad), std::invalid_argument);
+  bad = settingsFor(PikHierarchy::ReachLab);
   bad.head.damping = 0.0;
   EXPECT_THROW(PikSolver(skeleton, bad), std::invalid_argument);
   bad = settingsFor(PikHierarchy::ReachLab);
@@ -126,6 +129,39 @@ TEST(PikHierarchy, FacingIsOffWithOneHandAtTheSide) {
   EXPECT_LT(std::abs(solver.jointAngles()[dofIndex(BodyDof::ThoraxTwist)]), 0.1);
 }
 
+// One hand reaching past the other is not two-handed work, whatever their line says: the right
+// arm ahead at shoulder height, the left hand at the chest. Their line turns ~30° from
+// the body's lateral axis; the facing task stays off (the hands do not mirror each other across
+// the trunk axis, the analytic's §5.1 test). Without that test (symmetry_scale 0) it turns the
+// thorax toward that line (reach-deep-bench, seed 1: the shoulders' line 20°, the shoulders 124 / 64 mm off).
+// Virtual foot, as above, so the twist is the facing task's alone.
+TEST(PikHierarchy, FacingIsOffWhenOneHandReachesPastTheOther) {
+  const Skeleton skeleton = defaultSkeleton();
+  auto twistAfter = [&](double symmetry_scale) {
+    PikSettings settings = settingsFor(PikHierarchy::ReachLab);
+    settings.body.layout = BodyLayout::VirtualFoot;
+    settings.facing.symmetry_scale = symmetry_scale;
+    PikSolver solver(skeleton, settings);
+    BodyVector q = holdingInFront(solver.model(), 0.0);
+    q[dofIndex(BodyDof::ShoulderRightFlexion)] = 1.5;
+    q[dofIndex(BodyDof::ElbowRightFlexion)] = 0.3;
+    BodyKinematics kin = testing::standingKinematics(solver.model());
+    forwardKinematics(solver.model(), q, kin);
+    EffectorGoals goals = testing::wristGoalsOf(kin);
+    goals.head_W.reset();
+    for (int frame = 0; frame < 60; ++frame) solver.solve(goals);
+    EXPECT_LT(testing::wristError(solver.kinematics(), goals), 1e-3);
+    return solver.jointAngles()[dofIndex(BodyDof::ThoraxTwist)];
+  };
+  const double gated = twistAfter(PikFacingSettings{}.symmetry_scale);
+  const double ungated = twistAfter(0.0);
+  std::printf("[facing] one hand past the other: thorax twist %.3f rad (without the mirror test %.3f)\n",
+              gated, ungated);
+  EXPECT_LT(std::abs(gated), 0.06);
+  EXPECT_GT(std::abs(ungated), 0.12);
+  EXPECT_GT(std::abs(ungated), 3.0 * std::abs(gated));
+}
+
 // Mass model: the ReachLab stack balances the whole body (head and arms included), so a
 // forward reach with the right arm moves the hips back and keeps the true whole-body CoM over
 // the foot; the paper's trunk-only masses (its stack's default) see no reason to move.
@@ -186,7 +222,11 @@ TEST(PikHierarchy, ASidewaysArmDoesNotShiftTheHipsWithinTheStance) {
     strict_solver.solve(goals);
   }
   const double back_rest = skeleton.rest(Joint::Back).y();
-  EXPECT_LT(testing::wristError(tolerant_solver.kinematics(), goals), 1e-3);
+  // The posture's wrists: on legs the shoulder girdle carries a straight arm the last
+  // centimetres (a goal at arm's length from a shoulder that moved a little).
+  const Posture& tolerant_posture = tolerant_solver.posture();
+  EXPECT_LT((tolerant_posture.position(Joint::WristRight) - *goals.wrist_right_W).norm(), 1e-3);
+  EXPECT_LT((tolerant_posture.position(Joint::WristLeft) - *goals.wrist_left_W).norm(), 1e-3);
   const double tolerant_shift = tolerant_solver.kinematics().position(Joint::Back).y() - back_rest;
   const double strict_shift = strict_solver.kinematics().position(Joint::Back).y() - back_rest;
   std::printf("[stance] sideways arm: back joint %+.1f mm (4 cm tolerance) vs %+.1f mm (strict)\n",

@@ -236,6 +236,45 @@ TEST(PikPelvis, TheShoulderGirdleCarriesTheArmUpToItsReachBeyondIt) {
   EXPECT_EQ(p.position(Joint::ShoulderRight), paper.kinematics().position(Joint::ShoulderRight));
 }
 
+// The trunk is asked only for what lies beyond the girdle's reach. A wrist goal straight ahead,
+// 2 cm beyond the straight arm (a clicked arm 2 cm short, as the simulated operator's often is),
+// leaves the trunk where balance puts it and the girdle carries the arm; asked for all of it, the
+// trunk moved the shoulder 20 mm toward it (hanging arms a little beyond the clicked arm: arm-flex
+// and elbow-sweep, PIK5 mean of the nine columns 16.4 / 20.0 -> 13.6 / 15.3 mm over ten seeds). A
+// goal 8 cm beyond still moves the trunk, by what the girdle cannot carry.
+TEST(PikPelvis, AGoalWithinTheGirdlesReachLeavesTheTrunkStanding) {
+  const Skeleton sk = defaultSkeleton(1.75);
+  for (const double beyond : {0.02, 0.08}) {
+    SCOPED_TRACE(beyond);
+    PikSolver solver(sk, pelvisSettings());
+    BodyVector q = solver.model().restAngles();
+    q[dofIndex(BodyDof::ShoulderRightFlexion)] = 1.5;  // straight ahead at shoulder height
+    q[dofIndex(BodyDof::ElbowRightFlexion)] = 0.0;
+    solver.setJointAngles(q);
+    const BodyKinematics start = solver.kinematics();
+    const Eigen::Vector3d shoulder = start.position(Joint::ShoulderRight);
+    EffectorGoals goals;
+    goals.head_W = start.position(Joint::Head);
+    goals.wrist_left_W = start.position(Joint::WristLeft);
+    const Eigen::Vector3d ahead = (start.position(Joint::WristRight) - shoulder).normalized();
+    goals.wrist_right_W = shoulder + (solver.model().armLength(Side::Right) + beyond) * ahead;
+    for (int frame = 0; frame < 30; ++frame) solver.solve(goals);
+    const double moved = (solver.kinematics().position(Joint::ShoulderRight) - shoulder).norm();
+    const double miss = (solver.posture().position(Joint::WristRight) - *goals.wrist_right_W).norm();
+    std::printf(
+        "[pik pelvis] goal %.0f mm beyond the arm: the shoulder moved %.1f mm, the wrist misses %.1f mm\n",
+        1e3 * beyond, 1e3 * moved, 1e3 * miss);
+    if (beyond < kGirdleReach) {
+      // Balance still moves it a little (the arm ahead carries the CoM forward): 4.6 mm, where
+      // asking the trunk for the girdle's share moved it 20 mm.
+      EXPECT_LT(moved, 0.008) << "the girdle's share was asked of the trunk";
+      EXPECT_LT(miss, 2e-3);
+    } else {
+      EXPECT_GT(moved, 0.02) << "what the girdle cannot carry is the trunk's";
+    }
+  }
+}
+
 // A hanging arm is nearly straight: its elbow moves ~sqrt(2 δ · upper · fore / arm) off the
 // shoulder-wrist line for a shoulder-wrist distance δ short of the arm (2 mm -> ~25 mm). A vision
 // head a millimetre or two high used to lift the pelvis (the knees had room to straighten) and the

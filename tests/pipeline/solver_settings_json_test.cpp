@@ -189,11 +189,13 @@ TEST(SolverSettingsJson, PikHierarchyRoundTripsAndDefaultsToReachLab) {
   s.head.max_error_norm = 0.02;
   s.facing.min_forward = 0.1;
   s.facing.max_error = 0.05;
+  s.facing.symmetry_scale = 0.07;
   const ik::PikSettings t = pikSettingsFromJson(pikSettingsToJson(s));
   EXPECT_EQ(t.hierarchy, ik::PikHierarchy::Paper);
   EXPECT_EQ(t.head.max_error_norm, 0.02);
   EXPECT_EQ(t.facing.min_forward, 0.1);
   EXPECT_EQ(t.facing.max_error, 0.05);
+  EXPECT_EQ(t.facing.symmetry_scale, 0.07);
   EXPECT_EQ(pikSettingsFromJson(R"({"hierarchy": "reachlab"})").hierarchy, ik::PikHierarchy::ReachLab);
   EXPECT_EQ(pikSettingsFromJson("{}").hierarchy, ik::PikHierarchy::ReachLab);
   EXPECT_NE(pikErrorOf(R"({"hierarchy": "table1"})").find("hierarchy"), std::string::npos);

@@ -229,11 +229,9 @@ std::string pikSettingsToJson(const ik::PikSettings& s) {
   j["hierarchy"] = std::string(ik::hierarchyName(s.hierarchy));
   j["head"] = taskJson(s.head);
   j["head_height_noise"] = s.head_height_noise;
-  j["facing"] = {{"min_forward", s.facing.min_forward},
-                 {"full_forward", s.facing.full_forward},
-                 {"min_separation", s.facing.min_separation},
-                 {"damping", s.facing.damping},
-                 {"max_error", s.facing.max_error}};
+  j["facing"] = {{"min_forward", s.facing.min_forward},       {"full_forward", s.facing.full_forward},
+                 {"min_separation", s.facing.min_separation}, {"damping", s.facing.damping},
+                 {"max_error", s.facing.max_error},           {"symmetry_scale", s.facing.symmetry_scale}};
   j["steps"] = s.steps;
   j["cold_start_steps"] = s.cold_start_steps;
   j["tolerance"] = s.tolerance;
@@ -334,6 +332,7 @@ void readFacing(ObjectReader& r, ik::PikFacingSettings& facing) {
     f.number("min_separation", facing.min_separation, -kInf, kInf);
     f.number("damping", facing.damping, -kInf, kInf);
     f.number("max_error", facing.max_error, -kInf, kInf);
+    f.number("symmetry_scale", facing.symmetry_scale, -kInf, kInf);
     f.finish();
   }
 }

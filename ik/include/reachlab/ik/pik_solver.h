@@ -73,6 +73,13 @@ struct PikFacingSettings {
   double min_separation = 0.15;  // metres between the wrists, horizontally
   double damping = 0.1;          // λ of the 1-row twist task, radians
   double max_error = 0.1;        // radians per step
+  // Only while the hands mirror each other across the trunk axis: the weight falls as
+  // exp(-(a / symmetry_scale)^2) of their asymmetry a (height and distance from the axis, metres),
+  // as the analytic's twist (AnalyticSettings::hand_symmetry_scale). 0 = no such test. Chosen on
+  // the tuning subset (ten seeds, PIK5 mean of the nine columns): off 22.33 mm, 0.02 19.54, 0.03
+  // 19.33, 0.04 19.14, 0.05 19.17, 0.06 19.15, 0.08 19.62, 0.16 22.17 (held out 27.74 off,
+  // 27.51 at 0.05); the facing task removed altogether: 23.08.
+  double symmetry_scale = 0.05;
 };
 
 // VirtualFoot: foot 1, back and thorax 0.1, arms 1 (BodyDof order). Pelvis: the pelvis'
@@ -129,9 +136,10 @@ struct PikSettings {
   PikTaskSettings leg{0.002, 0.05};
   PikTaskSettings wrist{0.01, 0.15};
   // Pelvis body: a wrist goal farther from the model's shoulder than its arm is met by the wrist
-  // at arm's length toward it (on the wrists' level), and what the arm cannot reach is asked of
-  // the shoulder on the trunk level (in the null space of balance, the wrists and the head); the
-  // posture's shoulder is then carried up to kGirdleReach further toward it by the shoulder girdle
+  // at arm's length toward it (on the wrists' level), and what neither the arm nor the girdle can
+  // reach (the excess beyond kGirdleReach) is asked of the shoulder on the trunk level (in the null
+  // space of balance, the wrists and the head); the posture's shoulder is then carried up to
+  // kGirdleReach further toward it by the shoulder girdle
   // (ik/src/shoulder_girdle.h, as the analytic solver's; not a dof, so the next frame starts from the arm's
   // own reach), and a goal beyond that too says Unreachable. The girdle took the PIK5 tuning mean of
   // the nine columns from 18.09 to 17.76 mm over ten click seeds (held out 33.45 -> 32.98),
@@ -144,7 +152,9 @@ struct PikSettings {
   // 25.2 / 21.0 / 25.6 mm; the wrist at arm's length and nothing asked of the shoulder 20.5 /
   // 21.4 / 24.7 (but goals the trunk must lean for were then never reached); this 21.1 / 21.2 /
   // 23.3. Checked again with the one-sided leg row: chased 21.8 / 17.0 / 22.7, this 19.1 /
-  // 16.8 / 22.0. The virtual-foot body (and with it the Paper hierarchy) always chases the goal.
+  // 16.8 / 22.0. Asking the trunk only for the excess beyond the girdle (ten seeds, with the facing
+  // task's mirror test): PIK5 tuning 19.17 -> 18.48, held out 27.51 -> 27.00. The virtual-foot body
+  // (and with it the Paper hierarchy) always chases the goal.
   bool wrist_within_reach = true;
   // Shoulders and the rest attraction move the body in the wrists' null space: free to first
   // order, but each step's second-order wrist error grows with their square, so they are
