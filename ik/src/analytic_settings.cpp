@@ -29,8 +29,8 @@ std::string validateAnalyticSettings(const AnalyticSettings& s) {
     return bad("support_weight", s.support_weight, "a fraction in [0, 1]");
   if (!(s.lateral_support_weight >= 0.0 && s.lateral_support_weight <= 1.0))
     return bad("lateral_support_weight", s.lateral_support_weight, "a fraction in [0, 1]");
-  if (!(s.leg_lead_gain >= 0.0 && s.leg_lead_gain <= 2.0))
-    return bad("leg_lead_gain", s.leg_lead_gain, "a gain in [0, 2]");
+  if (!(s.leg_lead_gain >= 0.0 && s.leg_lead_gain <= 10.0))
+    return bad("leg_lead_gain", s.leg_lead_gain, "a gain in [0, 10]");
   if (!(s.leg_lead_leak >= 0.0 && s.leg_lead_leak <= 1.0))
     return bad("leg_lead_leak", s.leg_lead_leak, "a fraction in [0, 1]");
   if (const std::string error = validateSegmentMasses(s.segment_masses); !error.empty())

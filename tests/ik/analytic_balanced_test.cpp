@@ -480,9 +480,8 @@ TEST(AnalyticBalanced, TheLegsLeadTheComGoalForwardWithinTheSupport) {
   const Skeleton sk = defaultSkeleton(1.75);
   AnalyticSettings off;
   off.leg_lead_gain = 0.0;
-  AnalyticSettings on;
-  on.leg_lead_gain = 2.0;
-  on.leg_lead_leak = 0.05;
+  const AnalyticSettings on;  // the defaults
+  ASSERT_GT(on.leg_lead_gain, 0.0);
   AnalyticSolver held(sk, off), led(sk, on);
   EffectorGoals standing;
   standing.head_W = sk.rest(Joint::Head);
@@ -505,6 +504,9 @@ TEST(AnalyticBalanced, TheLegsLeadTheComGoalForwardWithinTheSupport) {
     held.solve(lean);
     led.solve(lean);
   }
+  const Eigen::Vector3d settled = led.posture().com_W;
+  led.solve(lean);
+  EXPECT_LT((led.posture().com_W - settled).norm(), 1e-3) << "the lead settles, it does not ring";
   const double held_miss = legMiss(held.posture()), led_miss = legMiss(led.posture());
   ASSERT_GT(held_miss, 0.02) << "the case needs hips held beyond the legs' reach";
   EXPECT_LT(led_miss, held_miss / 3.0) << "held " << held_miss << " led " << led_miss;

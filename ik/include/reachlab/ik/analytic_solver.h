@@ -96,10 +96,12 @@ struct AnalyticSettings {
   // the legs' reach of the planted ankles (the hips held back while the person leans onto the
   // balls of the feet: the ankles then hang off the floor), the legs' forward miss moves the next
   // frame's CoM goal along the heading by leg_lead_gain of it, leg_lead_leak of the shift going
-  // each frame, within the support polygon. 0 / 0: off. 2 / 0.05 chosen on the tuning subset,
+  // each frame, within the support polygon. 0 / 0: off. The leak 0.05 chosen on the tuning subset,
   // ten click seeds (docs/results-history.md): analytic tuning mean 20.90 mm off, 18.43 at 1 / 0.1,
-  // 18.01 at 2 / 0.1, 17.81 here, 17.90 at 2 / 0.02; 2 is the top of the range swept.
-  double leg_lead_gain = 2.0;
+  // 18.01 at 2 / 0.1, 17.81 at 2 / 0.05, 17.90 at 2 / 0.02. The gain again with the PIK's facing
+  // mirror test and girdle margin in (leak 0.05): 17.88 at 2, 17.77 at 3, 17.71 at 4, 17.70 at 6,
+  // 17.69 at 8; 4, the smallest within 0.05 mm of the best (held out 24.65 at 2, 24.30 here).
+  double leg_lead_gain = 4.0;
   double leg_lead_leak = 0.05;
   // Balanced: largest tilt of the lower body from upright, and of the thorax sideways or
   // backward, radians.
