@@ -70,11 +70,11 @@ void PikSolver::reachError(int s, const std::optional<Eigen::Vector3d>& goal,
   if (!goal) return;
   // What the arm cannot reach, asked of the shoulder (counted: a goal the body can reach by
   // moving the trunk is not "converged" until it is reached).
+  // What the girdle carries after the solve (reachBeyondTheArms' girdleShift) is not asked of
+  // the trunk: only the rest (exactly none within the girdle's reach).
   Eigen::Vector3d beyond = *goal - *target;
-  // The girdle carries the shoulder the first kGirdleReach of it after the solve: the trunk is
-  // asked for the rest only.
   const double excess = beyond.norm();
-  beyond *= excess > kGirdleReach ? (excess - kGirdleReach) / excess : 0.0;
+  beyond *= excess > 0.0 ? (excess - girdleCarries(excess)) / excess : 0.0;
   m_ik.setActive(m_reach_task[s], beyond.squaredNorm() > 0.0);
   m_ik.error(m_reach_task[s]) = beyond;
   countConverging(beyond.norm(), sum);

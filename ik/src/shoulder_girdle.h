@@ -13,6 +13,11 @@ namespace reachlab::ik {
 // How far the girdle may carry a shoulder toward a wrist goal beyond the straight arm, metres.
 inline constexpr double kGirdleReach = 0.03;
 
+// How much of a wrist goal's distance beyond the straight arm (metres) the girdle carries.
+inline double girdleCarries(double excess) {
+  return excess > 0.0 ? std::min(excess, kGirdleReach) : 0.0;
+}
+
 // The shoulder's shift toward `goal` when the arm reaches `arm_reach` from `shoulder` (world
 // frame, metres): along the shoulder -> goal line by what the arm lacks, at most kGirdleReach;
 // zero for a goal within reach.
@@ -22,7 +27,7 @@ inline Eigen::Vector3d girdleShift(const Eigen::Vector3d& shoulder, const Eigen:
   const double distance = to_goal.norm();
   const double excess = distance - arm_reach;
   if (!(excess > 0.0)) return Eigen::Vector3d::Zero();
-  return (std::min(excess, kGirdleReach) / distance) * to_goal;
+  return (girdleCarries(excess) / distance) * to_goal;
 }
 
 }  // namespace reachlab::ik
