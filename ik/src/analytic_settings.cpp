@@ -33,6 +33,8 @@ std::string validateAnalyticSettings(const AnalyticSettings& s) {
     return bad("leg_lead_gain", s.leg_lead_gain, "a gain in [0, 10]");
   if (!(s.leg_lead_leak >= 0.0 && s.leg_lead_leak <= 1.0))
     return bad("leg_lead_leak", s.leg_lead_leak, "a fraction in [0, 1]");
+  if (!(s.pelvis_weight >= 0.0 && s.pelvis_weight <= 1.0))
+    return bad("pelvis_weight", s.pelvis_weight, "a fraction in [0, 1]");
   if (const std::string error = validateSegmentMasses(s.segment_masses); !error.empty())
     return "analytic settings: " + error;
   if (!(s.max_trunk_tilt > 0.0 && s.max_trunk_tilt <= 1.5))

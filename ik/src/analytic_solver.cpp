@@ -511,8 +511,9 @@ const Posture& AnalyticSolver::solve(const EffectorGoals& goals) {
     return m_posture;
   };
   if (!finite(goals.head_W) || !finite(goals.wrist_left_W) || !finite(goals.wrist_right_W) ||
-      !finite(goals.cog_W) || !validElbowGoal(goals.elbow_left) || !validElbowGoal(goals.elbow_right) ||
-      !validFootGoal(goals.foot_left) || !validFootGoal(goals.foot_right))
+      !finite(goals.cog_W) || !finite(goals.pelvis_W) || !validElbowGoal(goals.elbow_left) ||
+      !validElbowGoal(goals.elbow_right) || !validFootGoal(goals.foot_left) ||
+      !validFootGoal(goals.foot_right))
     return finish(SolveStatus::InvalidInput);
 
   // Kept to undo the frame should arithmetic ever produce a non-finite joint.

@@ -202,6 +202,14 @@ Eigen::Vector4d AnalyticSolver::balanceResidual(const Eigen::Vector4d& x, const 
     p[index(ankleOf(side))] = leg.ankle;
   }
   r.tail<2>() = (cog_W - balancedCom(p)).head<2>();
+  if (m_balance_pelvis) {
+    // The pelvis's forward miss in place of the CoM's: the hips' measured depth decides between
+    // a lean over the feet and a bow, which the head alone cannot.
+    const Eigen::Vector2d pelvis = 0.5 * (p[index(Joint::HipLeft)] + p[index(Joint::HipRight)]).head<2>();
+    const double miss =
+        (*m_balance_pelvis - pelvis).dot(m_balance_heading) - r.tail<2>().dot(m_balance_heading);
+    r.tail<2>() += m_settings.pelvis_weight * miss * m_balance_heading;
+  }
   return r;
 }
 
@@ -314,6 +322,10 @@ SolveStatus AnalyticSolver::solveTrunkBalanced(const EffectorGoals& goals) {
   Eigen::Vector3d cog = with_cog ? comGoal(*goals.cog_W, standingComOverFeet(), m_flexion_axis, m_settings,
                                            m_feet, m_skeleton.subject_height)
                                  : Eigen::Vector3d::Zero();
+  m_balance_pelvis.reset();
+  if (with_cog && goals.pelvis_W && m_settings.pelvis_weight > 0.0)
+    m_balance_pelvis = goals.pelvis_W->head<2>();
+  m_balance_heading = headingDirection(m_feet.pelvis_yaw);
   if (with_cog && m_leg_lead.shift != 0.0)
     cog.head<2>() = m_leg_lead.apply(cog.head<2>(), supportPolygon(m_feet, m_skeleton.subject_height),
                                      m_feet.pelvis_yaw, BalanceTargetSettings{}.margin);

@@ -115,10 +115,11 @@ PikSolver::PikSolver(const Skeleton& skeleton, const PikSettings& settings)
   if (!(target.cog_weight.array() >= 0.0).all() || !(target.cog_weight.array() <= 1.0).all() ||
       !(target.margin >= 0.0 && target.margin <= 0.1) ||
       !(target.head_lead_gain >= 0.0 && target.head_lead_gain <= 2.0) ||
-      !(target.head_lead_leak >= 0.0 && target.head_lead_leak <= 1.0))
+      !(target.head_lead_leak >= 0.0 && target.head_lead_leak <= 1.0) ||
+      !(target.pelvis_weight >= 0.0 && target.pelvis_weight <= 1.0))
     throw std::invalid_argument(
         "PikSettings: balance_target.cog_weight must lie in [0, 1] per axis, margin in [0, 0.1] metres, "
-        "head_lead_gain in [0, 2] and head_lead_leak in [0, 1]");
+        "head_lead_gain in [0, 2], head_lead_leak and pelvis_weight in [0, 1]");
   m_ik.setLimits(m_model.limits().lower, m_model.limits().upper);
   m_ik.setWeights(pelvisBody() ? settings.pelvis_joint_weights : settings.joint_weights);
   m_ik.setRankTolerance(settings.rank_tolerance);
@@ -477,8 +478,9 @@ const Posture& PikSolver::solve(const EffectorGoals& goals, int max_steps) {
     return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   };
   if (!finiteGoal(goals.head_W) || !finiteGoal(goals.wrist_left_W) || !finiteGoal(goals.wrist_right_W) ||
-      !finiteGoal(goals.cog_W) || !validElbowGoal(goals.elbow_left) || !validElbowGoal(goals.elbow_right) ||
-      !validFootGoal(goals.foot_left) || !validFootGoal(goals.foot_right)) {
+      !finiteGoal(goals.cog_W) || !finiteGoal(goals.pelvis_W) || !validElbowGoal(goals.elbow_left) ||
+      !validElbowGoal(goals.elbow_right) || !validFootGoal(goals.foot_left) ||
+      !validFootGoal(goals.foot_right)) {
     m_posture.stats.status = SolveStatus::InvalidInput;
     m_posture.stats.iterations = 0;
     m_posture.stats.solve_time_us = elapsed();

@@ -183,10 +183,12 @@ double PikSolver::legOvershoot(int side) const {
 void PikSolver::leadBalanceByTheHead(const EffectorGoals& goals) {
   const BalanceTargetSettings& s = m_settings.balance_target;
   if (!pelvisBody() || s.head_lead_gain == 0.0) return;
-  const double miss =  // no head goal (lost): the shift only decays
-      goals.head_W ? (goals.head_W->head<2>() - m_posture.position(Joint::Head).head<2>())
-                         .dot(headingDirection(m_feet.pelvis_yaw))
-                   : 0.0;
+  // No head goal (lost), or a measured pelvis placing the target instead: the shift only decays.
+  const bool by_pelvis = goals.pelvis_W && s.pelvis_weight > 0.0;
+  const double miss = goals.head_W && !by_pelvis
+                          ? (goals.head_W->head<2>() - m_posture.position(Joint::Head).head<2>())
+                                .dot(headingDirection(m_feet.pelvis_yaw))
+                          : 0.0;
   m_head_lead.update(miss, s.head_lead_gain, s.head_lead_leak);
 }
 
@@ -216,7 +218,19 @@ void PikSolver::standOnFeet(const EffectorGoals& goals) {
   m_target_follows_cog = goals.cog_W.has_value() && m_settings.balance_target.cog_weight.y() > 0.0;
   m_balance_target = ik::balanceTarget(m_feet, m_support, m_model.restComXY() - m_rest_ankles_xy, goals.cog_W,
                                        m_settings.balance_target, skeleton.subject_height);
-  if (m_head_lead.shift != 0.0)
+  const BalanceTargetSettings& target = m_settings.balance_target;
+  if (goals.pelvis_W && target.pelvis_weight > 0.0) {
+    // The last posture's CoM over its pelvis carries the measured pelvis to a CoM target. (Its
+    // offset damped toward the standing one by half was worse on the tuning subset: PIK5 19.85
+    // against 17.93 mm, forward-reach's arms ahead of the trunk then held the pelvis 4 cm back.)
+    const Eigen::Vector3d pelvis =
+        0.5 * (m_posture.position(Joint::HipLeft) + m_posture.position(Joint::HipRight));
+    m_balance_target = m_support.clamp(
+        towardMeasuredPelvis(m_balance_target, goals.pelvis_W->head<2>(),
+                             (m_posture.com_W - pelvis).head<2>(), m_feet.pelvis_yaw, target.pelvis_weight),
+        target.margin);
+  }
+  if (m_head_lead.shift != 0.0 && !(goals.pelvis_W && target.pelvis_weight > 0.0))
     m_balance_target =
         m_head_lead.apply(m_balance_target, m_support, m_feet.pelvis_yaw, m_settings.balance_target.margin);
   // m_kin holds the kinematics of m_kin.q on the last feet (every solve, reset and

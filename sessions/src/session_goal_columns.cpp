@@ -66,6 +66,17 @@ std::vector<ik::EffectorGoals> readGoalColumns(const H5::Group& frames, std::siz
     out[i].wrist_right_W = at(2, i);
     out[i].cog_W = at(3, i);
   }
+  if (goals.nameExists(kPelvisGoalName)) {  // written before the hip band: absent
+    const auto p = readDoubles(goals, kPelvisGoalName, path + "/goals", rows, {3});
+    for (std::size_t i = 0; i < rows; ++i) {
+      const Eigen::Vector3d v(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+      if (v.array().isNaN().all()) continue;
+      if (!v.allFinite() || v.cwiseAbs().maxCoeff() > 1000.0)
+        throw FormatError(path + "/goals/" + kPelvisGoalName + " row " + std::to_string(i) +
+                          " is not a position (an absent goal is NaN in all three components)");
+      out[i].pelvis_W = v;
+    }
+  }
   const std::string goals_path = path + "/goals";
   for (std::size_t s = 0; s < 2; ++s) {
     const bool has_p = goals.nameExists(kElbowGoalNames[s]);

@@ -122,6 +122,7 @@ FrameColumnsWriter::FrameColumnsWriter(H5::Group& frames, bool with_truth, hsize
                          "radians about the ball of the foot, 0 flat");
     writeStringAttribute(m_foot_heel_lift[s].dataset(), "absent", "NaN (and NaN ankle)");
   }
+  m_pelvis_goal = Column(goals, kPelvisGoalName, Element::F64, {3}, chunk, deflate);
   if (with_postures) {
     H5::Group postures = detail::createGroup(frames, "postures");
     H5::Group analytic = detail::createGroup(postures, "analytic");
@@ -184,6 +185,7 @@ void FrameColumnsWriter::append(const pipeline::FrameResult& r) {
   putElbowGoal(m_elbow_goals[1], m_elbow_confidence[1], r.goals.elbow_right);
   putFootGoal(m_foot_goals[0], m_foot_planted[0], m_foot_heel_lift[0], r.goals.foot_left);
   putFootGoal(m_foot_goals[1], m_foot_planted[1], m_foot_heel_lift[1], r.goals.foot_right);
+  putGoal(m_pelvis_goal, r.goals.pelvis_W);
   if (m_analytic) m_analytic->append(r.analytic);
   if (m_numeric) m_numeric->append(r.numeric);
   appendVisionAndContacts(r);
@@ -288,6 +290,7 @@ void FrameColumnsWriter::write() {
   for (Column& c : m_foot_goals) c.write();
   for (Column& c : m_foot_planted) c.write();
   for (Column& c : m_foot_heel_lift) c.write();
+  m_pelvis_goal.write();
   if (m_analytic) m_analytic->write();
   if (m_numeric) m_numeric->write();
   for (Column* c : {&m_vision_valid, &m_track_state, &m_track_confidence, &m_track_p, &m_track_px,

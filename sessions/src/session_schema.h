@@ -40,6 +40,9 @@ inline constexpr std::array<const char*, 2> kFootPlantedNames = {"foot_left_plan
 // Files written before the heel lift have none and read with the heels flat.
 inline constexpr std::array<const char*, 2> kFootHeelLiftNames = {"foot_left_heel_lift",
                                                                   "foot_right_heel_lift"};
+// The measured pelvis (ik::EffectorGoals::pelvis_W, the silhouette hip band) [N,3], NaN where
+// absent. Files written before the hip band have none and read with the pelvis goal absent.
+inline constexpr const char* kPelvisGoalName = "pelvis_W";
 
 // Appends postures to the datasets of one posture group (frames/postures/analytic,
 // analyses/<name>/<track>), created in `group`.
@@ -72,6 +75,7 @@ class FrameColumnsWriter {
   std::array<Column, kGoalNames.size()> m_goals;
   std::array<Column, 2> m_elbow_goals, m_elbow_confidence;               // by ik::Side
   std::array<Column, 2> m_foot_goals, m_foot_planted, m_foot_heel_lift;  // by ik::Side
+  Column m_pelvis_goal;
   std::optional<PostureColumnsWriter> m_analytic, m_numeric;
   // Vision (2D detections, tracker states), collision and reach: additive to format v1.
   Column m_vision_valid, m_track_state, m_track_confidence, m_track_p, m_track_px, m_wrist_found, m_wrist_px,

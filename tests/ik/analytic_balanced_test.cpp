@@ -310,6 +310,47 @@ TEST(AnalyticBalancedTrunk, SupportWeightPullsTheCentreOfMassTowardItsStandingPl
   }
 }
 
+// A head 12 cm forward is met by a lean over the feet or by a bow: the head alone cannot tell
+// them apart, and the CoG's depth is held at the standing place (support_weight), so the model
+// bows. A measured pelvis (vision's hip band) decides: the hips go where it says, the head stays
+// met, and the trunk flexes more for hips held back than for hips carried forward.
+TEST(AnalyticBalancedTrunk, AMeasuredPelvisDecidesBetweenALeanAndABow) {
+  const Skeleton sk = defaultSkeleton(1.75);
+  const Eigen::Vector3d rest_pelvis = 0.5 * (sk.rest(Joint::HipLeft) + sk.rest(Joint::HipRight));
+  const auto solveWith = [&](const std::optional<Eigen::Vector3d>& pelvis, double weight) {
+    AnalyticSettings settings;
+    settings.pelvis_weight = weight;
+    AnalyticSolver solver(sk, settings);
+    EffectorGoals g;
+    g.head_W = sk.rest(Joint::Head) + Eigen::Vector3d(0.12, 0.0, -0.02);
+    g.cog_W = solver.posture().com_W;
+    g.pelvis_W = pelvis;
+    for (int frame = 0; frame < 8; ++frame) solver.solve(g);
+    return solver.posture();
+  };
+  const auto pelvisOf = [](const Posture& p) {
+    return Eigen::Vector3d(0.5 * (p.position(Joint::HipLeft) + p.position(Joint::HipRight)));
+  };
+  const auto flexion = [](const Posture& p) {  // the thorax's forward tilt from upright, radians
+    const Eigen::Vector3d up = p.position(Joint::Neck) - p.position(Joint::Thorax);
+    return std::atan2(up.x(), up.z());
+  };
+  const Posture unmeasured = solveWith(std::nullopt, 1.0);
+  const Posture lean = solveWith(rest_pelvis + Eigen::Vector3d(0.08, 0.0, 0.0), 1.0);
+  const Posture bow = solveWith(rest_pelvis + Eigen::Vector3d(-0.05, 0.0, 0.0), 1.0);
+  const Eigen::Vector3d head = sk.rest(Joint::Head) + Eigen::Vector3d(0.12, 0.0, -0.02);
+  for (const Posture* p : {&unmeasured, &lean, &bow})
+    EXPECT_LT((p->position(Joint::Head) - head).head<2>().norm(), 1e-4);
+  EXPECT_NEAR(pelvisOf(lean).x(), rest_pelvis.x() + 0.08, 2e-3);
+  EXPECT_NEAR(pelvisOf(bow).x(), rest_pelvis.x() - 0.05, 2e-3);
+  EXPECT_GT(flexion(bow), flexion(lean) + 0.2) << flexion(bow) << " " << flexion(lean);
+  EXPECT_LT(flexion(lean), flexion(unmeasured) - 0.2) << "the unmeasured model bows";
+  EXPECT_LT(pelvisOf(unmeasured).x(), pelvisOf(lean).x() - 0.05);
+  // Weight 0: the measured pelvis is ignored, bit for bit.
+  const Posture ignored = solveWith(rest_pelvis + Eigen::Vector3d(0.08, 0.0, 0.0), 0.0);
+  for (std::size_t j = 0; j < kJointCount; ++j) EXPECT_EQ(ignored.p_W[j], unmeasured.p_W[j]) << j;
+}
+
 TEST(AnalyticBalancedTrunk, WithoutCogTheLowerBodyStaysUprightAndTheThoraxLeansToTheHead) {
   const Skeleton sk = defaultSkeleton();
   AnalyticSettings settings;

@@ -319,11 +319,13 @@ TEST(AnalyticSolver, NonFiniteInputKeepsTheLastValidPosture) {
   good.wrist_left_W = Eigen::Vector3d(0.4, 0.2, 1.1);
   const Posture before = solver.solve(good);
   for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
-    for (int field = 0; field < 4; ++field) {
+    for (int field = 0; field < 5; ++field) {
       EffectorGoals g = good;
       g.wrist_right_W = Eigen::Vector3d(0.4, -0.2, 1.1);
       g.cog_W = Eigen::Vector3d(0, 0, 1);
-      std::optional<Eigen::Vector3d>* target[4] = {&g.head_W, &g.wrist_left_W, &g.wrist_right_W, &g.cog_W};
+      g.pelvis_W = Eigen::Vector3d(0, 0, 0.93);
+      std::optional<Eigen::Vector3d>* target[5] = {&g.head_W, &g.wrist_left_W, &g.wrist_right_W, &g.cog_W,
+                                                   &g.pelvis_W};
       (**target[field]).y() = bad;
       const Posture& p = solver.solve(g);
       EXPECT_EQ(p.stats.status, SolveStatus::InvalidInput);

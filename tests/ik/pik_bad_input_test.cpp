@@ -30,13 +30,14 @@ TEST(PikBadInput, NonFiniteGoalKeepsTheLastValidPosture) {
   const Posture before = solver.solve(good);
   ASSERT_TRUE(before.valid);
   const BodyVector q = solver.jointAngles();
-  for (int which = 0; which < 4; ++which) {
+  for (int which = 0; which < 5; ++which) {
     EffectorGoals bad = good;
     const Eigen::Vector3d nan(kNaN, 0.0, 1.0);
     (which == 0   ? bad.wrist_left_W
      : which == 1 ? bad.wrist_right_W
      : which == 2 ? bad.head_W
-                  : bad.cog_W) = nan;
+     : which == 3 ? bad.cog_W
+                  : bad.pelvis_W) = nan;
     const Posture& p = solver.solve(bad);
     EXPECT_EQ(p.stats.status, SolveStatus::InvalidInput);
     EXPECT_EQ(p.stats.iterations, 0);

@@ -320,6 +320,37 @@ TEST(PikPelvis, ThePaperHierarchyKeepsTheRigidVirtualFootBody) {
 // (reach-deep-bench: PIK head 53 mm behind). head_lead_gain moves the next frame's target forward
 // by the head's miss; the target stays inside the support polygon, and the shift goes again when
 // the head is met back at the standing place.
+// A measured pelvis (vision's hip band) 12 cm forward of the standing one, the head and hands
+// carried with it (the whole body leaning over planted feet): the balance target goes where that
+// pelvis puts the CoM, the pelvis follows, and the head lead stays at rest meanwhile. With
+// pelvis_weight 0 the same goals leave the target to the head lead.
+TEST(PikPelvis, AMeasuredPelvisMovesTheBalanceTargetWhereItPutsTheCentreOfMass) {
+  const Skeleton sk = defaultSkeleton(1.75);
+  PikSettings ignoring = pelvisSettings();
+  ignoring.balance_target.pelvis_weight = 0.0;
+  PikSolver measured(sk, pelvisSettings()), ignored(sk, ignoring);
+  const EffectorGoals standing = standingGoals(sk, measured);
+  measured.solve(standing, 30);
+  ignored.solve(standing, 30);
+  const Eigen::Vector3d rest_pelvis = pelvisCentre(measured.kinematics());
+  const Eigen::Vector3d forward(0.12, 0.0, 0.0);
+  EffectorGoals lean = standing;
+  lean.head_W = *standing.head_W + 1.6 * forward + Eigen::Vector3d(0, 0, -0.02);
+  lean.wrist_left_W = *standing.wrist_left_W + forward;
+  lean.wrist_right_W = *standing.wrist_right_W + forward;
+  lean.pelvis_W = rest_pelvis + forward;
+  for (int frame = 0; frame < 60; ++frame) {
+    measured.solve(lean);
+    ignored.solve(lean);
+  }
+  const double followed = pelvisCentre(measured.kinematics()).x() - rest_pelvis.x();
+  const double unfollowed = pelvisCentre(ignored.kinematics()).x() - rest_pelvis.x();
+  EXPECT_NEAR(followed, forward.x(), 0.015) << "the pelvis goes where it was measured";
+  EXPECT_LT(unfollowed, followed - 0.03) << "without it the hips stay back and the trunk bows";
+  const SupportPolygon support = supportPolygon(FeetState::standing(sk), sk.subject_height);
+  EXPECT_GE(support.depth(measured.balanceTarget()), pelvisSettings().balance_target.margin - 1e-9);
+}
+
 TEST(PikPelvis, TheHeadLeadsTheBalanceTargetForwardWithinTheSupport) {
   const Skeleton sk = defaultSkeleton(1.75);
   PikSettings off = pelvisSettings();

@@ -20,6 +20,10 @@ TEST(PipelineSettings, JsonRoundTripKeepsEveryField) {
   s.cog.area_correction = false;
   s.cog.depth_correction = false;
   s.solvers.mode = SolverMode::Numeric;
+  s.hips.enabled = false;
+  s.hips.rows = 12;
+  s.hips.arm_clearance_m = 0.04;
+  s.hips.hold_frames = 2;
   const PipelineSettings r = settingsFromJson(settingsToJson(s));
   EXPECT_EQ(settingsToJson(r), settingsToJson(s));
   EXPECT_EQ(r.segmentation.method, SegmentationMethod::BackgroundModel);
@@ -28,6 +32,10 @@ TEST(PipelineSettings, JsonRoundTripKeepsEveryField) {
   EXPECT_FALSE(r.wrists.use_major_axis);
   EXPECT_FALSE(r.cog.area_correction);
   EXPECT_FALSE(r.cog.depth_correction);
+  EXPECT_FALSE(r.hips.enabled);
+  EXPECT_EQ(r.hips.rows, 12);
+  EXPECT_DOUBLE_EQ(r.hips.arm_clearance_m, 0.04);
+  EXPECT_EQ(r.hips.hold_frames, 2);
 }
 
 // Settings recorded before the CoG's depth correction existed have a "cog" without it: they are
@@ -63,6 +71,10 @@ TEST(PipelineSettings, BadFieldsAreNamed) {
   expectError(R"({"segmentation": {"method": "magic"}})", "segmentation.method");
   expectError(R"({"segmentation": {"key_hue_degs": 3}})", "segmentation.key_hue_degs");
   expectError(R"({"wrists": {"enabled": 1}})", "wrists.enabled");
+  expectError(R"({"hips": {"rows": 0}})", "hips.rows");
+  expectError(R"({"hips": {"rows": 33}})", "hips.rows");
+  expectError(R"({"hips": {"width_tolerance": 0}})", "hips.width_tolerance");
+  expectError(R"({"hips": {"arm_clearance_m": -0.1}})", "hips.arm_clearance_m");
   expectError(R"({"nonsense": {}})", "nonsense");
   expectError(R"({"blobs": 3})", "blobs");
   expectError("{not json", "not valid JSON");

@@ -38,6 +38,7 @@ TEST(SolverSettingsJson, AnalyticSettingsRoundTripExactly) {
   s.support_weight = 0.3;
   s.leg_lead_gain = 1.5;
   s.leg_lead_leak = 0.2;
+  s.pelvis_weight = 0.25;
   s.max_trunk_tilt = 0.8;
   s.max_trunk_flexion = 1.2;
   s.pelvis_flexion_share = 0.3;
@@ -54,6 +55,7 @@ TEST(SolverSettingsJson, AnalyticSettingsRoundTripExactly) {
   EXPECT_EQ(t.support_weight, s.support_weight);
   EXPECT_EQ(t.leg_lead_gain, s.leg_lead_gain);
   EXPECT_EQ(t.leg_lead_leak, s.leg_lead_leak);
+  EXPECT_EQ(t.pelvis_weight, s.pelvis_weight);
   EXPECT_EQ(t.max_trunk_tilt, s.max_trunk_tilt);
   EXPECT_EQ(t.max_trunk_flexion, s.max_trunk_flexion);
   EXPECT_EQ(t.pelvis_flexion_share, s.pelvis_flexion_share);
@@ -79,7 +81,7 @@ TEST(SolverSettingsJson, AnalyticSettingsRoundTripExactly) {
   EXPECT_EQ(t.masses.back, s.masses.back);
   // Every field is written (a session must record all of them).
   const auto j = nlohmann::json::parse(analyticSettingsToJson(s));
-  EXPECT_EQ(j.size(), 26u);
+  EXPECT_EQ(j.size(), 27u);
   EXPECT_EQ(j["masses"].size(), 6u);
   EXPECT_EQ(j["segment_masses"].size(), 12u);
   EXPECT_EQ(j["trunk_model"], "paper");
@@ -108,6 +110,7 @@ TEST(SolverSettingsJson, BadInputNamesTheField) {
   EXPECT_NE(errorOf(R"({"use_cgo": true})").find("use_cgo"), std::string::npos);
   EXPECT_NE(errorOf(R"({"trunk_hand_weight": "half"})").find("trunk_hand_weight"), std::string::npos);
   EXPECT_NE(errorOf(R"({"trunk_hand_weight": 2})").find("trunk_hand_weight"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"pelvis_weight": -0.5})").find("pelvis_weight"), std::string::npos);
   EXPECT_NE(errorOf(R"({"elbow_max": 3.5})").find("elbow_max"), std::string::npos);
   EXPECT_NE(errorOf(R"({"swivel_refined_minima": 1.5})").find("swivel_refined_minima"), std::string::npos);
   EXPECT_NE(errorOf(R"({"shoulder_limits": {"min": [0, "x", 0]}})").find("shoulder_limits.min[1]"),
@@ -217,6 +220,7 @@ TEST(SolverSettingsJson, ThePikBodyLayoutAndItsLegSettingsRoundTrip) {
   s.leg.damping = 0.004;
   s.balance_target.cog_weight = Eigen::Vector2d(0.25, 0.75);
   s.balance_target.margin = 0.03;
+  s.balance_target.pelvis_weight = 0.4;
   s.pelvis_joint_weights[2] = 0.2;
   const std::string json = pikSettingsToJson(s);
   const ik::PikSettings t = pikSettingsFromJson(json);
@@ -231,11 +235,13 @@ TEST(SolverSettingsJson, ThePikBodyLayoutAndItsLegSettingsRoundTrip) {
   EXPECT_EQ(t.leg.damping, 0.004);
   EXPECT_EQ(t.balance_target.cog_weight, s.balance_target.cog_weight);
   EXPECT_EQ(t.balance_target.margin, 0.03);
+  EXPECT_EQ(t.balance_target.pelvis_weight, 0.4);
   EXPECT_EQ(t.pelvis_joint_weights, s.pelvis_joint_weights);
   EXPECT_NE(json.find("\"layout\": \"pelvis\""), std::string::npos);
   EXPECT_EQ(pikSettingsFromJson(R"({"body": {"neck_lean": 0.45}})").body.layout, ik::BodyLayout::VirtualFoot);
   EXPECT_NE(pikErrorOf(R"({"body": {"layout": "stilts"}})").find("body.layout"), std::string::npos);
   EXPECT_NE(pikErrorOf(R"({"balance_target": {"margin": 0.5}})").find("margin"), std::string::npos);
+  EXPECT_NE(pikErrorOf(R"({"balance_target": {"pelvis_weight": 1.5}})").find("pelvis_weight"), std::string::npos);
 }
 
 TEST(SolverSettingsJson, BadPikInputNamesTheField) {

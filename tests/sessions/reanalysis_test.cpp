@@ -171,6 +171,11 @@ std::string recordElbowSweep(const std::string& name, double seconds) {
           ik::FootGoal{truth.p_W[ik::index(ik::ankleOf(static_cast<ik::Side>(s)))], planted, std::nullopt,
                        s == 1 && planted && frame.index % 4 == 2 ? 0.3 : 0.0};
     }
+    // A measured pelvis 3 cm ahead of the true one, absent every third frame.
+    if (frame.index % 3 != 0)
+      r->goals.pelvis_W =
+          0.5 * (truth.p_W[ik::index(ik::Joint::HipLeft)] + truth.p_W[ik::index(ik::Joint::HipRight)]) +
+          Eigen::Vector3d(0.03, 0.0, 0.0);
     r->analytic = analytic.solve(r->goals);
     r->numeric = pik.solve(r->goals);
     while (!writer.push(r)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -221,6 +226,12 @@ TEST(Reanalysis, IkOnlyReproducesLivePosturesWithElbowGoals) {
     }
   }
   EXPECT_EQ(left_feet, f.size() - (f.size() + 3) / 7);
+  std::size_t pelvis = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    pelvis += f.goals[i].pelvis_W.has_value();
+    EXPECT_EQ(f.goals[i].pelvis_W.has_value(), f.index[i] % 3 != 0) << i;
+  }
+  EXPECT_EQ(pelvis, f.size() - (f.size() + 2) / 3);
   EXPECT_EQ(lifted_right, (f.size() + 3) / 5);
   EXPECT_GT(raised_right, f.size() / 8);  // every 4th frame, but not the lifted ones
   ReanalysisOptions options = recordedReanalysisOptions(reader);
@@ -237,7 +248,10 @@ TEST(Reanalysis, IkOnlyReproducesLivePosturesWithElbowGoals) {
   // The same goals without the elbows (what the reader gave before they were stored) do
   // not reproduce the live postures: the check above can fail.
   FrameColumns stripped = f;
-  for (ik::EffectorGoals& g : stripped.goals) g.elbow_left = g.elbow_right = std::nullopt;
+  for (ik::EffectorGoals& g : stripped.goals) {
+    g.elbow_left = g.elbow_right = std::nullopt;
+    g.pelvis_W = std::nullopt;
+  }
   ik::AnalyticSolver a(*reader.metadata().skeleton, options.analytic_settings);
   ik::PikSolver p(*reader.metadata().skeleton, options.pik_settings);
   std::vector<ik::Posture> without_a, without_p;
@@ -275,7 +289,8 @@ TEST(SessionReader, OlderLayoutWithoutElbowGoalsReads) {
   editWithH5py(path,
                "g = f['frames/goals']; [g.__delitem__(n) for n in ('elbow_left_W', 'elbow_right_W', "
                "'elbow_left_confidence', 'elbow_right_confidence', 'foot_left_W', 'foot_right_W', "
-               "'foot_left_planted', 'foot_right_planted', 'foot_left_heel_lift', 'foot_right_heel_lift')]");
+               "'foot_left_planted', 'foot_right_planted', 'foot_left_heel_lift', 'foot_right_heel_lift', "
+               "'pelvis_W')]");
   {
     const SessionReader reader(path);
     EXPECT_EQ(reader.formatVersion(), kSessionFormatVersion);
@@ -285,6 +300,7 @@ TEST(SessionReader, OlderLayoutWithoutElbowGoalsReads) {
       EXPECT_FALSE(g.elbow_right.has_value());
       EXPECT_FALSE(g.foot_left.has_value());
       EXPECT_FALSE(g.foot_right.has_value());
+      EXPECT_FALSE(g.pelvis_W.has_value());
       EXPECT_TRUE(g.wrist_left_W.has_value());
     }
   }
@@ -319,6 +335,10 @@ TEST(SessionReader, OlderLayoutWithoutElbowGoalsReads) {
   editWithH5py(bad_heel, "f['frames/goals/foot_right_heel_lift'][2] = 2.0");
   message = formatError(bad_heel);
   EXPECT_NE(message.find("/frames/goals/foot_right_heel_lift row 2 is 2.0"), std::string::npos) << message;
+  const std::string bad_pelvis = recordElbowSweep("pelvis_bad.h5", 0.5);
+  editWithH5py(bad_pelvis, "f['frames/goals/pelvis_W'][1] = [float('nan'), 0.0, 1.0]");
+  message = formatError(bad_pelvis);
+  EXPECT_NE(message.find("/frames/goals/pelvis_W row 1 is not a position"), std::string::npos) << message;
   // Written before the heel lift (the feet, no heel datasets): the heels read flat.
   const std::string no_heels = recordElbowSweep("heel_old_layout.h5", 0.5);
   editWithH5py(no_heels,

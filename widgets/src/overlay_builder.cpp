@@ -157,6 +157,12 @@ void addVision(const pipeline::VisionResult& vision, StereoSide side, ImageOverl
     if (view.toe_found[s])
       out.markers.push_back(
           {view.toe_px[s], 4.0, MarkerShape::Cross, s == 0 ? colours::kLeft : colours::kRight});
+  // The hip band's two sides on its middle row (hip_band_cue.h): where the pelvis's depth was read.
+  if (view.hip_edges_found) {
+    out.polylines.push_back({{view.hip_edge_px[0], view.hip_edge_px[1]}, false, colours::kCog});
+    for (const cv::Point2d& p : view.hip_edge_px)
+      out.markers.push_back({p, 4.0, MarkerShape::Diamond, colours::kCog});
+  }
   // The 3D tracks back-projected: where the tracker believes each effector is.
   for (std::size_t e = 0; e < pipeline::kEffectorCount; ++e) {
     const pipeline::EffectorTrack& track = vision.effectors[e];

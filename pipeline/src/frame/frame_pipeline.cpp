@@ -82,8 +82,13 @@ void FramePipeline::process(const StereoFrame& frame, FrameResult& result) {
     m_cog_bias = m_centroid_model.centroidBias(*elbows, m_settings.cog.depth_correction
                                                             ? CentroidBiasParts::ArmsAcrossAndBodyDepth
                                                             : CentroidBiasParts::ArmsAcrossSight);
-  if (elbows)
+  if (elbows) {
     m_vision.setElbows({elbows->position(ik::Joint::ElbowLeft), elbows->position(ik::Joint::ElbowRight)});
+    // The hip band's rows follow the analytic hips: their height comes from the head goal and the
+    // legs' closed-form chain, where the numeric body can sink on a fast lean (overhead-tiptoe,
+    // seed 1: its pelvis 24 cm low for a few frames, the band then read on the thighs).
+    m_vision.setHips({elbows->position(ik::Joint::HipLeft), elbows->position(ik::Joint::HipRight)});
+  }
   // The elbow cue's circles hang from these shoulders: PIK first, its shoulders were measured
   // 2-46 mm from the truth on elbow-sweep where the analytic trunk put them 50-160 mm off.
   const ik::Posture* shoulders = result.numeric.valid ? &result.numeric : elbows;

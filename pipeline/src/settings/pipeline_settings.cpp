@@ -113,6 +113,19 @@ void readTrackers(ObjectReader& root, PipelineSettings& s) {
     r.number("heel_rise_threshold_m", f.heel_rise_threshold_m, 0.0, 0.3);
     r.finish();
   }
+  if (const json* o = root.object("hips")) {
+    ObjectReader r(*o, "hips");
+    HipBandSettings& h = s.hips;
+    r.boolean("enabled", h.enabled);
+    r.integer("rows", h.rows, 1, kMaxHipBandRows);
+    r.number("band_height", h.band_height, 0.0, 0.2);
+    r.number("width_tolerance", h.width_tolerance, 0.005, 0.5);
+    r.integer("min_rows", h.min_rows, 1, kMaxHipBandRows);
+    r.integer("learn_frames", h.learn_frames, 1, 64);
+    r.number("arm_clearance_m", h.arm_clearance_m, 0.0, 0.3);
+    r.integer("hold_frames", h.hold_frames, 0, 300);
+    r.finish();
+  }
 }
 
 // Reads every field of `s` from `j` (when present) and checks ranges; with j = the JSON of
@@ -202,6 +215,14 @@ json write(const PipelineSettings& s) {
                {"step_dead_band_m", s.feet.step_dead_band_m},
                {"hold_frames", s.feet.hold_frames},
                {"heel_rise_threshold_m", s.feet.heel_rise_threshold_m}};
+  j["hips"] = {{"enabled", s.hips.enabled},
+               {"rows", s.hips.rows},
+               {"band_height", s.hips.band_height},
+               {"width_tolerance", s.hips.width_tolerance},
+               {"min_rows", s.hips.min_rows},
+               {"learn_frames", s.hips.learn_frames},
+               {"arm_clearance_m", s.hips.arm_clearance_m},
+               {"hold_frames", s.hips.hold_frames}};
   j["cog"] = {{"enabled", s.cog.enabled},
               {"area_correction", s.cog.area_correction},
               {"depth_correction", s.cog.depth_correction}};

@@ -144,6 +144,7 @@ std::string analyticSettingsToJson(const ik::AnalyticSettings& s) {
   j["lateral_support_weight"] = s.lateral_support_weight;
   j["leg_lead_gain"] = s.leg_lead_gain;
   j["leg_lead_leak"] = s.leg_lead_leak;
+  j["pelvis_weight"] = s.pelvis_weight;
   j["max_trunk_tilt"] = s.max_trunk_tilt;
   j["max_trunk_flexion"] = s.max_trunk_flexion;
   j["pelvis_flexion_share"] = s.pelvis_flexion_share;
@@ -190,6 +191,7 @@ ik::AnalyticSettings analyticSettingsFromJson(const std::string& text) {
   r.number("lateral_support_weight", s.lateral_support_weight, -kInf, kInf);
   r.number("leg_lead_gain", s.leg_lead_gain, -kInf, kInf);
   r.number("leg_lead_leak", s.leg_lead_leak, -kInf, kInf);
+  r.number("pelvis_weight", s.pelvis_weight, -kInf, kInf);
   r.number("max_trunk_tilt", s.max_trunk_tilt, -kInf, kInf);
   r.number("max_trunk_flexion", s.max_trunk_flexion, -kInf, kInf);
   r.number("pelvis_flexion_share", s.pelvis_flexion_share, -kInf, kInf);
@@ -268,7 +270,8 @@ std::string pikSettingsToJson(const ik::PikSettings& s) {
   j["balance_target"] = {{"cog_weight", {s.balance_target.cog_weight.x(), s.balance_target.cog_weight.y()}},
                          {"margin", s.balance_target.margin},
                          {"head_lead_gain", s.balance_target.head_lead_gain},
-                         {"head_lead_leak", s.balance_target.head_lead_leak}};
+                         {"head_lead_leak", s.balance_target.head_lead_leak},
+                         {"pelvis_weight", s.balance_target.pelvis_weight}};
   j["pelvis_joint_weights"] = perDof(s.pelvis_joint_weights);
   j["body"] = {
       {"layout", std::string(ik::layoutName(s.body.layout))},
@@ -346,6 +349,7 @@ void readBalanceTarget(ObjectReader& r, ik::BalanceTargetSettings& target) {
     t.number("margin", target.margin, -kInf, kInf);
     t.number("head_lead_gain", target.head_lead_gain, -kInf, kInf);
     t.number("head_lead_leak", target.head_lead_leak, -kInf, kInf);
+    t.number("pelvis_weight", target.pelvis_weight, -kInf, kInf);
     t.finish();
   }
 }

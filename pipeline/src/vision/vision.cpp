@@ -29,6 +29,7 @@ void Vision::applySettings(const PipelineSettings& settings) {
   m_classifier.configure(settings.segmentation, settings.skin);
   m_elbow_cue.configure(settings.elbows);
   m_foot_cue.configure(settings.feet);
+  m_hip_band.configure(settings.hips);
   for (auto& s : m_segmenters) s.configure(settings);
   m_scene.configure(settings.segmentation);
   m_tracker->configure(settings.tracking2d, settings.tracking3d);
@@ -48,7 +49,9 @@ void Vision::reset() {
   m_wrists->reset();
   m_elbow_cue.reset();
   m_foot_cue.reset();
+  m_hip_band.reset();
   m_prior_ankles = {m_skeleton.rest(ik::Joint::AnkleLeft), m_skeleton.rest(ik::Joint::AnkleRight)};
+  m_prior_hips = {m_skeleton.rest(ik::Joint::HipLeft), m_skeleton.rest(ik::Joint::HipRight)};
   for (auto& s : m_segmenters) s.reset();
   m_scene.restore();
 }
@@ -111,6 +114,37 @@ void Vision::process(const StereoFrame& frame, VisionResult& out, ik::EffectorGo
   if (m_settings.feet.enabled)
     cueFeet(m_foot_cue, {&m_segmenters[0].silhouette(), &m_segmenters[1].silhouette()},
             {&m_blobs[0], &m_blobs[1]}, m_calib, m_skeleton, m_prior_ankles, out, goals);
+
+  out.pelvis_found = false;
+  for (ViewOverlay& view : out.views) view.hip_edges_found = false;
+  if (m_settings.hips.enabled) {
+    // The arms from the IK shoulders and elbows and this frame's wrists (the hand beyond, along
+    // the forearm); an arm without a wrist is checked from its last IK posture's elbow down.
+    std::array<HipBandArm, 2> arms;
+    for (int s = 0; s < 2; ++s) {
+      const Eigen::Vector3d& shoulder = m_wrists->shoulders()[s];
+      const Eigen::Vector3d& elbow = m_wrists->elbows()[s];
+      const Eigen::Vector3d wrist = out.wrist_found[s] ? out.wrist_W[s] : elbow;
+      const Eigen::Vector3d forearm = wrist - elbow;
+      const Eigen::Vector3d hand =
+          forearm.norm() > 1e-6
+              ? Eigen::Vector3d(wrist + 0.1 * m_skeleton.subject_height * forearm.normalized())
+              : wrist;
+      arms[s] = {{shoulder, elbow, wrist, hand}, true};
+    }
+    const HipBandResult& band =
+        m_hip_band.process({&m_segmenters[0].silhouette(), &m_segmenters[1].silhouette()}, m_calib,
+                           m_prior_hips, arms, m_skeleton.subject_height);
+    for (int v = 0; v < 2; ++v) {
+      out.views[v].hip_edges_found = band.rows > 0;
+      out.views[v].hip_edge_px = band.edge_px[v];
+    }
+    if (band.found) {
+      out.pelvis_W = band.p_W;
+      out.pelvis_found = true;
+      goals.pelvis_W = band.p_W;
+    }
+  }
 
   out.cog_found = false;
   for (int v = 0; v < 2; ++v) {

@@ -103,6 +103,9 @@ struct AnalyticSettings {
   // 17.69 at 8; 4, the smallest within 0.05 mm of the best (held out 24.65 at 2, 24.30 here).
   double leg_lead_gain = 4.0;
   double leg_lead_leak = 0.05;
+  // Balanced: a measured pelvis (EffectorGoals::pelvis_W) moves the CoM goal along the heading
+  // this share of the way to where that pelvis puts the CoM (ik::towardMeasuredPelvis); 0: off.
+  double pelvis_weight = 1.0;
   // Balanced: largest tilt of the lower body from upright, and of the thorax sideways or
   // backward, radians.
   double max_trunk_tilt = 1.0;
@@ -254,6 +257,8 @@ class AnalyticSolver final : public PostureSolver {
   // Balanced: the whole-body CoM (segment masses) of joint positions p (all joints read).
   Eigen::Vector3d balancedCom(const std::array<Eigen::Vector3d, kJointCount>& p) const;
   // Balanced: the head's and the CoM's horizontal misses (world x, y; head then CoM), metres.
+  // With a measured pelvis (m_balance_pelvis) the CoM's miss along the heading gives way, by
+  // pelvis_weight, to the pelvis's.
   Eigen::Vector4d balanceResidual(const Eigen::Vector4d& x, const Eigen::Vector3d& head_W,
                                   const Eigen::Vector3d& cog_W, const ArmMassInput& arms) const;
 
@@ -267,6 +272,9 @@ class AnalyticSolver final : public PostureSolver {
   // by the settings and skeleton: built once, not in every Newton residual.
   MassPoints m_balance_points;
   Eigen::Vector3d m_balance_forward_W = Eigen::Vector3d::Zero();
+  // This solve's measured pelvis (x, y; EffectorGoals::pelvis_W) and the feet's heading.
+  std::optional<Eigen::Vector2d> m_balance_pelvis;
+  Eigen::Vector2d m_balance_heading = Eigen::Vector2d::UnitX();
   Eigen::Vector3d m_rest_up = Eigen::Vector3d::UnitZ();         // trunk longitudinal axis L
   Eigen::Vector2d m_standing_com_xy = Eigen::Vector2d::Zero();  // balanced CoM at calibration, (x, y)
   Eigen::Vector3d m_rest_right = -Eigen::Vector3d::UnitY();     // lateral axis, to the right

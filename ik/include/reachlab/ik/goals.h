@@ -41,6 +41,9 @@ struct EffectorGoals {
   std::optional<Eigen::Vector3d> cog_W;          // silhouette centre of gravity (optional stage)
   // Absent (the default): the solvers behave exactly as without the cue.
   std::optional<ElbowGoal> elbow_left, elbow_right;
+  // The pelvis's sides' mid-point (the silhouette hip band), world: its depth along the feet's
+  // heading moves the balance goal to where this pelvis puts the CoM. Absent: balance as without.
+  std::optional<Eigen::Vector3d> pelvis_W;
   // Absent: that foot stays where the solver had it (at first, its calibration place).
   std::optional<FootGoal> foot_left, foot_right;
 

@@ -96,6 +96,10 @@ struct BalanceTargetSettings {
   // leak in the ratio 5 were flat there (22.32-22.39 mm against 24.75 off); 0.25 / 0.02 22.88.
   double head_lead_gain = 0.5;
   double head_lead_leak = 0.1;
+  // A measured pelvis (EffectorGoals::pelvis_W, vision's hip band) moves the target along the
+  // heading this share of the way to where that pelvis puts the CoM (towardMeasuredPelvis);
+  // 0: off. The hip band's depth is measured to ~1 cm where the centroid's is 2-6 cm off.
+  double pelvis_weight = 1.0;
 };
 // A balance goal's forward lead, shared by both solvers: the standing support point is a prior,
 // and a measurement the posture missed after a frame's solve (the PIK's head, the analytic's
@@ -111,6 +115,14 @@ struct ForwardLead {
 };
 // The horizontal unit vector of a heading (radians about z from world x).
 Eigen::Vector2d headingDirection(double yaw);
+
+// A balance target moved along the heading `yaw` by `weight` of the way to where a measured
+// pelvis (`pelvis_xy`) puts the CoM if the body keeps `com_from_pelvis_xy` (the last posture's
+// CoM minus its pelvis): the hips' depth decides between a lean over the feet and a bow, which
+// the head alone cannot. Across the heading the target stays (the CoG is followed there). Clamp
+// it into the support after.
+Eigen::Vector2d towardMeasuredPelvis(const Eigen::Vector2d& target, const Eigen::Vector2d& pelvis_xy,
+                                     const Eigen::Vector2d& com_from_pelvis_xy, double yaw, double weight);
 
 // A supporting foot (planted, or any when none is) stands on its ball: its heel is raised.
 bool onTheBalls(const FeetState& feet);

@@ -126,6 +126,24 @@ struct FootCueSettings {
   double heel_rise_threshold_m = 0.03;
 };
 
+// The silhouette hip band (hip_band_cue.h): the pelvis's depth, which both solvers balance by.
+inline constexpr int kMaxHipBandRows = 32;
+struct HipBandSettings {
+  bool enabled = true;
+  int rows = 16;               // image rows sampled in the band (at most kMaxHipBandRows)
+  double band_height = 0.046;  // the band from the hip joints up, share of the stature (8 cm at 1.75 m)
+  // A row whose width between the sides is off the learned hip width by more than this share has
+  // an arm or a thigh in it.
+  double width_tolerance = 0.06;
+  int min_rows = 6;       // fewer accepted rows: no goal this frame
+  int learn_frames = 10;  // frames after a reset whose rows' median widths give the hip width
+  // A row where an arm passes this close to an edge (metres: the arm's radius and a sleeve's
+  // slack) is left out; 0: the arms are not checked.
+  double arm_clearance_m = 0.06;
+  // A band with too few rows (an arm swinging past the hips) keeps the last pelvis this long.
+  int hold_frames = 5;
+};
+
 struct CogSettings {
   bool enabled = true;
   // Take off the measured CoG the area-weighting bias of the last posture's arms
@@ -161,6 +179,7 @@ struct PipelineSettings {
   WristSettings wrists;
   ElbowCueSettings elbows;
   FootCueSettings feet;
+  HipBandSettings hips;
   CogSettings cog;
   SolverSettings solvers;
   ik::CollisionSettings collision;

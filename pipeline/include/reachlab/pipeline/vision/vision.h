@@ -14,6 +14,7 @@
 #include "reachlab/pipeline/vision/camouflage.h"
 #include "reachlab/pipeline/vision/elbow_cue.h"
 #include "reachlab/pipeline/vision/foot_cue.h"
+#include "reachlab/pipeline/vision/hip_band_cue.h"
 #include "reachlab/pipeline/vision/segmentation.h"
 #include "reachlab/pipeline/vision/tracking.h"
 #include "reachlab/pipeline/vision/vision_result.h"
@@ -49,6 +50,8 @@ class Vision {
   // Ankle positions (world, by ik::Side) of the last IK posture: where the foot cue looks for
   // a foot it has not found yet (after that it follows the foot it measured).
   void setAnkles(const std::array<Eigen::Vector3d, 2>& ankle_W) { m_prior_ankles = ankle_W; }
+  // Hip positions (world, by ik::Side) of the last IK posture: where the hip band is read.
+  void setHips(const std::array<Eigen::Vector3d, 2>& hip_W) { m_prior_hips = hip_W; }
 
   // One stereo pair (BGR, both of the calibration's image size). Fills `out` and `goals`
   // (absent goals: effector lost, wrist not found, CoG off). Never throws for image content;
@@ -96,7 +99,9 @@ class Vision {
   std::unique_ptr<WristLocator> m_wrists;
   ElbowCue m_elbow_cue;
   FootCue m_foot_cue;
+  HipBandCue m_hip_band;
   std::array<Eigen::Vector3d, 2> m_prior_ankles{};
+  std::array<Eigen::Vector3d, 2> m_prior_hips{};
 };
 
 }  // namespace reachlab::pipeline

@@ -79,6 +79,9 @@ struct ViewOverlay {
   std::array<bool, 2> elbow_cue_found{};
   std::array<cv::Point2d, 2> toe_px{};  // the foot cue's toe points (foot_cue.h) [L, R]
   std::array<bool, 2> toe_found{};
+  std::array<cv::Point2d, 2>
+      hip_edge_px{};  // the hip band's sides (hip_band_cue.h) [left, right in the image]
+  bool hip_edges_found = false;
   cv::Point2d cog_px;  // silhouette centroid (m10/m00, m01/m00)
   bool cog_found = false;
   double scene_gain = 1.0;  // empty-scene segmentation: the light relative to the learned scene
@@ -97,6 +100,9 @@ struct VisionResult {
   std::array<Eigen::Vector3d, 2> elbow_W{};
   std::array<bool, 2> elbow_found{};
   std::array<double, 2> elbow_confidence{};
+  // The silhouette hip band (hip_band_cue.h): the pelvis's sides' mid-point; found = a goal.
+  Eigen::Vector3d pelvis_W = Eigen::Vector3d::Zero();
+  bool pelvis_found = false;
   Eigen::Vector3d cog_W = Eigen::Vector3d::Zero();
   bool cog_found = false;
   std::array<cv::Point2d, 2> cog_px_reprojected{};  // [view]
