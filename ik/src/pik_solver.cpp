@@ -221,6 +221,7 @@ void PikSolver::reset() {
   m_balance_target = m_model.restComXY();
   m_target_follows_cog = false;
   m_head_lead = ForwardLead{};
+  m_com_over_pelvis.reset();
   m_kin.ankle_goal_W = m_feet.ankle_W;
   m_kin.pelvis_yaw = 0.0;
   turnShoulderTargets();

@@ -200,6 +200,9 @@ double PikSolver::headHeightGoal(double goal_z) const {
   return n > 0.0 ? standing + d * d * d / (d * d + n * n) : goal_z;
 }
 
+// The share of each frame's change of the CoM-over-pelvis offset that standOnFeet takes.
+constexpr double kComOverPelvisSmoothing = 0.5;
+
 void PikSolver::standOnFeet(const EffectorGoals& goals) {
   if (!pelvisBody()) return;  // the paper's body balances over its calibration CoM (Table 1)
   m_feet.update(m_model.skeleton(), goals);
@@ -220,15 +223,25 @@ void PikSolver::standOnFeet(const EffectorGoals& goals) {
                                        m_settings.balance_target, skeleton.subject_height);
   const BalanceTargetSettings& target = m_settings.balance_target;
   if (goals.pelvis_W && target.pelvis_weight > 0.0) {
-    // The last posture's CoM over its pelvis carries the measured pelvis to a CoM target. (Its
-    // offset damped toward the standing one by half was worse on the tuning subset: PIK5 19.85
-    // against 17.93 mm, forward-reach's arms ahead of the trunk then held the pelvis 4 cm back.)
+    // The postures' CoM over their pelvis carries the measured pelvis to a CoM target. Taken
+    // from the last posture alone, the loop can swing at two frames a period: a target met by
+    // moving the pelvis more than the CoM (the trunk leaning against it) changes the next
+    // frame's offset by more than the target moved (overhead-tiptoe, seed 1, coming back from
+    // the lean: the pelvis 178, 150, 203, 98, 218, 59 mm). Half of each frame's change is taken
+    // (kComOverPelvisSmoothing, chosen on the tuning subset: PIK5 17.96 mm against 18.07 taking
+    // all of it, 18.03 a quarter). Damping it toward the standing offset instead was worse
+    // (19.85: forward-reach's arms ahead of the trunk then held the pelvis 4 cm back).
     const Eigen::Vector3d pelvis =
         0.5 * (m_posture.position(Joint::HipLeft) + m_posture.position(Joint::HipRight));
-    m_balance_target = m_support.clamp(
-        towardMeasuredPelvis(m_balance_target, goals.pelvis_W->head<2>(),
-                             (m_posture.com_W - pelvis).head<2>(), m_feet.pelvis_yaw, target.pelvis_weight),
-        target.margin);
+    const Eigen::Vector2d offset = (m_posture.com_W - pelvis).head<2>();
+    m_com_over_pelvis =
+        m_com_over_pelvis
+            ? Eigen::Vector2d(*m_com_over_pelvis + kComOverPelvisSmoothing * (offset - *m_com_over_pelvis))
+            : offset;
+    m_balance_target =
+        m_support.clamp(towardMeasuredPelvis(m_balance_target, goals.pelvis_W->head<2>(), *m_com_over_pelvis,
+                                             m_feet.pelvis_yaw, target.pelvis_weight),
+                        target.margin);
   }
   if (m_head_lead.shift != 0.0 && !(goals.pelvis_W && target.pelvis_weight > 0.0))
     m_balance_target =

@@ -121,17 +121,20 @@ TEST(HipBandCue, ThePelvisDepthIsReadFromTheSidesOfTheHipsOnceTheirWidthIsLearne
 // A real person's arm hangs against the hip: the run's edge is then the arm's, 4-9 cm ahead of
 // the hips (CMU 115_02 without this check: its goal 85 mm off). The rows where the arm passes an
 // edge are left out; without the check the arm's edge is taken for the hips'.
+// A cue with `settings` that has learned the standing hips' width.
+Cue learnedOn(const Body& standing, const pipeline::HipBandSettings& settings) {
+  Cue cue(settings);
+  for (int frame = 0; frame < settings.learn_frames; ++frame) cue.run(standing, standing.pelvis);
+  return cue;
+}
+
 TEST(HipBandCue, AnArmHangingAgainstTheHipIsNotTakenForItsSide) {
   const Body standing{Vector3d(0.0, 0.0, 0.93)};
   const Body arm_down{standing.pelvis, 0.1};
   pipeline::HipBandSettings settings;
-  Cue checked(settings);
+  Cue checked = learnedOn(standing, settings);
   settings.arm_clearance_m = 0.0;
-  Cue unchecked(settings);
-  for (int frame = 0; frame < settings.learn_frames; ++frame) {
-    checked.run(standing, standing.pelvis);
-    unchecked.run(standing, standing.pelvis);
-  }
+  Cue unchecked = learnedOn(standing, settings);
   ASSERT_TRUE(checked.run(standing, standing.pelvis).found);
   ASSERT_TRUE(unchecked.run(standing, standing.pelvis).found);
   // The hanging arm's run is wider than the hips, so the width alone already drops most rows;
@@ -140,13 +143,9 @@ TEST(HipBandCue, AnArmHangingAgainstTheHipIsNotTakenForItsSide) {
   EXPECT_FALSE(with.found && !with.held) << "measured through the arm at " << with.p_W.transpose();
   settings.arm_clearance_m = 0.06;
   settings.width_tolerance = 0.5;  // a tolerant width: only the arm check is left to refuse it
-  Cue wide_checked(settings);
+  Cue wide_checked = learnedOn(standing, settings);
   settings.arm_clearance_m = 0.0;
-  Cue wide_unchecked(settings);
-  for (int frame = 0; frame < settings.learn_frames; ++frame) {
-    wide_checked.run(standing, standing.pelvis);
-    wide_unchecked.run(standing, standing.pelvis);
-  }
+  Cue wide_unchecked = learnedOn(standing, settings);
   const pipeline::HipBandResult& taken = wide_unchecked.run(arm_down, standing.pelvis);
   ASSERT_TRUE(taken.found);
   EXPECT_FALSE(taken.held);

@@ -317,6 +317,9 @@ class PikSolver final : public PostureSolver {
   Eigen::Vector2d m_balance_target = Eigen::Vector2d::Zero();
   bool m_target_follows_cog = false;  // this frame's target follows a measured CoG sideways
   ForwardLead m_head_lead;            // of the balance target (BalanceTargetSettings::head_lead_gain)
+  // The postures' CoM over their pelvis (x, y), smoothed over frames: what carries a measured
+  // pelvis to a balance target (standOnFeet). Absent until the first measured pelvis.
+  std::optional<Eigen::Vector2d> m_com_over_pelvis;
   Eigen::Vector2d m_rest_ankles_xy = Eigen::Vector2d::Zero();  // mid-point of the calibration ankles
   double m_rest_ankles_z = 0.0;                                // their mean height
   double m_standing_head_z = 0.0;  // the model head's height in the calibration posture
