@@ -323,12 +323,14 @@ TEST(PikPelvis, ThePaperHierarchyKeepsTheRigidVirtualFootBody) {
 // A measured pelvis (vision's hip band) 12 cm forward of the standing one, the head and hands
 // carried with it (the whole body leaning over planted feet): the balance target goes where that
 // pelvis puts the CoM, the pelvis follows, and the head lead stays at rest meanwhile. With
-// pelvis_weight 0 the same goals leave the target to the head lead.
+// pelvis_weight 0 (the default) the same goals leave the target to the head lead.
 TEST(PikPelvis, AMeasuredPelvisMovesTheBalanceTargetWhereItPutsTheCentreOfMass) {
   const Skeleton sk = defaultSkeleton(1.75);
-  PikSettings ignoring = pelvisSettings();
+  PikSettings following = pelvisSettings(), ignoring = pelvisSettings();
+  following.balance_target.pelvis_weight = 1.0;
   ignoring.balance_target.pelvis_weight = 0.0;
-  PikSolver measured(sk, pelvisSettings()), ignored(sk, ignoring);
+  EXPECT_EQ(PikSettings{}.balance_target.pelvis_weight, 0.0) << "off by default (support.h)";
+  PikSolver measured(sk, following), ignored(sk, ignoring);
   const EffectorGoals standing = standingGoals(sk, measured);
   measured.solve(standing, 30);
   ignored.solve(standing, 30);

@@ -98,8 +98,12 @@ struct BalanceTargetSettings {
   double head_lead_leak = 0.1;
   // A measured pelvis (EffectorGoals::pelvis_W, vision's hip band) moves the target along the
   // heading this share of the way to where that pelvis puts the CoM (towardMeasuredPelvis);
-  // 0: off. The hip band's depth is measured to ~1 cm where the centroid's is 2-6 cm off.
-  double pelvis_weight = 1.0;
+  // 0: off. The hip band's depth is measured to ~1 cm where the centroid's is 2-6 cm off. Off by
+  // default: the tuning subset prefers 1 (PIK5 17.96 mm against 18.50, ten seeds), but coming
+  // back from a fast lean the PIK's elbows flip (overhead-tiptoe: elbows 80 -> 169 mm), and its
+  // shoulders feed vision's wrist line: issue 21's room wrists on that clip went 25.7 -> 43.8 and
+  // 55.0 mm (office, seeds 2 and 3). docs/results-history.md, 2026-12-25 afternoon.
+  double pelvis_weight = 0.0;
 };
 // A balance goal's forward lead, shared by both solvers: the standing support point is a prior,
 // and a measurement the posture missed after a frame's solve (the PIK's head, the analytic's
