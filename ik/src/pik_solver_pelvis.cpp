@@ -242,7 +242,10 @@ void PikSolver::standOnFeet(const EffectorGoals& goals) {
         m_support.clamp(towardMeasuredPelvis(m_balance_target, goals.pelvis_W->head<2>(), *m_com_over_pelvis,
                                              m_feet.pelvis_yaw, target.pelvis_weight),
                         target.margin);
+  } else {
+    m_com_over_pelvis.reset();  // a pelvis measured again starts from that frame's posture
   }
+
   if (m_head_lead.shift != 0.0 && !(goals.pelvis_W && target.pelvis_weight > 0.0))
     m_balance_target =
         m_head_lead.apply(m_balance_target, m_support, m_feet.pelvis_yaw, m_settings.balance_target.margin);
