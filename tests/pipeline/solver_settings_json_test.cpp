@@ -241,7 +241,8 @@ TEST(SolverSettingsJson, ThePikBodyLayoutAndItsLegSettingsRoundTrip) {
   EXPECT_EQ(pikSettingsFromJson(R"({"body": {"neck_lean": 0.45}})").body.layout, ik::BodyLayout::VirtualFoot);
   EXPECT_NE(pikErrorOf(R"({"body": {"layout": "stilts"}})").find("body.layout"), std::string::npos);
   EXPECT_NE(pikErrorOf(R"({"balance_target": {"margin": 0.5}})").find("margin"), std::string::npos);
-  EXPECT_NE(pikErrorOf(R"({"balance_target": {"pelvis_weight": 1.5}})").find("pelvis_weight"), std::string::npos);
+  EXPECT_NE(pikErrorOf(R"({"balance_target": {"pelvis_weight": 1.5}})").find("pelvis_weight"),
+            std::string::npos);
 }
 
 TEST(SolverSettingsJson, BadPikInputNamesTheField) {
