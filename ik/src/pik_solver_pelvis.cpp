@@ -184,8 +184,7 @@ void PikSolver::leadBalanceByTheHead(const EffectorGoals& goals) {
   const BalanceTargetSettings& s = m_settings.balance_target;
   if (!pelvisBody() || s.head_lead_gain == 0.0) return;
   // No head goal (lost), or a measured pelvis placing the target instead: the shift only decays.
-  const bool by_pelvis = goals.pelvis_W && s.pelvis_weight > 0.0;
-  const double miss = goals.head_W && !by_pelvis
+  const double miss = goals.head_W && !balancesByPelvis(goals)
                           ? (goals.head_W->head<2>() - m_posture.position(Joint::Head).head<2>())
                                 .dot(headingDirection(m_feet.pelvis_yaw))
                           : 0.0;
@@ -222,7 +221,7 @@ void PikSolver::standOnFeet(const EffectorGoals& goals) {
   m_balance_target = ik::balanceTarget(m_feet, m_support, m_model.restComXY() - m_rest_ankles_xy, goals.cog_W,
                                        m_settings.balance_target, skeleton.subject_height);
   const BalanceTargetSettings& target = m_settings.balance_target;
-  if (goals.pelvis_W && target.pelvis_weight > 0.0) {
+  if (balancesByPelvis(goals)) {
     // The postures' CoM over their pelvis carries the measured pelvis to a CoM target. Taken
     // from the last posture alone, the loop can swing at two frames a period: a target met by
     // moving the pelvis more than the CoM (the trunk leaning against it) changes the next
@@ -238,15 +237,17 @@ void PikSolver::standOnFeet(const EffectorGoals& goals) {
         m_com_over_pelvis
             ? Eigen::Vector2d(*m_com_over_pelvis + kComOverPelvisSmoothing * (offset - *m_com_over_pelvis))
             : offset;
-    m_balance_target =
-        m_support.clamp(towardMeasuredPelvis(m_balance_target, goals.pelvis_W->head<2>(), *m_com_over_pelvis,
-                                             m_feet.pelvis_yaw, target.pelvis_weight),
-                        target.margin);
+    // Along the heading, target.pelvis_weight of the way to where the measured pelvis puts the
+    // CoM; across it the target stays (the CoG is followed there).
+    const Eigen::Vector2d forward = headingDirection(m_feet.pelvis_yaw);
+    const Eigen::Vector2d led = goals.pelvis_W->head<2>() + *m_com_over_pelvis;
+    m_balance_target += target.pelvis_weight * (led - m_balance_target).dot(forward) * forward;
+    m_balance_target = m_support.clamp(m_balance_target, target.margin);
   } else {
     m_com_over_pelvis.reset();  // a pelvis measured again starts from that frame's posture
   }
 
-  if (m_head_lead.shift != 0.0 && !(goals.pelvis_W && target.pelvis_weight > 0.0))
+  if (m_head_lead.shift != 0.0 && !balancesByPelvis(goals))
     m_balance_target =
         m_head_lead.apply(m_balance_target, m_support, m_feet.pelvis_yaw, m_settings.balance_target.margin);
   // m_kin holds the kinematics of m_kin.q on the last feet (every solve, reset and

@@ -69,12 +69,6 @@ Eigen::Vector2d headingDirection(double yaw) {
   return Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
 }
 
-Eigen::Vector2d towardMeasuredPelvis(const Eigen::Vector2d& target, const Eigen::Vector2d& pelvis_xy,
-                                     const Eigen::Vector2d& com_from_pelvis_xy, double yaw, double weight) {
-  const Eigen::Vector2d forward = headingDirection(yaw);
-  return target + weight * (pelvis_xy + com_from_pelvis_xy - target).dot(forward) * forward;
-}
-
 Eigen::Vector2d ForwardLead::apply(const Eigen::Vector2d& target, const SupportPolygon& support, double yaw,
                                    double margin) {
   const Eigen::Vector2d forward = headingDirection(yaw);

@@ -51,14 +51,17 @@ std::vector<ik::EffectorGoals> readGoalColumns(const H5::Group& frames, std::siz
   std::array<std::vector<double>, kGoalNames.size()> values;
   for (std::size_t k = 0; k < kGoalNames.size(); ++k)
     values[k] = readDoubles(goals, kGoalNames[k], path + "/goals", rows, {3});
-  const auto at = [&](std::size_t k, std::size_t i) -> std::optional<Eigen::Vector3d> {
-    const Eigen::Vector3d p(values[k][3 * i], values[k][3 * i + 1], values[k][3 * i + 2]);
+  // Row i of a position dataset `name` ([N,3], `v`): absent when NaN in all three.
+  const auto position = [&](const std::vector<double>& v, const char* name,
+                            std::size_t i) -> std::optional<Eigen::Vector3d> {
+    const Eigen::Vector3d p(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
     if (p.array().isNaN().all()) return std::nullopt;  // absent: NaN in all three
     if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1000.0)
-      throw FormatError(path + "/goals/" + kGoalNames[k] + " row " + std::to_string(i) +
+      throw FormatError(path + "/goals/" + name + " row " + std::to_string(i) +
                         " is not a position (an absent goal is NaN in all three components)");
     return p;
   };
+  const auto at = [&](std::size_t k, std::size_t i) { return position(values[k], kGoalNames[k], i); };
   std::vector<ik::EffectorGoals> out(rows);
   for (std::size_t i = 0; i < rows; ++i) {
     out[i].head_W = at(0, i);
@@ -68,14 +71,7 @@ std::vector<ik::EffectorGoals> readGoalColumns(const H5::Group& frames, std::siz
   }
   if (goals.nameExists(kPelvisGoalName)) {  // written before the hip band: absent
     const auto p = readDoubles(goals, kPelvisGoalName, path + "/goals", rows, {3});
-    for (std::size_t i = 0; i < rows; ++i) {
-      const Eigen::Vector3d v(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
-      if (v.array().isNaN().all()) continue;
-      if (!v.allFinite() || v.cwiseAbs().maxCoeff() > 1000.0)
-        throw FormatError(path + "/goals/" + kPelvisGoalName + " row " + std::to_string(i) +
-                          " is not a position (an absent goal is NaN in all three components)");
-      out[i].pelvis_W = v;
-    }
+    for (std::size_t i = 0; i < rows; ++i) out[i].pelvis_W = position(p, kPelvisGoalName, i);
   }
   const std::string goals_path = path + "/goals";
   for (std::size_t s = 0; s < 2; ++s) {

@@ -103,8 +103,8 @@ struct AnalyticSettings {
   // 17.69 at 8; 4, the smallest within 0.05 mm of the best (held out 24.65 at 2, 24.30 here).
   double leg_lead_gain = 4.0;
   double leg_lead_leak = 0.05;
-  // Balanced: a measured pelvis (EffectorGoals::pelvis_W) moves the CoM goal along the heading
-  // this share of the way to where that pelvis puts the CoM (ik::towardMeasuredPelvis); 0: off.
+  // Balanced: with a measured pelvis (EffectorGoals::pelvis_W) the balanced trunk's forward
+  // residual is this share the pelvis's miss and the rest the CoM's (balanceResidual); 0: off.
   double pelvis_weight = 1.0;
   // Balanced: largest tilt of the lower body from upright, and of the thorax sideways or
   // backward, radians.

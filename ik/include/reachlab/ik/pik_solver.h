@@ -297,6 +297,10 @@ class PikSolver final : public PostureSolver {
   // Pelvis body: the head task's height goal for a vision head at goal_z (PikSettings::head_height_noise).
   double headHeightGoal(double goal_z) const;
   bool pelvisBody() const { return m_model.layout() == BodyLayout::Pelvis; }
+  // The balance target follows this frame's measured pelvis (BalanceTargetSettings::pelvis_weight).
+  bool balancesByPelvis(const EffectorGoals& goals) const {
+    return goals.pelvis_W && m_settings.balance_target.pelvis_weight > 0.0;
+  }
   void writeStats(SolveStatus status, int iterations, double elapsed_us);
 
   PikSettings m_settings;

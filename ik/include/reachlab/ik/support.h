@@ -97,7 +97,7 @@ struct BalanceTargetSettings {
   double head_lead_gain = 0.5;
   double head_lead_leak = 0.1;
   // A measured pelvis (EffectorGoals::pelvis_W, vision's hip band) moves the target along the
-  // heading this share of the way to where that pelvis puts the CoM (towardMeasuredPelvis);
+  // heading this share of the way to where that pelvis puts the CoM (PikSolver::standOnFeet);
   // 0: off. The hip band's depth is measured to ~1 cm where the centroid's is 2-6 cm off. Off by
   // default: the tuning subset prefers 1 (PIK5 17.96 mm against 18.50, ten seeds), but coming
   // back from a fast lean the PIK's elbows flip (overhead-tiptoe: elbows 80 -> 169 mm), and its
@@ -119,14 +119,6 @@ struct ForwardLead {
 };
 // The horizontal unit vector of a heading (radians about z from world x).
 Eigen::Vector2d headingDirection(double yaw);
-
-// A balance target moved along the heading `yaw` by `weight` of the way to where a measured
-// pelvis (`pelvis_xy`) puts the CoM if the body keeps `com_from_pelvis_xy` (the last posture's
-// CoM minus its pelvis): the hips' depth decides between a lean over the feet and a bow, which
-// the head alone cannot. Across the heading the target stays (the CoG is followed there). Clamp
-// it into the support after.
-Eigen::Vector2d towardMeasuredPelvis(const Eigen::Vector2d& target, const Eigen::Vector2d& pelvis_xy,
-                                     const Eigen::Vector2d& com_from_pelvis_xy, double yaw, double weight);
 
 // A supporting foot (planted, or any when none is) stands on its ball: its heel is raised.
 bool onTheBalls(const FeetState& feet);
